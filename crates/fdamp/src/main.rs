@@ -1,0 +1,2 @@
+//! `fdamp`: the command-line face of the workspace.
+fn main() {}

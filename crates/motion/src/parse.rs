@@ -1,0 +1,679 @@
+//! Reading AT2 text: [`parse_at2`] (bytes in memory, no IO) and [`read_at2`] (a file).
+//!
+//! The accepted format variants and the value-count policy are documented in the crate docs;
+//! this module implements them. The parser never panics and never allocates in proportion to
+//! what the header claims, only to what the bytes could hold.
+
+use std::io::Read;
+use std::path::Path;
+
+use crate::error::At2Error;
+use crate::record::{Header, Quantity, Record};
+
+/// Files larger than this (256 MiB) are refused by [`read_at2`] without being read. The largest
+/// PEER records are a few MB.
+pub const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// How many lines from the top are searched for the NPTS/DT line.
+pub const NPTS_SEARCH_LINES: usize = 50;
+
+/// Reads and parses one AT2/VT2/DT2 file. Error messages name the file as `path` displays.
+///
+/// # Errors
+/// [`At2Error::Io`] if the file cannot be read, [`At2Error::FileTooLarge`] above
+/// [`MAX_FILE_BYTES`] (checked before reading), and everything [`parse_at2`] returns.
+pub fn read_at2(path: &Path) -> Result<Record, At2Error> {
+    let file = path.display().to_string();
+    let io = |source| At2Error::Io { file: file.clone(), source };
+    let handle = std::fs::File::open(path).map_err(io)?;
+    let bytes_on_disk = handle.metadata().map_err(io)?.len();
+    if bytes_on_disk > MAX_FILE_BYTES {
+        return Err(At2Error::FileTooLarge { file, bytes: bytes_on_disk, max_bytes: MAX_FILE_BYTES });
+    }
+    let mut bytes = Vec::new();
+    // `take` also guards a file that grows between the size check and the read.
+    handle.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(At2Error::FileTooLarge { file, bytes: bytes.len() as u64, max_bytes: MAX_FILE_BYTES });
+    }
+    parse_at2(&bytes, &file)
+}
+
+/// Parses the text of an AT2 (or VT2/DT2) file. `origin` names the file in error messages; the
+/// record's name is its file stem, and its extension is the fallback for [`Quantity`].
+///
+/// # Errors
+/// One [`At2Error`] variant per problem, with the file and the 1-based line: see the enum.
+pub fn parse_at2(text_bytes: &[u8], origin: &str) -> Result<Record, At2Error> {
+    let file = || origin.to_string();
+    const BOM: &[u8] = b"\xEF\xBB\xBF";
+    let base = if text_bytes.starts_with(BOM) { BOM.len() } else { 0 };
+    let body = &text_bytes[base..];
+    if body.iter().all(|b| is_blank(*b)) {
+        return Err(At2Error::Empty { file: file() });
+    }
+
+    let mut lines = Lines::new(body, base);
+    let mut header_lines: Vec<String> = Vec::new();
+    let mut first_error: Option<At2Error> = None;
+    let mut found: Option<(u64, f64, usize)> = None; // (npts, dt, end offset of the NPTS line)
+    for line in lines.by_ref().take(NPTS_SEARCH_LINES) {
+        let text = String::from_utf8_lossy(line.text).into_owned();
+        if has_word(&text, "NPTS") && has_word(&text, "DT") {
+            match npts_dt(&text) {
+                Ok((npts, dt)) => found = Some((npts, dt, line.next_start)),
+                Err(e) => {
+                    if first_error.is_none() {
+                        first_error = Some(e.at(file(), line.number));
+                    }
+                }
+            }
+        }
+        header_lines.push(text);
+        if found.is_some() {
+            break;
+        }
+    }
+    let Some((npts, dt_s, data_start)) = found else {
+        return Err(first_error
+            .unwrap_or(At2Error::MissingNptsDt { file: file(), searched_lines: header_lines.len() }));
+    };
+    let npts_line = header_lines.len();
+
+    // Each value needs at least one byte and one separator (none after the last).
+    let remaining_bytes = text_bytes.len() - data_start;
+    let max_possible = remaining_bytes.div_ceil(2);
+    if npts > max_possible as u64 {
+        return Err(At2Error::NptsTooLarge {
+            file: file(),
+            line: npts_line,
+            npts,
+            remaining_bytes,
+            max_possible,
+        });
+    }
+    // Fits in usize: it is at most max_possible.
+    let npts = npts as usize;
+
+    let mut values: Vec<f64> = Vec::with_capacity(npts.min(1 << 20));
+    let mut last_data_line = npts_line;
+    let mut extra_values = 0usize;
+    let mut first_extra_line = 0usize;
+    let mut pieces = Vec::new();
+    for line in lines {
+        if values.len() < npts
+            && let Err(e) = std::str::from_utf8(line.text)
+        {
+            return Err(At2Error::NotUtf8 {
+                file: file(),
+                line: line.number,
+                byte_offset: line.start + e.valid_up_to(),
+            });
+        }
+        let mut tokens = line.text.split(|b| is_blank(*b)).filter(|t| !t.is_empty()).enumerate();
+        // While reading the NPTS values every token must be a number.
+        while values.len() < npts {
+            let Some((column, token)) = tokens.next() else {
+                break;
+            };
+            if let Some(v) = number(token) {
+                values.push(v);
+            } else if split_run_together(token, &mut pieces) {
+                let room = npts - values.len();
+                values.extend(pieces.iter().take(room));
+                if pieces.len() > room {
+                    extra_values += pieces.len() - room;
+                    first_extra_line = line.number;
+                }
+            } else {
+                return Err(At2Error::BadValue {
+                    file: file(),
+                    line: line.number,
+                    column: column + 1,
+                    value_index: values.len() + 1,
+                    npts,
+                    text: String::from_utf8_lossy(token).into_owned(),
+                });
+            }
+            last_data_line = line.number;
+        }
+        // After them, the rest of a line (or a whole line) that starts with a number is extra
+        // data; anything else is trailing text and ignored.
+        if values.len() == npts {
+            let before = extra_values;
+            for (_, token) in tokens {
+                if number(token).is_some() {
+                    extra_values += 1;
+                } else if split_run_together(token, &mut pieces) {
+                    extra_values += pieces.len();
+                } else {
+                    break;
+                }
+            }
+            if extra_values > before && first_extra_line == 0 {
+                first_extra_line = line.number;
+            }
+        }
+    }
+    if values.len() < npts {
+        return Err(At2Error::CountMismatch {
+            file: file(),
+            npts_header: npts,
+            n_values: values.len(),
+            last_data_line,
+        });
+    }
+    if extra_values > 0 {
+        return Err(At2Error::TooManyValues {
+            file: file(),
+            npts_header: npts,
+            n_values: npts + extra_values,
+            first_extra_line,
+        });
+    }
+
+    let path = Path::new(origin);
+    let name = path.file_stem().map_or_else(|| origin.to_string(), |s| s.to_string_lossy().into_owned());
+    let free_text = &header_lines[..npts_line - 1];
+    let line_or_empty = |i: usize| free_text.get(i).cloned().unwrap_or_default();
+    let units = free_text
+        .iter()
+        .find(|l| {
+            let up = l.to_ascii_uppercase();
+            ["UNITS", "ACCELERATION", "VELOCITY", "DISPLACEMENT"].iter().any(|k| up.contains(k))
+        })
+        .cloned()
+        .unwrap_or_else(|| line_or_empty(2));
+    let quantity = quantity_of(&units, path);
+    let header = Header {
+        title: line_or_empty(0),
+        event: line_or_empty(1),
+        units,
+        lines: header_lines,
+        npts,
+        dt_s,
+        npts_line,
+        quantity,
+    };
+    Ok(Record { name, header, values })
+}
+
+/// One line of the input: its 1-based number, the byte offset of its start in the whole input,
+/// its text without the terminator and trailing blanks, and where the next line starts.
+struct Line<'a> {
+    number: usize,
+    start: usize,
+    text: &'a [u8],
+    next_start: usize,
+}
+
+/// Splits on `\n` (a preceding `\r`, or several, are trailing blanks), or on `\r` alone when the
+/// input has no `\n` at all (old Mac files).
+struct Lines<'a> {
+    rest: &'a [u8],
+    offset: usize,
+    number: usize,
+    terminator: u8,
+}
+
+impl<'a> Lines<'a> {
+    fn new(body: &'a [u8], offset: usize) -> Self {
+        let terminator = if body.contains(&b'\n') || !body.contains(&b'\r') { b'\n' } else { b'\r' };
+        Lines { rest: body, offset, number: 0, terminator }
+    }
+}
+
+impl<'a> Iterator for Lines<'a> {
+    type Item = Line<'a>;
+
+    fn next(&mut self) -> Option<Line<'a>> {
+        if self.rest.is_empty() {
+            return None;
+        }
+        let (raw, consumed) = match self.rest.iter().position(|&b| b == self.terminator) {
+            Some(i) => (&self.rest[..i], i + 1),
+            None => (self.rest, self.rest.len()),
+        };
+        let keep = raw.iter().rposition(|b| !is_blank(*b)).map_or(0, |i| i + 1);
+        self.number += 1;
+        let line = Line {
+            number: self.number,
+            start: self.offset,
+            text: &raw[..keep],
+            next_start: self.offset + consumed,
+        };
+        self.rest = &self.rest[consumed..];
+        self.offset += consumed;
+        Some(line)
+    }
+}
+
+fn is_blank(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\r' | b'\n' | b'\x0b' | b'\x0c')
+}
+
+/// Whether `word` appears in `text` as a whole word (ASCII letters and digits delimit words),
+/// ignoring case.
+fn has_word(text: &str, word: &str) -> bool {
+    word_start(text, word).is_some()
+}
+
+/// Byte offset of the first whole-word, case-insensitive occurrence of `word` in `text`.
+fn word_start(text: &str, word: &str) -> Option<usize> {
+    let mut pos = 0;
+    for piece in text.split(|c: char| !c.is_ascii_alphanumeric()) {
+        if piece.eq_ignore_ascii_case(word) {
+            return Some(pos);
+        }
+        pos += piece.len();
+        // The delimiter: one char, possibly multi-byte.
+        pos += text[pos..].chars().next().map_or(0, char::len_utf8);
+    }
+    None
+}
+
+/// What was wrong with an NPTS/DT line, before the file and line are known.
+enum FieldError {
+    Npts(String),
+    Dt(String),
+    DtValue(f64),
+}
+
+impl FieldError {
+    fn at(self, file: String, line: usize) -> At2Error {
+        match self {
+            FieldError::Npts(text) => At2Error::BadNpts { file, line, text },
+            FieldError::Dt(text) => At2Error::BadDt { file, line, text },
+            FieldError::DtValue(dt) => At2Error::NonPositiveDt { file, line, dt },
+        }
+    }
+}
+
+/// Reads NPTS and DT from a line that names both. Two forms:
+/// keyed (`NPTS=   4172, DT=   .0100 SEC,`; `=` or `:` optional, any order, any case, any
+/// trailing text) and count-first (`4164    0.0100    NPTS, DT`: the first two fields before
+/// the word NPTS).
+fn npts_dt(line: &str) -> Result<(u64, f64), FieldError> {
+    let field_sep = |c: char| c.is_whitespace() || c == ',';
+    let npts_at = word_start(line, "NPTS").unwrap_or(0);
+    let after_npts = keyed_value(&line[npts_at + 4..]);
+    let (npts_text, dt_text) = match after_npts {
+        Some(npts_text) => {
+            let dt_at = word_start(line, "DT").unwrap_or(0);
+            let dt_text = keyed_value(&line[dt_at + 2..]).unwrap_or_default();
+            (npts_text, dt_text)
+        }
+        None => {
+            let mut fields = line[..npts_at].split(field_sep).filter(|f| !f.is_empty());
+            (fields.next().unwrap_or_default(), fields.next().unwrap_or_default())
+        }
+    };
+    let npts = match npts_text.parse::<u64>() {
+        Ok(n) if n >= 1 && npts_text.bytes().all(|b| b.is_ascii_digit()) => n,
+        _ => return Err(FieldError::Npts(npts_text.to_string())),
+    };
+    let dt = parse_f64(dt_text).ok_or_else(|| FieldError::Dt(dt_text.to_string()))?;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(FieldError::DtValue(dt));
+    }
+    Ok((npts, dt))
+}
+
+/// The value after a key: optional blanks, then `=` or `:` and blanks, then the field up to a
+/// blank or comma. `None` when there is neither a separator nor a value starting with a digit,
+/// sign or point (then the line is in count-first form).
+fn keyed_value(after_key: &str) -> Option<&str> {
+    let rest = after_key.trim_start();
+    let (had_separator, rest) = match rest.strip_prefix(['=', ':']) {
+        Some(r) => (true, r.trim_start()),
+        None => (false, rest),
+    };
+    let starts_like_number = rest.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c));
+    if !had_separator && !starts_like_number {
+        return None;
+    }
+    let end = rest.find(|c: char| c.is_whitespace() || c == ',').unwrap_or(rest.len());
+    Some(&rest[..end])
+}
+
+/// `str::parse::<f64>` after mapping a Fortran `D` exponent to `E`.
+fn parse_f64(text: &str) -> Option<f64> {
+    if text.contains(['D', 'd']) { text.replace(['D', 'd'], "E").parse().ok() } else { text.parse().ok() }
+}
+
+/// A data token as a finite number.
+fn number(token: &[u8]) -> Option<f64> {
+    let v = parse_f64(std::str::from_utf8(token).ok()?)?;
+    v.is_finite().then_some(v)
+}
+
+/// Splits fixed-width fields that ran together (`-0.12345-0.23456`, as Fortran `F10.5` writes
+/// values of 10 characters or more) at each sign that follows a digit or a point. Succeeds, with
+/// the numbers in `out`, only if there are at least two pieces and each has a decimal point and
+/// parses; so `1.234-05` (a Fortran E field without the `E`) is not split and stays an error.
+fn split_run_together(token: &[u8], out: &mut Vec<f64>) -> bool {
+    out.clear();
+    let mut start = 0;
+    for i in 1..=token.len() {
+        let at_split = i < token.len()
+            && matches!(token[i], b'-' | b'+')
+            && (token[i - 1].is_ascii_digit() || token[i - 1] == b'.');
+        if i == token.len() || at_split {
+            let piece = &token[start..i];
+            match number(piece) {
+                Some(v) if piece.contains(&b'.') => out.push(v),
+                _ => return false,
+            }
+            start = i;
+        }
+    }
+    out.len() >= 2
+}
+
+/// The quantity from the units line's words, else the extension, else a `G` in the units line.
+fn quantity_of(units: &str, path: &Path) -> Quantity {
+    let up = units.to_ascii_uppercase();
+    if up.contains("ACCEL") {
+        return Quantity::Acceleration;
+    }
+    if up.contains("VELOC") {
+        return Quantity::Velocity;
+    }
+    if up.contains("DISPL") {
+        return Quantity::Displacement;
+    }
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_uppercase());
+    match ext.as_deref() {
+        Some("AT2") => Quantity::Acceleration,
+        Some("VT2") => Quantity::Velocity,
+        Some("DT2") => Quantity::Displacement,
+        _ if has_word(units, "G") => Quantity::Acceleration,
+        _ => Quantity::Unknown,
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "PEER NGA STRONG MOTION DATABASE RECORD\n\
+        San Fernando, 2/9/1971, Pacoima Dam (upper left abut), 164\n\
+        ACCELERATION TIME SERIES IN UNITS OF G\n\
+        NPTS=      7, DT=   .0100 SEC,\n\
+        \x20 -.4486975E-03  -.4515424E-03  -.4542831E-03  -.4565326E-03  -.4567085E-03\n\
+        \x20 -.4541641E-03   .1219040E+01\n";
+
+    fn parse(text: &str) -> Result<Record, At2Error> {
+        parse_at2(text.as_bytes(), "RSN77.AT2")
+    }
+
+    #[test]
+    fn standard_nga_west2_file() {
+        let r = parse(GOOD).unwrap();
+        assert_eq!(r.name, "RSN77");
+        assert_eq!(r.header.npts, 7);
+        assert_eq!(r.header.dt_s, 0.01);
+        assert_eq!(r.header.npts_line, 4);
+        assert_eq!(r.header.lines.len(), 4);
+        assert_eq!(r.header.title, "PEER NGA STRONG MOTION DATABASE RECORD");
+        assert_eq!(r.header.event, "San Fernando, 2/9/1971, Pacoima Dam (upper left abut), 164");
+        assert_eq!(r.header.units, "ACCELERATION TIME SERIES IN UNITS OF G");
+        assert_eq!(r.header.quantity, Quantity::Acceleration);
+        assert_eq!(r.values[0], -0.4486975e-3);
+        assert_eq!(r.values[6], 1.21904);
+        assert_eq!(r.peak().index, 6);
+    }
+
+    #[test]
+    fn npts_dt_line_variants() {
+        let cases: &[(&str, u64, f64)] = &[
+            ("NPTS=   4172, DT=   .0100 SEC,", 4172, 0.01),
+            ("NPTS=   4172  DT=   .0100 SEC,", 4172, 0.01),
+            ("NPTS=   1500  DT=   .0200 SEC", 1500, 0.02),
+            ("NPTS=   5177  DT=   .0050 SEC,   5 POLE @    50.00000 HZ,  -5 POLE @      .06000", 5177, 0.005),
+            ("NPTS=   6557, dt=  .00244", 6557, 0.00244),
+            ("NPTS=  8000, DT= .0050", 8000, 0.005),
+            ("NPTS=  16396, DT=   0.005 SEC", 16396, 0.005),
+            ("npts: 10 dt: 1.0D-02", 10, 0.01),
+            ("DT= .02 SEC, NPTS= 99", 99, 0.02),
+            ("4164    0.0100    NPTS, DT", 4164, 0.01),
+            ("7997 0.0050 NPTS, DT ", 7997, 0.005),
+            ("  1559,  .02000  NPTS, DT", 1559, 0.02),
+        ];
+        for &(line, n, dt) in cases {
+            match npts_dt(line) {
+                Ok(got) => assert_eq!(got, (n, dt), "{line}"),
+                Err(_) => panic!("{line} did not parse"),
+            }
+        }
+    }
+
+    #[test]
+    fn npts_line_is_found_by_key_not_position() {
+        let text = "Data for El Centro\n1559 points\nThe units are (g)\n*** Begin data ***\n\
+                    NPTS=  3, DT= .02000 SEC\n   0.00630   0.00364\n   0.00099\n*** End Data ***\n\n\n";
+        let r = parse_at2(text.as_bytes(), "dir/elCentro.at2").unwrap();
+        assert_eq!(r.name, "elCentro");
+        assert_eq!(r.header.npts_line, 5);
+        assert_eq!(r.header.units, "The units are (g)");
+        assert_eq!(r.header.quantity, Quantity::Acceleration);
+        assert_eq!(r.values, vec![0.0063, 0.00364, 0.00099]);
+    }
+
+    #[test]
+    fn a_header_line_that_only_mentions_npts_and_dt_is_skipped() {
+        let text = "Title naming NPTS and DT in words\nx\ny\nNPTS= 2, DT= .01\n1 2\n";
+        let r = parse(text).unwrap();
+        assert_eq!(r.header.npts_line, 4);
+        assert_eq!(r.values, vec![1.0, 2.0]);
+    }
+
+    #[test]
+    fn line_endings_and_number_styles() {
+        for text in [
+            "a\r\nb\r\nc\r\nNPTS= 4, DT= .01 SEC\r\n 0.305422E-03 -.1234567E-02\r\n4.739435e-04 8.6900441E-08\r\n",
+            "a\r\r\nb\r\r\nc\r\r\nNPTS= 4, DT= .01 SEC\r\r\n 0.305422E-03 -.1234567E-02\r\r\n4.739435e-04 8.6900441E-08",
+            "a\rb\rc\rNPTS= 4, DT= .01 SEC\r 0.305422D-03 -.1234567d-02\r4.739435e-04 8.6900441E-08 \r  \r",
+        ] {
+            let r = parse(text).unwrap();
+            assert_eq!(r.header.npts_line, 4, "{text:?}");
+            assert_eq!(r.values, vec![0.305422e-3, -0.1234567e-2, 4.739435e-4, 8.6900441e-8]);
+        }
+    }
+
+    #[test]
+    fn fixed_width_fields_that_run_together_are_split() {
+        let text = "a\nb\nc\nNPTS= 4, DT= .01\n -12.34567-23.45678  1.00000\n  -0.00001\n";
+        assert_eq!(parse(text).unwrap().values, vec![-12.34567, -23.45678, 1.0, -0.00001]);
+        // A Fortran E field without its `E` is ambiguous: an error, not a guess.
+        let text = "a\nb\nc\nNPTS= 2, DT= .01\n 1.234-05 1.0\n";
+        assert!(matches!(
+            parse(text),
+            Err(At2Error::BadValue { line: 5, column: 1, value_index: 1, ref text, .. }) if text == "1.234-05"
+        ));
+    }
+
+    #[test]
+    fn utf8_bom_and_latin1_header_text_are_tolerated() {
+        let mut bytes =
+            b"\xEF\xBB\xBFPEER\nD\xFCzce, 11/12/1999\nUNITS OF G\nNPTS= 1, DT= .01\n0.5\n".to_vec();
+        let r = parse_at2(&bytes, "x.AT2").unwrap();
+        assert_eq!(r.header.title, "PEER");
+        assert_eq!(r.header.event, "D\u{FFFD}zce, 11/12/1999");
+        bytes.push(b'\xFF');
+        // A stray byte after the data is trailing text too.
+        assert!(parse_at2(&bytes, "x.AT2").is_ok());
+    }
+
+    #[test]
+    fn empty() {
+        for text in ["", " \n\r\n\t  \n"] {
+            assert!(matches!(parse(text), Err(At2Error::Empty { ref file }) if file == "RSN77.AT2"));
+        }
+    }
+
+    #[test]
+    fn missing_npts_dt() {
+        let e = parse("PEER\nevent\nUNITS OF G\n 0.1 0.2 0.3\n").unwrap_err();
+        assert!(matches!(e, At2Error::MissingNptsDt { searched_lines: 4, .. }), "{e:?}");
+        let long: String = (0..200).map(|i| format!("{i}.0\n")).collect();
+        let e = parse(&long).unwrap_err();
+        assert!(matches!(e, At2Error::MissingNptsDt { searched_lines: NPTS_SEARCH_LINES, .. }), "{e:?}");
+        assert!(e.to_string().contains("NPTS=   4172, DT=   .0100 SEC,"));
+    }
+
+    #[test]
+    fn bad_npts() {
+        for (line, text) in [
+            ("NPTS= abc, DT= .01", "abc"),
+            ("NPTS= -5, DT= .01", "-5"),
+            ("NPTS= 0, DT= .01", "0"),
+            ("NPTS= 12.5, DT= .01", "12.5"),
+            ("NPTS=, DT= .01", ""),
+            ("NPTS= 99999999999999999999999, DT= .01", "99999999999999999999999"),
+            ("x4164 0.01 NPTS, DT", "x4164"),
+        ] {
+            let e = parse(&format!("a\nb\nc\n{line}\n1\n")).unwrap_err();
+            match e {
+                At2Error::BadNpts { file, line: 4, text: t } => {
+                    assert_eq!((file.as_str(), t.as_str()), ("RSN77.AT2", text));
+                }
+                other => panic!("{line}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn bad_dt() {
+        let e = parse("a\nb\nc\nNPTS= 3, DT= abc SEC\n1 2 3\n").unwrap_err();
+        assert!(matches!(e, At2Error::BadDt { line: 4, ref text, .. } if text == "abc"), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "RSN77.AT2:4: DT \"abc\" is not a number (expected e.g. \"DT=   .0100 SEC\")"
+        );
+        let e = parse("a\nb\nc\n4164 NPTS, DT\n1 2 3\n").unwrap_err();
+        assert!(matches!(e, At2Error::BadDt { line: 4, ref text, .. } if text.is_empty()), "{e:?}");
+    }
+
+    #[test]
+    fn non_positive_dt() {
+        for (dt_text, check) in [
+            ("0.0", (|d: f64| d == 0.0) as fn(f64) -> bool),
+            (".000", |d| d == 0.0),
+            ("-.0100", |d| d == -0.01),
+            ("NaN", |d| d.is_nan()),
+            ("inf", |d| d == f64::INFINITY),
+            ("1E999", |d| d == f64::INFINITY),
+        ] {
+            let e = parse(&format!("a\nb\nc\nNPTS= 3, DT= {dt_text} SEC\n1 2 3\n")).unwrap_err();
+            match e {
+                At2Error::NonPositiveDt { line: 4, dt, .. } => {
+                    assert!(check(dt), "{dt_text}: {dt}")
+                }
+                other => panic!("{dt_text}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn bad_value_names_line_token_and_index() {
+        let text = "a\nb\nc\nNPTS= 6, DT= .01\n 1.0 2.0 3.0\n 4.0 abc 6.0\n";
+        let e = parse(text).unwrap_err();
+        match &e {
+            At2Error::BadValue { file, line, column, value_index, npts, text } => {
+                assert_eq!(
+                    (file.as_str(), *line, *column, *value_index, *npts, text.as_str()),
+                    ("RSN77.AT2", 6, 2, 5, 6, "abc")
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(e.to_string().starts_with("RSN77.AT2:6: value \"abc\""), "{e}");
+        // Non-finite spellings are not accepted as data.
+        for bad in ["NaN", "inf", "-infinity", "1e400"] {
+            let text = format!("a\nb\nc\nNPTS= 2, DT= .01\n 1.0 {bad}\n");
+            assert!(matches!(parse(&text), Err(At2Error::BadValue { line: 5, column: 2, .. })), "{bad}");
+        }
+    }
+
+    #[test]
+    fn npts_far_beyond_the_file_is_refused_before_allocating() {
+        let text = "a\nb\nc\nNPTS= 1000000000000, DT= .01\n 1.0 2.0 3.0\n";
+        match parse(text).unwrap_err() {
+            At2Error::NptsTooLarge { line, npts, remaining_bytes, max_possible, .. } => {
+                assert_eq!((line, npts, remaining_bytes, max_possible), (4, 1_000_000_000_000, 13, 7));
+            }
+            other => panic!("{other:?}"),
+        }
+        // The bound is tight: "1 2 3" is five bytes and holds three values.
+        assert_eq!(parse("NPTS= 3, DT= .01\n1 2 3").unwrap().values, vec![1.0, 2.0, 3.0]);
+        assert!(matches!(
+            parse("NPTS= 4, DT= .01\n1 2 3"),
+            Err(At2Error::NptsTooLarge { max_possible: 3, .. })
+        ));
+    }
+
+    #[test]
+    fn non_utf8_in_data_names_the_line() {
+        let mut bytes = GOOD.as_bytes().to_vec();
+        let at = GOOD.find("-.4515424").unwrap();
+        bytes[at] = 0xC3;
+        match parse_at2(&bytes, "RSN77.AT2").unwrap_err() {
+            At2Error::NotUtf8 { file, line, byte_offset } => {
+                assert_eq!((file.as_str(), line, byte_offset), ("RSN77.AT2", 5, at));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn truncated_file_is_a_count_mismatch() {
+        let cut = GOOD.find("   .1219040E+01").unwrap();
+        match parse(&GOOD[..cut]).unwrap_err() {
+            At2Error::CountMismatch { file, npts_header, n_values, last_data_line } => {
+                assert_eq!((file.as_str(), npts_header, n_values, last_data_line), ("RSN77.AT2", 7, 6, 6));
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse("a\nb\nc\nNPTS= 2, DT= .01\n\n  \n\n").unwrap_err() {
+            At2Error::CountMismatch { n_values: 0, last_data_line: 4, .. } => {}
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn too_many_values() {
+        let text = format!("{GOOD}  .1 .2\n*** End Data ***\n .3\n");
+        match parse(&text).unwrap_err() {
+            At2Error::TooManyValues { npts_header, n_values, first_extra_line, .. } => {
+                assert_eq!((npts_header, n_values, first_extra_line), (7, 10, 7));
+            }
+            other => panic!("{other:?}"),
+        }
+        // Extra values on the last data line count too.
+        let text = "a\nb\nc\nNPTS= 2, DT= .01\n1 2 3\n";
+        assert!(matches!(parse(text), Err(At2Error::TooManyValues { n_values: 3, first_extra_line: 5, .. })));
+    }
+
+    #[test]
+    fn trailing_text_after_exactly_npts_values_is_ignored() {
+        let text = format!("{GOOD}*** End Data ***\n\n   \nend 2 3\n");
+        assert_eq!(parse(&text).unwrap().values.len(), 7);
+    }
+
+    #[test]
+    fn quantity_from_units_line_or_extension() {
+        let body = "\nNPTS= 1, DT= .01\n1\n";
+        let q = |units: &str, origin: &str| {
+            parse_at2(format!("t\ne\n{units}{body}").as_bytes(), origin).unwrap().header.quantity
+        };
+        assert_eq!(q("VELOCITY TIME SERIES IN UNITS OF CM/S", "x.AT2"), Quantity::Velocity);
+        assert_eq!(q("DISPLACEMENT TIME SERIES IN UNITS OF CM", "x"), Quantity::Displacement);
+        assert_eq!(q("ACCELERATION TIME HISTORY IN UNITS OF G", "x.txt"), Quantity::Acceleration);
+        assert_eq!(q("free text", "x.vt2"), Quantity::Velocity);
+        assert_eq!(q("free text", "x.DT2"), Quantity::Displacement);
+        assert_eq!(q("free text", "x.txt"), Quantity::Unknown);
+        assert_eq!(q("in g", "x.txt"), Quantity::Acceleration);
+    }
+}

@@ -1,0 +1,534 @@
+//! Piecewise-exact, event-driven integration of the rate-independent models: `elastic`
+//! (Nigam–Jennings), `elasto_plastic` and `coulomb`.
+//!
+//! Each phase of these models is a linear oscillator with a constant extra force:
+//!
+//! | model | phase | stiffness | extra force F0 | ends when |
+//! |---|---|---|---|---|
+//! | elastic | — | k | 0 | — |
+//! | elasto_plastic | elastic | k + k_b | k_b u_p | \|k_b (u − u_p)\| reaches f_s (yield) |
+//! | elasto_plastic | slip in direction d | k | −d f_s | u̇ = 0 (slip end) |
+//! | coulomb | stick | — (u̇ ≡ 0) | — | \|f − k u\| reaches f_s (breakaway) |
+//! | coulomb | slip in direction d | k | −d f_s | u̇ = 0 (stick or reversal) |
+//!
+//! and the loads are piecewise linear (records) or sinusoidal, so the motion in a phase is
+//! known in closed form ([`crate::phase`]). The integrator steps on a grid (sub-steps of the
+//! record's samples, at most `max_step` long) only to look for events and to report; each
+//! event is located by root finding on the closed form, to round-off, and the new phase starts
+//! there. There is no step-size error: refining the grid changes results only at round-off.
+//!
+//! Interior extrema of u (velocity zeros inside a step) are located too, so the peak is the
+//! continuous one, not the largest sample.
+//!
+//! Energy: the damper's dissipation is exact (f_s × accumulated slip); the input and viscous
+//! integrals use Simpson's rule with a Hermite mid-step velocity (error O(h⁴)).
+
+pub use crate::phase::Forcing;
+use crate::phase::{Oscillator, Trajectory, find_root};
+use crate::sink::Sink;
+use crate::{SolveError, Work};
+use models::{EnergyAccount, Frame, GroundMotion, Harmonic, Load, Observation};
+
+/// A load the exact integrators can follow: a sequence of segments, each with one
+/// [`Forcing`] law, covering [0, ∞).
+pub trait ExactLoad: Load {
+    /// Number of segments.
+    fn segment_count(&self) -> usize;
+    /// Segment `i`: start, end (may be ∞) and the forcing on it.
+    fn segment(&self, i: usize) -> (f64, f64, Forcing);
+}
+
+impl ExactLoad for Harmonic {
+    fn segment_count(&self) -> usize {
+        1
+    }
+    fn segment(&self, _i: usize) -> (f64, f64, Forcing) {
+        (0.0, f64::INFINITY, Forcing::Sine { amp: self.amplitude_n, lambda: self.freq_rad_s })
+    }
+}
+
+impl ExactLoad for GroundMotion<'_> {
+    fn segment_count(&self) -> usize {
+        self.samples().len()
+    }
+    fn segment(&self, i: usize) -> (f64, f64, Forcing) {
+        let dt = self.dt();
+        let n = self.samples().len();
+        if i + 1 < n {
+            let (p0, p1) = (self.force_at_sample(i), self.force_at_sample(i + 1));
+            let t0 = i as f64 * dt;
+            (t0, (i + 1) as f64 * dt, Forcing::Ramp { t0, p0, slope: (p1 - p0) / dt })
+        } else {
+            let t0 = (n - 1) as f64 * dt;
+            (t0, f64::INFINITY, Forcing::Ramp { t0, p0: 0.0, slope: 0.0 })
+        }
+    }
+}
+
+/// End state, energy and cost of an exact run.
+#[derive(Clone, Copy, Debug)]
+pub struct ExactRun {
+    /// Final time, s.
+    pub t: f64,
+    /// Final displacement, m.
+    pub disp: f64,
+    /// Final velocity, m/s.
+    pub vel: f64,
+    /// Final slip displacement, m.
+    pub slip: f64,
+    /// Energy account at the end.
+    pub energy: EnergyAccount,
+    /// Work (`rhs_evals` counts closed-form evaluations).
+    pub work: Work,
+}
+
+/// The longest grid step that keeps event detection safe: a tenth of the shortest period in
+/// play (the stiffened frame's, and the forcing's for a harmonic load).
+pub fn default_max_step(frame: &Frame, gamma2: f64, forcing_rad_s: Option<f64>) -> f64 {
+    let stiff = frame.period() / (1.0 + gamma2.max(0.0)).sqrt();
+    let forcing = forcing_rad_s.map_or(f64::INFINITY, |l| 2.0 * std::f64::consts::PI / l);
+    stiff.min(forcing) / 10.0
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    Elastic,
+    Stick,
+    Slip(f64),
+}
+
+/// The running energy integrals.
+#[derive(Clone, Copy, Debug, Default)]
+struct Integrals {
+    input: f64,
+    viscous: f64,
+    damper: f64,
+}
+
+impl Integrals {
+    /// Add [t0, t1] with end values (p, u, v, a): Simpson with the Hermite mid-step velocity.
+    #[inline]
+    fn add(&mut self, c: f64, h: f64, p: [f64; 3], v0: f64, a0: f64, v1: f64, a1: f64) {
+        let vm = 0.5 * (v0 + v1) + 0.125 * h * (a0 - a1);
+        let w = h / 6.0;
+        self.input += w * (p[0] * v0 + 4.0 * p[1] * vm + p[2] * v1);
+        self.viscous += w * c * (v0 * v0 + 4.0 * vm * vm + v1 * v1);
+    }
+}
+
+/// Shared state of the rate-independent drivers.
+struct Driver<'o> {
+    stiff: &'o Oscillator,
+    soft: &'o Oscillator,
+    kb: f64,
+    f_s: f64,
+    t: f64,
+    u: f64,
+    v: f64,
+    up: f64,
+    phase: Phase,
+    sums: Integrals,
+    work: Work,
+    /// Φ(τ) of the stiff and soft oscillators for the last τ asked (almost always the grid step)
+    cache: [(f64, [[f64; 2]; 2]); 2],
+}
+
+/// Find a point in (t, t + tau) where `g` has the sign `want` (> 0 if true), when g(t) ≈ 0:
+/// halve towards t. `None` if there is none down to 2⁻⁴⁰ tau.
+fn leave_zero(g: &impl Fn(f64) -> f64, t: f64, tau: f64, want_positive: bool) -> Option<f64> {
+    let mut s = tau;
+    for _ in 0..40 {
+        s *= 0.5;
+        let val = g(t + s);
+        if (val > 0.0) == want_positive && val != 0.0 {
+            return Some(t + s);
+        }
+    }
+    None
+}
+
+impl Driver<'_> {
+    /// Φ(τ) of the current phase's oscillator, from the cache when τ is the cached step to
+    /// within 1e-13 relative (a time shift of that size is below the results' round-off).
+    fn free(&mut self, tau: f64) -> [[f64; 2]; 2] {
+        let slot = usize::from(self.phase != Phase::Elastic);
+        let (h, phi) = self.cache[slot];
+        if (tau - h).abs() <= 1e-13 * h {
+            return phi;
+        }
+        let phi = self.osc().free(tau);
+        self.cache[slot] = (tau, phi);
+        phi
+    }
+
+    fn osc(&self) -> &Oscillator {
+        match self.phase {
+            Phase::Elastic => self.stiff,
+            _ => self.soft,
+        }
+    }
+
+    fn offset(&self) -> f64 {
+        match self.phase {
+            Phase::Elastic => self.kb * self.up,
+            Phase::Slip(d) => -d * self.f_s,
+            Phase::Stick => 0.0,
+        }
+    }
+
+    fn damper_force(&self, p: f64) -> f64 {
+        match self.phase {
+            Phase::Elastic => self.kb * (self.u - self.up),
+            Phase::Slip(d) => d * self.f_s,
+            Phase::Stick => p - self.soft.k * self.u,
+        }
+    }
+
+    fn observe(&self, p: f64) -> Observation {
+        Observation {
+            t: self.t,
+            disp: self.u,
+            vel: self.v,
+            damper_force: self.damper_force(p),
+            slip: self.up,
+            dissipated: self.sums.damper,
+        }
+    }
+
+    fn energy(&self, p: f64) -> EnergyAccount {
+        let fd = self.damper_force(p);
+        let spring = if self.kb > 0.0 && self.phase != Phase::Stick { 0.5 * fd * fd / self.kb } else { 0.0 };
+        EnergyAccount {
+            input: self.sums.input,
+            kinetic: 0.5 * self.soft.m * self.v * self.v,
+            strain: 0.5 * self.soft.k * self.u * self.u + spring,
+            viscous: self.sums.viscous,
+            damper: self.sums.damper,
+        }
+    }
+
+    /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy.
+    fn advance(&mut self, tr: &Trajectory<'_>, t1: f64, u1: f64, v1: f64) {
+        let (osc, f0) = (self.osc(), self.offset());
+        let h = t1 - self.t;
+        if h > 0.0 && self.phase != Phase::Stick {
+            let f = &tr.forcing;
+            let p = [f.value(self.t), f.value(self.t + 0.5 * h), f.value(t1)];
+            let a0 = osc.accel(p[0], f0, self.u, self.v);
+            let a1 = osc.accel(p[2], f0, u1, v1);
+            self.sums.add(osc.c, h, p, self.v, a0, v1, a1);
+            if let Phase::Slip(_) = self.phase {
+                self.sums.damper += self.f_s * (u1 - self.u).abs();
+            }
+        }
+        self.t = t1;
+        self.u = u1;
+        self.v = v1;
+        if let Phase::Slip(d) = self.phase {
+            self.up = if self.kb > 0.0 { u1 - d * self.f_s / self.kb } else { u1 };
+        }
+    }
+
+    /// Integrate the step [self.t, tb] of `forcing`, handling every event inside it.
+    fn step<S: Sink>(&mut self, forcing: Forcing, tb: f64, sink: &mut S) -> Result<(), SolveError> {
+        let mut events_here = 0;
+        while self.t < tb {
+            if events_here > 32 {
+                return Err(SolveError::Diverged { t: self.t, what: "events (chattering between phases)" });
+            }
+            if self.phase == Phase::Stick {
+                if !self.stick_step(forcing, tb, sink) {
+                    break;
+                }
+                events_here += 1;
+                continue;
+            }
+            let osc = *self.osc();
+            let tr = Trajectory::start(&osc, forcing, self.offset(), self.t, self.u, self.v);
+            let tau = tb - self.t;
+            let phi = self.free(tau);
+            let (u1, v1) = tr.at_with(tb, &phi);
+            self.work.rhs_evals += 1;
+            if !(u1.is_finite() && v1.is_finite()) {
+                return Err(SolveError::Diverged { t: tb, what: "state" });
+            }
+            let event = match self.phase {
+                Phase::Elastic => self.find_yield(&tr, tb, u1, v1, sink),
+                Phase::Slip(d) => self.find_slip_end(&tr, tb, d, v1),
+                Phase::Stick => None,
+            };
+            match event {
+                None => {
+                    self.advance(&tr, tb, u1, v1);
+                    self.work.steps += 1;
+                    sink.record(&self.observe(forcing.value(tb)));
+                }
+                Some(te) => {
+                    let (ue, ve) = tr.at(te);
+                    self.advance(&tr, te, ue, ve);
+                    self.switch(forcing);
+                    self.work.events += 1;
+                    events_here += 1;
+                    sink.record(&self.observe(forcing.value(te)));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Elastic phase: the first time in (t, tb] where |k_b (u − u_p)| reaches f_s, if any;
+    /// reports an interior displacement extremum to the sink when there is no yield.
+    fn find_yield<S: Sink>(
+        &mut self,
+        tr: &Trajectory<'_>,
+        tb: f64,
+        u1: f64,
+        v1: f64,
+        sink: &mut S,
+    ) -> Option<f64> {
+        let (kb, up, f_s) = (self.kb, self.up, self.f_s);
+        let g = |t: f64| (kb * (tr.at(t).0 - up)).abs() - f_s;
+        let mut end = None;
+        if (kb * (u1 - up)).abs() > f_s {
+            end = Some(tb);
+        } else if self.v * v1 < 0.0 {
+            let te = find_root(|t| tr.at(t).1, self.t, tb, self.v, v1);
+            let ue = tr.at(te).0;
+            self.work.rhs_evals += 40;
+            if (kb * (ue - up)).abs() > f_s {
+                end = Some(te);
+            } else {
+                sink.extremum(te, ue);
+            }
+        }
+        let t_hi = end?;
+        let g0 = (kb * (self.u - up)).abs() - f_s;
+        let t_lo = if g0 < 0.0 {
+            self.t
+        } else {
+            // starting on the yield surface (just after a slip end): find where it is inside
+            match leave_zero(&g, self.t, t_hi - self.t, false) {
+                Some(t) => t,
+                None => return Some(self.t),
+            }
+        };
+        self.work.rhs_evals += 40;
+        Some(find_root(g, t_lo, t_hi, g(t_lo), g(t_hi)))
+    }
+
+    /// Slip phase in direction d: the first time in (t, tb] where d·u̇ reaches 0, if any.
+    fn find_slip_end(&mut self, tr: &Trajectory<'_>, tb: f64, d: f64, v1: f64) -> Option<f64> {
+        if d * v1 >= 0.0 {
+            return None;
+        }
+        let g = |t: f64| d * tr.at(t).1;
+        let t_lo = if d * self.v > 0.0 {
+            self.t
+        } else {
+            match leave_zero(&g, self.t, tb - self.t, true) {
+                Some(t) => t,
+                None => return Some(self.t),
+            }
+        };
+        self.work.rhs_evals += 40;
+        Some(find_root(g, t_lo, tb, g(t_lo), d * v1))
+    }
+
+    /// Decide the phase after an event at the current state.
+    fn switch(&mut self, forcing: Forcing) {
+        let p = forcing.value(self.t);
+        match self.phase {
+            Phase::Elastic => {
+                // yield: slip in the direction of the spring force
+                let fd = self.kb * (self.u - self.up);
+                let d = fd.signum();
+                self.phase = Phase::Slip(d);
+                self.up = self.u - d * self.f_s / self.kb;
+            }
+            Phase::Slip(d) => {
+                self.v = 0.0;
+                if self.kb > 0.0 {
+                    // elasto-plastic: unload unless the motion keeps pushing in d
+                    let a = self.soft.accel(p, -d * self.f_s, self.u, 0.0);
+                    if d * a <= 0.0 {
+                        self.phase = Phase::Elastic;
+                        self.up = self.u - d * self.f_s / self.kb;
+                    }
+                } else {
+                    // coulomb: stick if the available force is within the friction bound
+                    let q = p - self.soft.k * self.u;
+                    if q.abs() <= self.f_s * (1.0 - 1e-12) {
+                        self.phase = Phase::Stick;
+                    } else {
+                        self.phase = Phase::Slip(q.signum());
+                    }
+                    self.up = self.u;
+                }
+            }
+            Phase::Stick => {
+                let q = p - self.soft.k * self.u;
+                self.phase = Phase::Slip(q.signum());
+            }
+        }
+    }
+
+    /// Coulomb stick over [t, tb]: true if the slider broke away inside (state moved to the
+    /// breakaway instant, phase switched), false if it stayed stuck to tb.
+    fn stick_step<S: Sink>(&mut self, forcing: Forcing, tb: f64, sink: &mut S) -> bool {
+        let (k, f_s, u) = (self.soft.k, self.f_s, self.u);
+        let g = |t: f64| (forcing.value(t) - k * u).abs() - f_s;
+        // the largest |q| in the step: ends, plus the sine's crest if inside
+        let mut t_hi = None;
+        if g(tb) > 0.0 {
+            t_hi = Some(tb);
+        } else if let Forcing::Sine { lambda, .. } = forcing {
+            let period = std::f64::consts::PI / lambda;
+            let first = ((self.t * lambda / std::f64::consts::PI - 0.5).ceil() + 0.5) * period;
+            if first < tb && g(first) > 0.0 {
+                t_hi = Some(first);
+            }
+        }
+        self.work.rhs_evals += 2;
+        match t_hi {
+            None => {
+                self.t = tb;
+                self.work.steps += 1;
+                sink.record(&self.observe(forcing.value(tb)));
+                false
+            }
+            Some(t_hi) => {
+                let g0 = g(self.t).min(0.0);
+                let te = find_root(g, self.t, t_hi, g0, g(t_hi));
+                self.t = te;
+                self.switch(forcing);
+                self.work.events += 1;
+                sink.record(&self.observe(forcing.value(te)));
+                true
+            }
+        }
+    }
+}
+
+fn run<L: ExactLoad, S: Sink>(
+    frame: &Frame,
+    kb: f64,
+    f_s: f64,
+    coulomb: bool,
+    load: &L,
+    t_end: f64,
+    max_step: f64,
+    sink: &mut S,
+) -> Result<ExactRun, SolveError> {
+    if !(max_step > 0.0 && max_step.is_finite()) {
+        return Err(SolveError::BadSetting {
+            name: "max_step_s",
+            value: max_step,
+            expected: "a grid step > 0 s",
+        });
+    }
+    let (m, c, k) = (frame.mass(), frame.damping(), frame.stiffness());
+    let stiff = Oscillator::new(m, c, k + kb);
+    let soft = Oscillator::new(m, c, k);
+    let (_, _, first) = load.segment(0);
+    let p0 = first.value(0.0);
+    let phase = if coulomb {
+        if p0.abs() <= f_s { Phase::Stick } else { Phase::Slip(p0.signum()) }
+    } else {
+        Phase::Elastic
+    };
+    for osc in [&stiff, &soft] {
+        for i in [0, load.segment_count() - 1] {
+            if !osc.can_follow(&load.segment(i).2) {
+                return Err(SolveError::Unsupported {
+                    integrator: "exact",
+                    model: "undamped frame at exact resonance",
+                    why: "the forcing frequency equals a phase's natural frequency with xi = 0; use xi > 0",
+                });
+            }
+        }
+    }
+    let mut dr = Driver {
+        stiff: &stiff,
+        soft: &soft,
+        kb,
+        f_s,
+        t: 0.0,
+        u: 0.0,
+        v: 0.0,
+        up: 0.0,
+        phase,
+        sums: Integrals::default(),
+        work: Work::default(),
+        cache: [(f64::NAN, [[0.0; 2]; 2]); 2],
+    };
+    sink.record(&dr.observe(p0));
+    let mut last_p = p0;
+    'segments: for i in 0..load.segment_count() {
+        let (s0, s1, forcing) = load.segment(i);
+        if s0 >= t_end {
+            break;
+        }
+        let s1 = s1.min(t_end);
+        let n_sub = ((s1 - s0) / max_step).ceil().max(1.0);
+        let h = (s1 - s0) / n_sub;
+        let n_sub = n_sub as u64;
+        for j in 0..n_sub {
+            let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
+            dr.step(forcing, tb, sink)?;
+            if dr.work.steps >= 50_000_000 {
+                return Err(SolveError::TooManySteps { t: dr.t, steps: dr.work.steps, limit: 50_000_000 });
+            }
+        }
+        last_p = forcing.value(s1);
+        if s1 >= t_end {
+            break 'segments;
+        }
+    }
+    Ok(ExactRun { t: dr.t, disp: dr.u, vel: dr.v, slip: dr.up, energy: dr.energy(last_p), work: dr.work })
+}
+
+/// The bare frame, exactly (Nigam–Jennings for records; closed form for a sine).
+pub fn elastic<L: ExactLoad, S: Sink>(
+    frame: &Frame,
+    load: &L,
+    t_end: f64,
+    max_step: f64,
+    sink: &mut S,
+) -> Result<ExactRun, SolveError> {
+    run(frame, 0.0, f64::INFINITY, false, load, t_end, max_step, sink)
+}
+
+/// The elasto-plastic damper (staging stiffness `kb` N/m, slip force `f_s` N), exactly.
+pub fn elasto_plastic<L: ExactLoad, S: Sink>(
+    frame: &Frame,
+    kb: f64,
+    f_s: f64,
+    load: &L,
+    t_end: f64,
+    max_step: f64,
+    sink: &mut S,
+) -> Result<ExactRun, SolveError> {
+    if !(kb > 0.0 && f_s > 0.0) {
+        return Err(SolveError::BadSetting {
+            name: "brace stiffness and slip force",
+            value: kb.min(f_s),
+            expected: "k_b > 0 and f_s > 0",
+        });
+    }
+    run(frame, kb, f_s, false, load, t_end, max_step, sink)
+}
+
+/// Exact Coulomb friction with slip force `f_s` N: stick while |f − k u| ≤ f_s at u̇ = 0.
+pub fn coulomb<L: ExactLoad, S: Sink>(
+    frame: &Frame,
+    f_s: f64,
+    load: &L,
+    t_end: f64,
+    max_step: f64,
+    sink: &mut S,
+) -> Result<ExactRun, SolveError> {
+    if !(f_s > 0.0) {
+        return Err(SolveError::BadSetting { name: "slip_force_n", value: f_s, expected: "f_s > 0" });
+    }
+    run(frame, 0.0, f_s, true, load, t_end, max_step, sink)
+}

@@ -1,0 +1,476 @@
+//! Runge–Kutta-type integrators for the [`OdeModel`] forms: fixed-step RK4 (the paper's),
+//! adaptive Dormand–Prince 5(4) with dense output, and the L-stable Rosenbrock method RODAS4
+//! with an analytic Jacobian for the stiff damper-assembly model.
+//!
+//! All three push every accepted step into the sink, and the interior extremum of u inside a
+//! step (velocity zero) as located by their interpolant: cubic Hermite for RK4 and RODAS4,
+//! the 4th-order dense output for Dormand–Prince.
+
+use crate::linalg::Lu;
+use crate::sink::{Sink, hermite_extremum};
+use crate::{SolveError, Work};
+use models::Load;
+use models::ode::OdeModel;
+
+/// The state at the end of an ODE run and what it cost.
+#[derive(Clone, Copy, Debug)]
+pub struct OdeRun<const N: usize> {
+    /// Final time, s.
+    pub t: f64,
+    /// Final state.
+    pub state: [f64; N],
+    /// Work counters.
+    pub work: Work,
+}
+
+/// Error control of the adaptive integrators.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AdaptiveConfig {
+    /// Relative tolerance on every dynamic state, relative to the largest magnitude it has
+    /// reached so far (so the error is controlled relative to the response amplitude).
+    pub rtol: f64,
+    /// Largest step, s.
+    pub h_max: f64,
+    /// Step budget; exceeding it is [`SolveError::TooManySteps`].
+    pub max_steps: u64,
+}
+
+impl AdaptiveConfig {
+    /// `rtol` with no step cap and a budget of 20 million steps.
+    pub fn with_rtol(rtol: f64) -> Self {
+        Self { rtol, h_max: f64::INFINITY, max_steps: 20_000_000 }
+    }
+
+    fn validate(&self) -> Result<(), SolveError> {
+        if !(self.rtol > 1e-14 && self.rtol < 1.0) {
+            return Err(SolveError::BadSetting {
+                name: "rtol",
+                value: self.rtol,
+                expected: "1e-14 < rtol < 1",
+            });
+        }
+        if !(self.h_max > 0.0) {
+            return Err(SolveError::BadSetting {
+                name: "h_max_s",
+                value: self.h_max,
+                expected: "h_max > 0 s",
+            });
+        }
+        Ok(())
+    }
+}
+
+#[inline]
+fn axpy<const N: usize>(y: &[f64; N], terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *y;
+    for (c, k) in terms {
+        if *c != 0.0 {
+            for i in 0..N {
+                out[i] += c * k[i];
+            }
+        }
+    }
+    out
+}
+
+#[inline]
+fn check_finite<const N: usize>(t: f64, y: &[f64; N]) -> Result<(), SolveError> {
+    if y.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(SolveError::Diverged { t, what: "state" }) }
+}
+
+/// Fixed-step classical RK4 over `[0, t_end]` from rest, step `dt` (the last step is shortened
+/// to land on `t_end`).
+pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    t_end: f64,
+    dt: f64,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(SolveError::BadSetting { name: "dt_s", value: dt, expected: "a step > 0 s" });
+    }
+    let mut y = model.at_rest();
+    let mut t = 0.0;
+    let mut work = Work::default();
+    sink.record(&model.observe(t, &y));
+    let n = (t_end / dt - 1e-9).ceil().max(0.0) as u64;
+    for i in 0..n {
+        let t1 = if i + 1 == n { t_end } else { (i + 1) as f64 * dt };
+        let h = t1 - t;
+        let th = t + 0.5 * h;
+        let k1 = model.rhs(&y, load.force(t));
+        let k2 = model.rhs(&axpy(&y, &[(0.5 * h, &k1)]), load.force(th));
+        let k3 = model.rhs(&axpy(&y, &[(0.5 * h, &k2)]), load.force(th));
+        let k4 = model.rhs(&axpy(&y, &[(h, &k3)]), load.force(t1));
+        let y1 = axpy(&y, &[(h / 6.0, &k1), (h / 3.0, &k2), (h / 3.0, &k3), (h / 6.0, &k4)]);
+        work.rhs_evals += 4;
+        work.steps += 1;
+        check_finite(t1, &y1)?;
+        if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
+            sink.extremum(te, ue);
+        }
+        y = y1;
+        t = t1;
+        sink.record(&model.observe(t, &y));
+    }
+    Ok(OdeRun { t, state: y, work })
+}
+
+/// Step-size control shared by the adaptive methods.
+struct Controller<const N: usize> {
+    cfg: AdaptiveConfig,
+    /// running max |y_i|, floored by the model's absolute scale
+    reference: [f64; N],
+    dynamic: usize,
+    /// 1 / (error order)
+    inv_order: f64,
+    rejected_last: bool,
+}
+
+impl<const N: usize> Controller<N> {
+    fn new<M: OdeModel<N>>(model: &M, cfg: AdaptiveConfig, error_order: f64) -> Self {
+        let mut reference = [0.0; N];
+        for (i, r) in reference.iter_mut().enumerate() {
+            *r = model.abs_floor(i);
+        }
+        Self { cfg, reference, dynamic: M::DYNAMIC, inv_order: 1.0 / error_order, rejected_last: false }
+    }
+
+    /// RMS of err_i / (rtol · max(|y_i|, |y1_i|, reference_i)) over the dynamic components.
+    fn norm(&self, y: &[f64; N], y1: &[f64; N], err: &[f64; N]) -> f64 {
+        let mut s = 0.0;
+        for i in 0..self.dynamic {
+            let sc = self.cfg.rtol * y[i].abs().max(y1[i].abs()).max(self.reference[i]);
+            let e = err[i] / sc;
+            s += e * e;
+        }
+        (s / self.dynamic as f64).sqrt()
+    }
+
+    fn accept(&mut self, y1: &[f64; N]) {
+        for i in 0..self.dynamic {
+            self.reference[i] = self.reference[i].max(y1[i].abs());
+        }
+    }
+
+    /// Next step after an attempt with error norm `e` (accepted iff e ≤ 1).
+    fn propose(&mut self, h: f64, e: f64) -> f64 {
+        let e = e.max(1e-10);
+        let mut fac = (0.9 * e.powf(-self.inv_order)).clamp(0.2, 5.0);
+        if e > 1.0 {
+            self.rejected_last = true;
+            fac = fac.min(0.9);
+        } else {
+            if self.rejected_last {
+                fac = fac.min(1.0);
+            }
+            self.rejected_last = false;
+        }
+        (h * fac).min(self.cfg.h_max)
+    }
+
+    /// Clip `h` to land on the load's next kink (or t_end) without leaving a sliver.
+    fn clip(&self, t: f64, h: f64, stop: f64) -> (f64, bool) {
+        let rem = stop - t;
+        if h >= rem * (1.0 - 1e-12) {
+            (rem, true)
+        } else if h > 0.5 * rem {
+            (0.5 * rem, false)
+        } else {
+            (h, false)
+        }
+    }
+}
+
+fn initial_step(t_end: f64, h_max: f64) -> f64 {
+    (1e-6 * t_end.max(1.0)).min(h_max)
+}
+
+// Dormand–Prince 5(4) coefficients (Dormand & Prince 1980; dense output: Hairer, Nørsett &
+// Wanner, Solving ODEs I, §II.6).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// The continuous extension of one Dormand–Prince step, order 4.
+#[derive(Clone, Copy, Debug)]
+pub struct DenseStep<const N: usize> {
+    t0: f64,
+    h: f64,
+    r: [[f64; N]; 5],
+}
+
+impl<const N: usize> DenseStep<N> {
+    /// The interpolated state at `t` in the step.
+    pub fn at(&self, t: f64) -> [f64; N] {
+        let th = (t - self.t0) / self.h;
+        let th1 = 1.0 - th;
+        let mut y = [0.0; N];
+        for i in 0..N {
+            let r = &self.r;
+            y[i] = r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])));
+        }
+        y
+    }
+}
+
+/// Adaptive Dormand–Prince 5(4) over `[0, t_end]` from rest. Steps end on the load's kinks.
+/// Interior extrema of u are located on the dense output; `on_step` sees each step's dense
+/// output (for output at fixed times).
+pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    t_end: f64,
+    cfg: AdaptiveConfig,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
+    cfg.validate()?;
+    let mut ctl = Controller::new(model, cfg, 5.0);
+    let mut y = model.at_rest();
+    let mut t = 0.0;
+    let mut work = Work::default();
+    sink.record(&model.observe(t, &y));
+    let mut k1 = model.rhs(&y, load.force(t));
+    work.rhs_evals += 1;
+    let mut h = initial_step(t_end, cfg.h_max);
+    while t < t_end {
+        if work.steps + work.rejected >= cfg.max_steps {
+            return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+        }
+        let stop = load.next_breakpoint(t).min(t_end);
+        let (hh, lands) = ctl.clip(t, h, stop);
+        if hh <= 1e-14 * t.abs().max(1.0) {
+            return Err(SolveError::StepUnderflow { t, h: hh });
+        }
+        let f = |dt: f64| load.force(t + dt);
+        let k2 = model.rhs(&axpy(&y, &[(hh * A21, &k1)]), f(C2 * hh));
+        let k3 = model.rhs(&axpy(&y, &[(hh * A31, &k1), (hh * A32, &k2)]), f(C3 * hh));
+        let k4 = model.rhs(&axpy(&y, &[(hh * A41, &k1), (hh * A42, &k2), (hh * A43, &k3)]), f(C4 * hh));
+        let y5 = axpy(&y, &[(hh * A51, &k1), (hh * A52, &k2), (hh * A53, &k3), (hh * A54, &k4)]);
+        let k5 = model.rhs(&y5, f(C5 * hh));
+        let y6 =
+            axpy(&y, &[(hh * A61, &k1), (hh * A62, &k2), (hh * A63, &k3), (hh * A64, &k4), (hh * A65, &k5)]);
+        let t1 = if lands { stop } else { t + hh };
+        let k6 = model.rhs(&y6, load.force(t1));
+        let y1 =
+            axpy(&y, &[(hh * A71, &k1), (hh * A73, &k3), (hh * A74, &k4), (hh * A75, &k5), (hh * A76, &k6)]);
+        let k7 = model.rhs(&y1, load.force(t1));
+        work.rhs_evals += 6;
+        let mut err = [0.0; N];
+        for i in 0..N {
+            err[i] = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        }
+        let e = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
+        let h_next = ctl.propose(hh, e);
+        if e <= 1.0 {
+            let mut r = [[0.0; N]; 5];
+            for i in 0..N {
+                let ydiff = y1[i] - y[i];
+                let bspl = hh * k1[i] - ydiff;
+                r[0][i] = y[i];
+                r[1][i] = ydiff;
+                r[2][i] = bspl;
+                r[3][i] = ydiff - hh * k7[i] - bspl;
+                r[4][i] = hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+            }
+            let dense = DenseStep { t0: t, h: hh, r };
+            if y[1] * y1[1] < 0.0 {
+                let tz = crate::phase::find_root(|s| dense.at(s)[1], t, t1, y[1], y1[1]);
+                sink.extremum(tz, dense.at(tz)[0]);
+            }
+            ctl.accept(&y1);
+            work.steps += 1;
+            t = t1;
+            y = y1;
+            k1 = k7; // first same as last
+            sink.record(&model.observe(t, &y));
+            if lands && t < t_end {
+                // the load's derivative jumps here: k7 used the left limit; f itself is continuous
+                k1 = model.rhs(&y, load.force(t));
+                work.rhs_evals += 1;
+            }
+        } else {
+            work.rejected += 1;
+        }
+        h = h_next;
+        if !h.is_finite() {
+            return Err(SolveError::Diverged { t, what: "step size" });
+        }
+    }
+    Ok(OdeRun { t, state: y, work })
+}
+
+// RODAS4 (Hairer & Wanner, Solving ODEs II, §VI.4), in the form
+// (I/(hγ) − J) K_i = F(t + α_i h, y + Σ a_ij K_j) + Σ (c_ij/h) K_j + γ_i h ∂F/∂t,
+// y1 = y + Σ m_j K_j, error estimate K_6.
+const RODAS_GAMMA: f64 = 0.25;
+const RODAS_ALPHA: [f64; 6] = [0.0, 0.386, 0.210, 0.630, 1.0, 1.0];
+const RODAS_GAMMAI: [f64; 6] = [0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0];
+const RODAS_A: [[f64; 5]; 6] = [
+    [0.0; 5],
+    [0.1544e+01, 0.0, 0.0, 0.0, 0.0],
+    [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0],
+    [0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817, 0.0, 0.0],
+    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 0.0],
+    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0],
+];
+const RODAS_C: [[f64; 5]; 6] = [
+    [0.0; 5],
+    [-0.56688e+01, 0.0, 0.0, 0.0, 0.0],
+    [-0.2430093356833875e+01, -0.2063599157091915, 0.0, 0.0, 0.0],
+    [-0.1073529058151375, -0.9594562251023355e+01, -0.2047028614809616e+02, 0.0, 0.0],
+    [0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02, 0.1170890893206160e+02, 0.0],
+    [
+        0.8083246795921522e+01,
+        -0.7981132988064893e+01,
+        -0.3152159432874371e+02,
+        0.1631930543123136e+02,
+        -0.6058818238834054e+01,
+    ],
+];
+const RODAS_M: [f64; 6] =
+    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0, 1.0];
+
+/// Adaptive RODAS4 over `[0, t_end]` from rest, with the model's analytic Jacobian and the
+/// load's analytic time derivative. Steps end on the load's kinks.
+pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    t_end: f64,
+    cfg: AdaptiveConfig,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
+    cfg.validate()?;
+    let mut ctl = Controller::new(model, cfg, 4.0);
+    let mut y = model.at_rest();
+    let mut t = 0.0;
+    let mut work = Work::default();
+    sink.record(&model.observe(t, &y));
+    let mut h = initial_step(t_end, cfg.h_max);
+    while t < t_end {
+        if work.steps + work.rejected >= cfg.max_steps {
+            return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+        }
+        let stop = load.next_breakpoint(t).min(t_end);
+        let f0 = load.force(t);
+        let jac = model.jacobian(&y, f0);
+        let sens = model.force_sensitivity(&y);
+        let rate = load.rate(t);
+        let mut dfdt = [0.0; N];
+        for i in 0..N {
+            dfdt[i] = sens[i] * rate;
+        }
+        let fy0 = model.rhs(&y, f0);
+        work.jacobian_evals += 1;
+        work.rhs_evals += 1;
+        // retry loop with this Jacobian
+        loop {
+            let (hh, lands) = ctl.clip(t, h, stop);
+            if hh <= 1e-14 * t.abs().max(1.0) {
+                return Err(SolveError::StepUnderflow { t, h: hh });
+            }
+            let mut g = [[0.0; N]; N];
+            for i in 0..N {
+                for j in 0..N {
+                    g[i][j] = -jac[i][j];
+                }
+                g[i][i] += 1.0 / (hh * RODAS_GAMMA);
+            }
+            work.lu_decompositions += 1;
+            let Some(lu) = Lu::factor(g) else {
+                work.rejected += 1;
+                h *= 0.5;
+                continue;
+            };
+            let mut k = [[0.0; N]; 6];
+            for s in 0..6 {
+                let fs = if s == 0 {
+                    fy0
+                } else {
+                    let mut ys = y;
+                    for (j, kj) in k.iter().enumerate().take(s) {
+                        let a = RODAS_A[s][j];
+                        for i in 0..N {
+                            ys[i] += a * kj[i];
+                        }
+                    }
+                    let ts = if s >= 4 && lands { stop } else { t + RODAS_ALPHA[s] * hh };
+                    work.rhs_evals += 1;
+                    model.rhs(&ys, load.force(ts))
+                };
+                let mut b = fs;
+                for (j, kj) in k.iter().enumerate().take(s) {
+                    let c = RODAS_C[s][j] / hh;
+                    for i in 0..N {
+                        b[i] += c * kj[i];
+                    }
+                }
+                let gh = RODAS_GAMMAI[s] * hh;
+                for i in 0..N {
+                    b[i] += gh * dfdt[i];
+                }
+                k[s] = lu.solve(&b);
+            }
+            let mut y1 = y;
+            for (s, ks) in k.iter().enumerate() {
+                for i in 0..N {
+                    y1[i] += RODAS_M[s] * ks[i];
+                }
+            }
+            let e = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &k[5]) } else { f64::INFINITY };
+            let h_next = ctl.propose(hh, e);
+            h = h_next;
+            if e <= 1.0 {
+                let t1 = if lands { stop } else { t + hh };
+                if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
+                    sink.extremum(te, ue);
+                }
+                ctl.accept(&y1);
+                work.steps += 1;
+                t = t1;
+                y = y1;
+                sink.record(&model.observe(t, &y));
+                break;
+            }
+            work.rejected += 1;
+            if work.steps + work.rejected >= cfg.max_steps {
+                return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+            }
+        }
+    }
+    Ok(OdeRun { t, state: y, work })
+}

@@ -1,0 +1,215 @@
+//! Closed-form motion of one linear phase `m ü + c u̇ + K u = p(t) + F0`, the building block of
+//! the exact integrators, and a bracketing root finder for locating events on it.
+//!
+//! Within a phase the solution is `u = u_p(t) + y(t)`: a particular solution for the forcing
+//! on the current segment (a ramp `p0 + s (t − t0)` or a sine `A sin λt`) plus a free damped
+//! oscillation `y` propagated exactly by the 2×2 matrix `Φ(τ)`. For ramps this is the
+//! Nigam–Jennings recurrence; it holds for any step, so events can be located anywhere.
+
+/// The forcing law on one segment of a load, in a form the exact integrators follow exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Forcing {
+    /// `p(t) = p0 + slope (t − t0)`, N.
+    Ramp {
+        /// Segment start, s.
+        t0: f64,
+        /// Force at t0, N.
+        p0: f64,
+        /// dp/dt, N/s.
+        slope: f64,
+    },
+    /// `p(t) = amp sin(λ t)`, N.
+    Sine {
+        /// Amplitude, N.
+        amp: f64,
+        /// Circular frequency λ, rad/s.
+        lambda: f64,
+    },
+}
+
+impl Forcing {
+    #[inline]
+    pub(crate) fn value(&self, t: f64) -> f64 {
+        match *self {
+            Forcing::Ramp { t0, p0, slope } => p0 + slope * (t - t0),
+            Forcing::Sine { amp, lambda } => amp * (lambda * t).sin(),
+        }
+    }
+}
+
+/// An under-damped linear oscillator `m ü + c u̇ + K u = …` with its derived constants.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Oscillator {
+    pub m: f64,
+    pub c: f64,
+    pub k: f64,
+    sigma: f64,
+    wd: f64,
+    w2: f64,
+}
+
+impl Oscillator {
+    pub(crate) fn new(m: f64, c: f64, k: f64) -> Self {
+        let w2 = k / m;
+        let sigma = c / (2.0 * m);
+        let wd = (w2 - sigma * sigma).max(0.0).sqrt();
+        Self { m, c, k, sigma, wd, w2 }
+    }
+
+    /// Φ(τ): free motion (y, ẏ)(0) ↦ (y, ẏ)(τ).
+    #[inline]
+    pub(crate) fn free(&self, tau: f64) -> [[f64; 2]; 2] {
+        let e = (-self.sigma * tau).exp();
+        let (s, c) = (self.wd * tau).sin_cos();
+        let sw = s / self.wd;
+        [[e * (c + self.sigma * sw), e * sw], [-e * self.w2 * sw, e * (c - self.sigma * sw)]]
+    }
+
+    /// A particular solution (u_p, u̇_p) at `t` for `p(t) + f0`.
+    #[inline]
+    pub(crate) fn particular(&self, forcing: &Forcing, f0: f64, t: f64) -> (f64, f64) {
+        match *forcing {
+            Forcing::Ramp { t0, p0, slope } => {
+                let vp = slope / self.k;
+                ((p0 + slope * (t - t0) + f0 - self.c * vp) / self.k, vp)
+            }
+            Forcing::Sine { amp, lambda } => {
+                let re = self.k - self.m * lambda * lambda;
+                let im = self.c * lambda;
+                let d = re * re + im * im;
+                let (ps, pc) = (amp * re / d, -amp * im / d);
+                let (s, c) = (lambda * t).sin_cos();
+                (ps * s + pc * c + f0 / self.k, lambda * (ps * c - pc * s))
+            }
+        }
+    }
+
+    /// Is the particular solution defined (no undamped resonance with the sine)?
+    pub(crate) fn can_follow(&self, forcing: &Forcing) -> bool {
+        match *forcing {
+            Forcing::Ramp { .. } => true,
+            Forcing::Sine { lambda, .. } => {
+                let re = self.k - self.m * lambda * lambda;
+                (re * re + (self.c * lambda).powi(2)).sqrt() > 1e-10 * self.k
+            }
+        }
+    }
+
+    /// Acceleration of `m ü + c u̇ + K u = p + f0`.
+    #[inline]
+    pub(crate) fn accel(&self, p: f64, f0: f64, u: f64, v: f64) -> f64 {
+        (p + f0 - self.c * v - self.k * u) / self.m
+    }
+}
+
+/// The motion from a known state, evaluable at any time of the phase.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Trajectory<'a> {
+    pub osc: &'a Oscillator,
+    pub forcing: Forcing,
+    pub f0: f64,
+    pub t0: f64,
+    /// free part (y, ẏ) at t0
+    pub y0: [f64; 2],
+}
+
+impl<'a> Trajectory<'a> {
+    pub(crate) fn start(osc: &'a Oscillator, forcing: Forcing, f0: f64, t0: f64, u: f64, v: f64) -> Self {
+        let (up, vp) = osc.particular(&forcing, f0, t0);
+        Self { osc, forcing, f0, t0, y0: [u - up, v - vp] }
+    }
+
+    /// (u, u̇) at t, computing Φ(t − t0).
+    #[inline]
+    pub(crate) fn at(&self, t: f64) -> (f64, f64) {
+        self.at_with(t, &self.osc.free(t - self.t0))
+    }
+
+    /// (u, u̇) at t with a precomputed Φ(t − t0).
+    #[inline]
+    pub(crate) fn at_with(&self, t: f64, phi: &[[f64; 2]; 2]) -> (f64, f64) {
+        let (up, vp) = self.osc.particular(&self.forcing, self.f0, t);
+        let y = phi[0][0] * self.y0[0] + phi[0][1] * self.y0[1];
+        let yd = phi[1][0] * self.y0[0] + phi[1][1] * self.y0[1];
+        (up + y, vp + yd)
+    }
+}
+
+/// A root of `f` in [a, b] given `f(a) = fa`, `f(b) = fb` of opposite signs (or one zero), by
+/// the Illinois variant of regula falsi with a bisection safeguard, to round-off in t.
+pub(crate) fn find_root(f: impl Fn(f64) -> f64, a: f64, b: f64, fa: f64, fb: f64) -> f64 {
+    let (mut a, mut b, mut fa, mut fb) = (a, b, fa, fb);
+    if fa == 0.0 {
+        return a;
+    }
+    if fb == 0.0 {
+        return b;
+    }
+    let mut side = 0i8;
+    for it in 0..200 {
+        let width = b - a;
+        if width.abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300) {
+            break;
+        }
+        let mut x = (a * fb - b * fa) / (fb - fa);
+        // safeguard: keep strictly inside, bisect every few iterations
+        if !(x > a.min(b) && x < a.max(b)) || it % 8 == 7 {
+            x = 0.5 * (a + b);
+        }
+        let fx = f(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx > 0.0) == (fb > 0.0) {
+            b = x;
+            fb = fx;
+            if side == -1 {
+                fa *= 0.5;
+            }
+            side = -1;
+        } else {
+            a = x;
+            fa = fx;
+            if side == 1 {
+                fb *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    if fa.abs() < fb.abs() { a } else { b }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn root_finder_reaches_round_off() {
+        let r = find_root(|x| x * x - 2.0, 0.0, 2.0, -2.0, 2.0);
+        assert!((r - 2f64.sqrt()).abs() < 4e-16, "{r}");
+        let r = find_root(|x: f64| x.cos() - x, 0.0, 1.0, 1.0, 1f64.cos() - 1.0);
+        assert!((r.cos() - r).abs() < 1e-15);
+    }
+
+    #[test]
+    fn trajectory_satisfies_the_phase_equation() {
+        let osc = Oscillator::new(1.3, 0.2, 5.0);
+        for forcing in
+            [Forcing::Ramp { t0: 0.5, p0: 0.3, slope: -1.1 }, Forcing::Sine { amp: 0.7, lambda: 3.0 }]
+        {
+            let tr = Trajectory::start(&osc, forcing, 0.25, 0.5, 0.1, -0.2);
+            let (u, v) = tr.at(0.5);
+            assert!((u - 0.1).abs() < 1e-15 && (v + 0.2).abs() < 1e-15);
+            for t in [0.7, 1.3, 2.9] {
+                let h = 1e-5;
+                let (u, v) = tr.at(t);
+                let a = (tr.at(t + h).1 - tr.at(t - h).1) / (2.0 * h);
+                let du = (tr.at(t + h).0 - tr.at(t - h).0) / (2.0 * h);
+                assert!((du - v).abs() < 1e-8);
+                let res = osc.m * a + osc.c * v + osc.k * u - forcing.value(t) - 0.25;
+                assert!(res.abs() < 1e-7, "{forcing:?} residual {res}");
+                assert!((a - osc.accel(forcing.value(t), 0.25, u, v)).abs() < 1e-7);
+            }
+        }
+    }
+}

@@ -1,0 +1,244 @@
+//! One simulation, described by data: the single `match` that turns a model kind and an
+//! integrator name into a monomorphised kernel. Everything above this (CLI, sweeps) speaks
+//! [`Case`]; everything below is generic code with no `dyn` in the loop.
+
+use crate::exact::{self, ExactLoad};
+use crate::ode::{AdaptiveConfig, dopri5, rk4, rodas4};
+use crate::sink::Sink;
+use crate::{SolveError, Work, newmark};
+use models::ode::{
+    AssemblyOde, AssemblySlipRateOde, ElasticOde, ElastoPlasticOde, FrictionOnlyOde, OdeModel,
+};
+use models::{DamperKind, DamperSpec, EnergyAccount, Frame, GroundMotion, Harmonic};
+use std::fmt;
+use std::str::FromStr;
+
+/// An integrator and its settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator {
+    /// Classical RK4 with fixed step `dt_s` (the paper's method; damper_assembly in the paper's
+    /// Eq. 6 form, with its tan pole).
+    Rk4 {
+        /// Step, s.
+        dt_s: f64,
+    },
+    /// Adaptive Dormand–Prince 5(4); damper_assembly in the slip-rate form.
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+    },
+    /// Adaptive L-stable Rosenbrock RODAS4; damper_assembly in the slip-rate form.
+    Rodas4 {
+        /// Relative tolerance.
+        rtol: f64,
+    },
+    /// Piecewise-exact event-driven (elastic, elasto_plastic, coulomb).
+    Exact {
+        /// Longest grid step, s (`None`: a tenth of the shortest period in play).
+        max_step_s: Option<f64>,
+    },
+    /// Newmark average acceleration with return mapping (elastic, elasto_plastic).
+    Newmark {
+        /// Step, s.
+        dt_s: f64,
+    },
+}
+
+impl Integrator {
+    /// Every integrator name.
+    pub const NAMES: [&'static str; 5] = ["rk4", "dopri5", "rodas4", "exact", "newmark"];
+
+    /// The name used in files and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Rk4 { .. } => "rk4",
+            Integrator::Dopri5 { .. } => "dopri5",
+            Integrator::Rodas4 { .. } => "rodas4",
+            Integrator::Exact { .. } => "exact",
+            Integrator::Newmark { .. } => "newmark",
+        }
+    }
+
+    /// The accurate default for a model: exact where the model is piecewise linear, RODAS4
+    /// (rtol 1e-6) for the regularised ones.
+    pub fn default_for(kind: DamperKind) -> Integrator {
+        match kind {
+            DamperKind::Elastic | DamperKind::ElastoPlastic | DamperKind::Coulomb => {
+                Integrator::Exact { max_step_s: None }
+            }
+            DamperKind::FrictionOnly | DamperKind::DamperAssembly => Integrator::Rodas4 { rtol: 1e-6 },
+        }
+    }
+
+    /// Build from a name and the settings that name uses (`dt_s` for fixed-step methods, `rtol`
+    /// for adaptive ones, `max_step_s` for exact); missing settings take defaults
+    /// (dt 1e-3 s, rtol 1e-6).
+    pub fn from_parts(
+        name: &str,
+        dt_s: Option<f64>,
+        rtol: Option<f64>,
+        max_step_s: Option<f64>,
+    ) -> Result<Self, String> {
+        Ok(match name {
+            "rk4" => Integrator::Rk4 { dt_s: dt_s.unwrap_or(1e-3) },
+            "dopri5" => Integrator::Dopri5 { rtol: rtol.unwrap_or(1e-6) },
+            "rodas4" => Integrator::Rodas4 { rtol: rtol.unwrap_or(1e-6) },
+            "exact" => Integrator::Exact { max_step_s },
+            "newmark" => Integrator::Newmark { dt_s: dt_s.unwrap_or(1e-3) },
+            other => {
+                return Err(format!(
+                    "unknown integrator \"{other}\": expected one of {}",
+                    Self::NAMES.join(", ")
+                ));
+            }
+        })
+    }
+}
+
+impl fmt::Display for Integrator {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Integrator {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::from_parts(s, None, None, None)
+    }
+}
+
+/// The load of a case.
+#[derive(Clone, Copy, Debug)]
+pub enum Excitation<'a> {
+    /// A harmonic force A sin(λt).
+    Harmonic(Harmonic),
+    /// Base excitation by a record.
+    Ground(GroundMotion<'a>),
+}
+
+/// One simulation: frame, damper, load, duration and integrator.
+#[derive(Clone, Copy, Debug)]
+pub struct Case<'a> {
+    /// The frame.
+    pub frame: Frame,
+    /// The damper (its kind picks the model).
+    pub damper: DamperSpec,
+    /// The load.
+    pub excitation: Excitation<'a>,
+    /// Duration from rest, s.
+    pub t_end_s: f64,
+    /// Integrator.
+    pub integrator: Integrator,
+}
+
+/// What a run cost and its energy account at the end.
+#[derive(Clone, Copy, Debug)]
+pub struct RunStats {
+    /// Work counters.
+    pub work: Work,
+    /// Energy account at `t_end`.
+    pub energy: EnergyAccount,
+}
+
+/// Run `case`, pushing its history into `sink`.
+pub fn simulate<S: Sink>(case: &Case<'_>, sink: &mut S) -> Result<RunStats, SolveError> {
+    case.damper.validate()?;
+    if !(case.t_end_s > 0.0 && case.t_end_s.is_finite()) {
+        return Err(SolveError::BadSetting {
+            name: "t_end_s",
+            value: case.t_end_s,
+            expected: "a duration > 0 s",
+        });
+    }
+    match &case.excitation {
+        Excitation::Harmonic(h) => dispatch(case, h, Some(h.freq_rad_s), sink),
+        Excitation::Ground(g) => dispatch(case, g, None, sink),
+    }
+}
+
+fn ode<const N: usize, M: OdeModel<N>, L: ExactLoad, S: Sink>(
+    model: &M,
+    load: &L,
+    case: &Case<'_>,
+    sink: &mut S,
+) -> Result<RunStats, SolveError> {
+    let run = match case.integrator {
+        Integrator::Rk4 { dt_s } => rk4(model, load, case.t_end_s, dt_s, sink)?,
+        Integrator::Dopri5 { rtol } => {
+            dopri5(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+        }
+        Integrator::Rodas4 { rtol } => {
+            rodas4(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+        }
+        other => {
+            return Err(SolveError::Unsupported {
+                integrator: other.name(),
+                model: model.kind().as_str(),
+                why: "not a Runge-Kutta method; use rk4, dopri5 or rodas4",
+            });
+        }
+    };
+    Ok(RunStats { work: run.work, energy: model.energy(&run.state) })
+}
+
+fn dispatch<L: ExactLoad, S: Sink>(
+    case: &Case<'_>,
+    load: &L,
+    forcing: Option<f64>,
+    sink: &mut S,
+) -> Result<RunStats, SolveError> {
+    let (frame, d) = (&case.frame, &case.damper);
+    let kind = d.kind;
+    let unsupported =
+        |why| Err(SolveError::Unsupported { integrator: case.integrator.name(), model: kind.as_str(), why });
+    let kb = d.brace_stiffness(frame);
+    let max_step = |given: Option<f64>, gamma2: f64| {
+        given.unwrap_or_else(|| exact::default_max_step(frame, gamma2, forcing))
+    };
+    match (kind, case.integrator) {
+        (DamperKind::Elastic, Integrator::Exact { max_step_s }) => {
+            let r = exact::elastic(frame, load, case.t_end_s, max_step(max_step_s, 0.0), sink)?;
+            Ok(RunStats { work: r.work, energy: r.energy })
+        }
+        (DamperKind::ElastoPlastic, Integrator::Exact { max_step_s }) => {
+            let r = exact::elasto_plastic(
+                frame,
+                kb,
+                d.slip_force_n,
+                load,
+                case.t_end_s,
+                max_step(max_step_s, d.gamma2),
+                sink,
+            )?;
+            Ok(RunStats { work: r.work, energy: r.energy })
+        }
+        (DamperKind::Coulomb, Integrator::Exact { max_step_s }) => {
+            let r =
+                exact::coulomb(frame, d.slip_force_n, load, case.t_end_s, max_step(max_step_s, 0.0), sink)?;
+            Ok(RunStats { work: r.work, energy: r.energy })
+        }
+        (DamperKind::Coulomb, _) => {
+            unsupported("coulomb is set-valued at zero velocity; only the exact integrator runs it")
+        }
+        (DamperKind::Elastic, Integrator::Newmark { dt_s }) => {
+            let r = newmark::elasto_plastic(frame, 0.0, 0.0, load, case.t_end_s, dt_s, sink)?;
+            Ok(RunStats { work: r.work, energy: r.energy })
+        }
+        (DamperKind::ElastoPlastic, Integrator::Newmark { dt_s }) => {
+            let r = newmark::elasto_plastic(frame, kb, d.slip_force_n, load, case.t_end_s, dt_s, sink)?;
+            Ok(RunStats { work: r.work, energy: r.energy })
+        }
+        (_, Integrator::Exact { .. }) => {
+            unsupported("not piecewise linear; exact runs elastic, elasto_plastic and coulomb")
+        }
+        (_, Integrator::Newmark { .. }) => unsupported("newmark runs elastic and elasto_plastic"),
+        (DamperKind::Elastic, _) => ode(&ElasticOde::new(frame), load, case, sink),
+        (DamperKind::FrictionOnly, _) => ode(&FrictionOnlyOde::new(frame, d)?, load, case, sink),
+        (DamperKind::ElastoPlastic, _) => ode(&ElastoPlasticOde::new(frame, d)?, load, case, sink),
+        (DamperKind::DamperAssembly, Integrator::Rk4 { .. }) => {
+            ode(&AssemblyOde::new(frame, d)?, load, case, sink)
+        }
+        (DamperKind::DamperAssembly, _) => ode(&AssemblySlipRateOde::new(frame, d)?, load, case, sink),
+    }
+}

@@ -1,0 +1,206 @@
+//! Where a run's results go. Kernels push observations into a [`Sink`] instead of building
+//! histories: sweeps use [`PeakSink`] (O(1) memory per case), plotted runs [`HistorySink`].
+
+use models::Observation;
+
+/// Receives a run as it happens.
+pub trait Sink {
+    /// The state at t = 0, at every accepted step end, and at every located event.
+    fn record(&mut self, obs: &Observation);
+    /// An extremum of the displacement strictly between two records, located by the
+    /// integrator (velocity zero inside a step). Default: ignored.
+    fn extremum(&mut self, _t: f64, _disp: f64) {}
+}
+
+/// Discards everything.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NullSink;
+
+impl Sink for NullSink {
+    fn record(&mut self, _obs: &Observation) {}
+}
+
+/// Peak displacement (continuous, where the integrator locates interior extrema), its time,
+/// the largest damper force, the accumulated slip Σ|Δu_p|, and the number of slip episodes.
+#[derive(Clone, Copy, Debug)]
+pub struct PeakSink {
+    /// max |u|, m.
+    pub peak_disp: f64,
+    /// Time of max |u|, s.
+    pub peak_time: f64,
+    /// max |f_d|, N.
+    pub max_damper_force: f64,
+    /// Σ |Δu_p| over records, m.
+    pub accumulated_slip: f64,
+    /// Entries into slip: |f_d| rising to within `slip_tolerance` of f_s (re-armed below
+    /// 90 % of f_s). 0 when no slip force is given.
+    pub slip_count: u64,
+    slip_force: f64,
+    slip_tolerance: f64,
+    armed: bool,
+    last_slip: Option<f64>,
+}
+
+impl PeakSink {
+    /// A fresh sink. `slip_force` (N) enables slip counting; `slip_tolerance` is the relative
+    /// distance to f_s that counts as slipping (use ~1e-9 for exact elasto-plastic runs, a few
+    /// per cent for the regularised slider, whose force only approaches f_s).
+    pub fn new(slip_force: f64, slip_tolerance: f64) -> Self {
+        Self {
+            peak_disp: 0.0,
+            peak_time: 0.0,
+            max_damper_force: 0.0,
+            accumulated_slip: 0.0,
+            slip_count: 0,
+            slip_force,
+            slip_tolerance,
+            armed: true,
+            last_slip: None,
+        }
+    }
+
+    fn disp(&mut self, t: f64, u: f64) {
+        if u.abs() > self.peak_disp {
+            self.peak_disp = u.abs();
+            self.peak_time = t;
+        }
+    }
+}
+
+impl Default for PeakSink {
+    fn default() -> Self {
+        Self::new(0.0, 0.0)
+    }
+}
+
+impl Sink for PeakSink {
+    #[inline]
+    fn record(&mut self, o: &Observation) {
+        self.disp(o.t, o.disp);
+        let f = o.damper_force.abs();
+        self.max_damper_force = self.max_damper_force.max(f);
+        if let Some(prev) = self.last_slip {
+            self.accumulated_slip += (o.slip - prev).abs();
+        }
+        self.last_slip = Some(o.slip);
+        if self.slip_force > 0.0 {
+            if self.armed && f >= self.slip_force * (1.0 - self.slip_tolerance) {
+                self.slip_count += 1;
+                self.armed = false;
+            } else if !self.armed && f < 0.9 * self.slip_force {
+                self.armed = true;
+            }
+        }
+    }
+    #[inline]
+    fn extremum(&mut self, t: f64, disp: f64) {
+        self.disp(t, disp);
+    }
+}
+
+/// Keeps the records (thinned to at most one per `min_interval` seconds; events and the last
+/// record are always kept) for plotting and the `--history` output.
+#[derive(Clone, Debug, Default)]
+pub struct HistorySink {
+    /// Kept observations in time order.
+    pub points: Vec<Observation>,
+    min_interval: f64,
+    next_t: f64,
+    pending: Option<Observation>,
+}
+
+impl HistorySink {
+    /// Keep every record (`min_interval = 0`) or thin them.
+    pub fn new(min_interval: f64) -> Self {
+        Self { points: Vec::new(), min_interval, next_t: f64::NEG_INFINITY, pending: None }
+    }
+
+    /// Flush the last record (call once the run is over).
+    pub fn finish(mut self) -> Vec<Observation> {
+        if let Some(p) = self.pending.take() {
+            self.points.push(p);
+        }
+        self.points
+    }
+}
+
+impl Sink for HistorySink {
+    fn record(&mut self, o: &Observation) {
+        if o.t >= self.next_t {
+            self.points.push(*o);
+            self.next_t = o.t + self.min_interval;
+            self.pending = None;
+        } else {
+            self.pending = Some(*o);
+        }
+    }
+}
+
+/// The interior extremum of the cubic Hermite interpolant of u over a step with end values
+/// (u, u̇), if u̇ changes sign inside: `Some((t, u))`.
+#[inline]
+pub fn hermite_extremum(t0: f64, u0: f64, v0: f64, t1: f64, u1: f64, v1: f64) -> Option<(f64, f64)> {
+    if !(v0 * v1 < 0.0) {
+        return None;
+    }
+    let h = t1 - t0;
+    // u(θ) = h00 u0 + h10 h v0 + h01 u1 + h11 h v1; u'(θ)/h is a quadratic in θ.
+    let (d0, d1, du) = (h * v0, h * v1, u1 - u0);
+    // du/dθ = a θ² + b θ + c
+    let a = 3.0 * (-2.0 * du + d0 + d1);
+    let b = 2.0 * (3.0 * du - 2.0 * d0 - d1);
+    let c = d0;
+    let theta = if a.abs() < 1e-14 * (b.abs() + c.abs()) {
+        -c / b
+    } else {
+        let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
+        let r1 = (-b + disc) / (2.0 * a);
+        let r2 = (-b - disc) / (2.0 * a);
+        if (0.0..=1.0).contains(&r1) { r1 } else { r2 }
+    };
+    if !(0.0..=1.0).contains(&theta) {
+        return None;
+    }
+    let (t2, t3) = (theta * theta, theta * theta * theta);
+    let u = (2.0 * t3 - 3.0 * t2 + 1.0) * u0
+        + (t3 - 2.0 * t2 + theta) * d0
+        + (-2.0 * t3 + 3.0 * t2) * u1
+        + (t3 - t2) * d1;
+    Some((t0 + theta * h, u))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hermite_extremum_of_a_cubic_is_exact() {
+        // u = −(t − 0.3)² + 1 on [0, 1]: Hermite reproduces a quadratic exactly.
+        let u = |t: f64| 1.0 - (t - 0.3) * (t - 0.3);
+        let v = |t: f64| -2.0 * (t - 0.3);
+        let (t, x) = hermite_extremum(0.0, u(0.0), v(0.0), 1.0, u(1.0), v(1.0)).expect("inside");
+        assert!((t - 0.3).abs() < 1e-14 && (x - 1.0).abs() < 1e-14, "{t} {x}");
+        // a true cubic, u = t³ − t on [0, 1]: minimum at 1/√3
+        let (t, x) = hermite_extremum(0.0, 0.0, -1.0, 1.0, 0.0, 2.0).expect("inside");
+        assert!((t - 1.0 / 3f64.sqrt()).abs() < 1e-14);
+        assert!((x - (t * t * t - t)).abs() < 1e-14);
+        assert!(hermite_extremum(0.0, 0.0, 1.0, 1.0, 1.0, 1.0).is_none());
+    }
+
+    #[test]
+    fn peak_sink_counts_slip_episodes_with_hysteresis() {
+        let mut s = PeakSink::new(1.0, 1e-9);
+        for (i, f) in [0.0, 0.5, 1.0, 1.0, 0.95, 1.0, 0.2, -1.0, -0.1].iter().enumerate() {
+            s.record(&Observation {
+                t: i as f64,
+                disp: *f,
+                vel: 0.0,
+                damper_force: *f,
+                ..Default::default()
+            });
+        }
+        assert_eq!(s.slip_count, 2, "0.95 does not re-arm; 0.2 does");
+        assert_eq!(s.peak_disp, 1.0);
+        assert_eq!(s.peak_time, 2.0);
+    }
+}

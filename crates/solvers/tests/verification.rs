@@ -1,0 +1,570 @@
+//! Verification of every integrator against something it did not produce: textbook closed
+//! forms, Den Hartog's Coulomb solution, the no-slip limit, convergence order under step
+//! refinement, the α → ∞ limits, energy balance, symmetry and homogeneity, and agreement
+//! between independent integrators on the paper's validation case.
+
+use models::den_hartog::{amplitude_ratio_undamped, nonstop_steady_state};
+use models::linear::{harmonic_from_rest, ramp_from_rest, steady_amplitude, step_from_rest};
+use models::{DamperKind, DamperSpec, Frame, GroundMotion, Harmonic, Observation};
+use solvers::{Case, Excitation, HistorySink, Integrator, PeakSink, RunStats, Sink, simulate};
+
+const EXACT: Integrator = Integrator::Exact { max_step_s: None };
+
+fn damper(kind: DamperKind, gamma2: f64, f_s: f64, alpha: f64) -> DamperSpec {
+    DamperSpec { kind, gamma2, slip_force_n: f_s, alpha_s_per_m: alpha }
+}
+
+fn harmonic(
+    frame: Frame,
+    d: DamperSpec,
+    amp: f64,
+    lambda: f64,
+    t_end: f64,
+    integrator: Integrator,
+) -> Case<'static> {
+    Case {
+        frame,
+        damper: d,
+        excitation: Excitation::Harmonic(Harmonic::new(amp, lambda).expect("valid load")),
+        t_end_s: t_end,
+        integrator,
+    }
+}
+
+fn history(case: &Case<'_>) -> (Vec<Observation>, RunStats) {
+    let mut h = HistorySink::new(0.0);
+    let stats = simulate(case, &mut h).unwrap_or_else(|e| panic!("{case:?}: {e}"));
+    (h.finish(), stats)
+}
+
+fn peak(case: &Case<'_>) -> (PeakSink, RunStats) {
+    let mut p = PeakSink::new(case.damper.slip_force_n, 1e-9);
+    let stats = simulate(case, &mut p).unwrap_or_else(|e| panic!("{case:?}: {e}"));
+    (p, stats)
+}
+
+/// The paper's validation case (Figs 3–4), τ = 0.4 read as f_s = 0.4 N.
+fn validation(kind: DamperKind, integrator: Integrator) -> Case<'static> {
+    let frame = Frame::new(1.0, 1.0, 0.05).expect("valid");
+    harmonic(frame, damper(kind, 100.0, 0.4, 100.0), 1.0, 0.4, 100.0, integrator)
+}
+
+/// Max |u_num − u_closed| over the records, relative to max |u_closed|.
+fn error_vs(points: &[Observation], exact: impl Fn(f64) -> (f64, f64)) -> f64 {
+    let (mut err, mut scale) = (0.0f64, 0.0f64);
+    for o in points {
+        let (u, _) = exact(o.t);
+        err = err.max((o.disp - u).abs());
+        scale = scale.max(u.abs());
+    }
+    err / scale
+}
+
+// ---------------------------------------------------------------- linear frame
+
+#[test]
+fn every_integrator_reproduces_the_linear_closed_form() {
+    let frame = Frame::new(1.3, 2.0, 0.05).expect("valid");
+    let (a, l) = (0.8, 1.3);
+    let cases = [
+        (EXACT, 1e-11),
+        (Integrator::Exact { max_step_s: Some(0.37) }, 1e-11),
+        (Integrator::Rk4 { dt_s: 1e-3 }, 1e-9),
+        (Integrator::Dopri5 { rtol: 1e-9 }, 1e-7),
+        (Integrator::Rodas4 { rtol: 1e-9 }, 1e-7),
+        (Integrator::Newmark { dt_s: 1e-3 }, 1e-5),
+    ];
+    for (integ, tol) in cases {
+        let (pts, _) = history(&harmonic(frame, DamperSpec::elastic(), a, l, 30.0, integ));
+        let e = error_vs(&pts, |t| harmonic_from_rest(&frame, a, l, t));
+        assert!(e < tol, "{integ:?}: relative error {e:e} ≥ {tol:e}");
+    }
+}
+
+#[test]
+fn nigam_jennings_is_exact_for_ramp_and_step_input() {
+    let frame = Frame::new(2.0, 5.0, 0.03).expect("valid");
+    let dt = 0.02;
+    // ground acceleration a_g = r t ⇒ force −m r t (a ramp), sampled exactly
+    let r = 0.7;
+    let ramp: Vec<f64> = (0..500).map(|i| r * i as f64 * dt).collect();
+    let g = GroundMotion::new(frame.mass(), dt, &ramp).expect("valid");
+    let case = Case {
+        frame,
+        damper: DamperSpec::elastic(),
+        excitation: Excitation::Ground(g),
+        t_end_s: 9.9,
+        integrator: EXACT,
+    };
+    let (pts, _) = history(&case);
+    let e = error_vs(&pts, |t| ramp_from_rest(&frame, -frame.mass() * r, t));
+    assert!(e < 1e-12, "ramp: {e:e}");
+    // constant a_g from t = 0: a force step
+    let step = vec![-0.3; 500];
+    let g = GroundMotion::new(frame.mass(), dt, &step).expect("valid");
+    let case = Case { excitation: Excitation::Ground(g), ..case };
+    let (pts, _) = history(&case);
+    let e = error_vs(&pts, |t| step_from_rest(&frame, 0.3 * frame.mass(), t));
+    assert!(e < 1e-12, "step: {e:e}");
+}
+
+#[test]
+fn elasto_plastic_below_its_slip_force_is_the_stiffened_linear_frame() {
+    let frame = Frame::new(1.0, 3.0, 0.05).expect("valid");
+    let gamma2 = 2.0;
+    let (a, l) = (1.0, 4.0);
+    let stiff = frame.stiffened(gamma2);
+    // the largest spring force of the linear response, from the closed form
+    let peak_u =
+        (0..20_000).map(|i| harmonic_from_rest(&stiff, a, l, i as f64 * 1e-3).0.abs()).fold(0.0, f64::max);
+    let f_s = 1.01 * gamma2 * frame.stiffness() * peak_u;
+    for integ in [EXACT, Integrator::Newmark { dt_s: 1e-3 }] {
+        let (pts, _) =
+            history(&harmonic(frame, damper(DamperKind::ElastoPlastic, gamma2, f_s, 1.0), a, l, 20.0, integ));
+        let e = error_vs(&pts, |t| harmonic_from_rest(&stiff, a, l, t));
+        // Newmark's period error (ωh)²/12 accumulates as phase: 2e-5 after 20 s here
+        let tol = if integ == EXACT { 1e-11 } else { 1e-4 };
+        assert!(e < tol, "{integ:?}: {e:e}");
+        assert!(pts.iter().all(|o| o.slip == 0.0), "{integ:?} slipped below f_s");
+    }
+}
+
+// ---------------------------------------------------------------- Den Hartog
+
+/// Largest and smallest displacement after `from` s, including located interior extrema.
+struct RangeSink {
+    from: f64,
+    max: f64,
+    min: f64,
+}
+impl RangeSink {
+    fn new(from: f64) -> Self {
+        Self { from, max: f64::MIN, min: f64::MAX }
+    }
+    fn half(&self) -> f64 {
+        0.5 * (self.max - self.min)
+    }
+}
+impl Sink for RangeSink {
+    fn record(&mut self, o: &Observation) {
+        self.extremum(o.t, o.disp);
+    }
+    fn extremum(&mut self, t: f64, u: f64) {
+        if t >= self.from {
+            self.max = self.max.max(u);
+            self.min = self.min.min(u);
+        }
+    }
+}
+
+/// Half the peak-to-peak displacement over the last `cycles` forcing periods.
+fn steady_half_range(points: &[Observation], t_end: f64, period: f64, cycles: f64) -> f64 {
+    let (mx, mn) = points
+        .iter()
+        .filter(|o| o.t >= t_end - cycles * period)
+        .fold((f64::MIN, f64::MAX), |(a, b), o| (a.max(o.disp), b.min(o.disp)));
+    0.5 * (mx - mn)
+}
+
+fn coulomb_steady(frame: Frame, mu: f64, r: f64, integ: Integrator, kind: DamperKind, alpha: f64) -> f64 {
+    let tp = 2.0 * std::f64::consts::PI / r;
+    let t_end = 200.0 * tp;
+    let (pts, _) = history(&harmonic(frame, damper(kind, 0.0, mu, alpha), 1.0, r, t_end, integ));
+    steady_half_range(&pts, t_end, tp, 5.0)
+}
+
+#[test]
+fn coulomb_matches_den_hartog_without_viscous_damping() {
+    let frame = Frame::new(1.0, 1.0, 0.0).expect("valid");
+    for (r, mu) in [(0.6, 0.2), (1.5, 0.3), (2.0, 0.4), (3.0, 0.5)] {
+        let x_st = 1.0 / frame.stiffness();
+        let expected = amplitude_ratio_undamped(r, mu).expect("inside the non-stop region") * x_st;
+        let tp = 2.0 * std::f64::consts::PI / r;
+        let got = coulomb_steady(
+            frame,
+            mu,
+            r,
+            Integrator::Exact { max_step_s: Some(tp / 50.0) },
+            DamperKind::Coulomb,
+            1.0,
+        );
+        assert!((got - expected).abs() < 1e-7 * expected, "r={r} mu={mu}: {got} vs Den Hartog {expected}");
+    }
+}
+
+#[test]
+fn coulomb_matches_the_half_cycle_construction_with_viscous_damping() {
+    for (r, mu, xi) in [(1.5, 0.3, 0.05), (0.8, 0.3, 0.1), (2.5, 0.2, 0.02)] {
+        let frame = Frame::new(1.0, 1.0, xi).expect("valid");
+        let expected = nonstop_steady_state(&frame, 1.0, r, mu).expect("non-stop").amplitude_m;
+        let tp = 2.0 * std::f64::consts::PI / r;
+        let got = coulomb_steady(
+            frame,
+            mu,
+            r,
+            Integrator::Exact { max_step_s: Some(tp / 50.0) },
+            DamperKind::Coulomb,
+            1.0,
+        );
+        assert!((got - expected).abs() < 1e-7 * expected, "r={r} mu={mu} xi={xi}: {got} vs {expected}");
+    }
+}
+
+#[test]
+fn friction_only_approaches_den_hartog_as_alpha_grows() {
+    let (r, mu, xi) = (1.5, 0.3, 0.05);
+    let frame = Frame::new(1.0, 1.0, xi).expect("valid");
+    let expected = nonstop_steady_state(&frame, 1.0, r, mu).expect("non-stop").amplitude_m;
+    let mut errors = Vec::new();
+    for alpha in [10.0, 100.0, 1000.0] {
+        let got =
+            coulomb_steady(frame, mu, r, Integrator::Rodas4 { rtol: 1e-8 }, DamperKind::FrictionOnly, alpha);
+        errors.push((got - expected).abs() / expected);
+    }
+    // the regularisation error falls at least ~3× per decade of α, and is small at α = 1000
+    assert!(errors[1] < errors[0] / 3.0 && errors[2] < errors[1] / 3.0, "{errors:?}");
+    assert!(errors[2] < 5e-3, "{errors:?}");
+}
+
+// ---------------------------------------------------------------- convergence
+
+fn observed_order(errors: &[f64]) -> Vec<f64> {
+    errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+#[test]
+fn fixed_step_methods_converge_at_their_order() {
+    let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
+    let (a, l, t_end) = (1.0, 1.7, 10.0);
+    // max error over the history (a single instant can sit on a zero of the error wave)
+    let end_error = |integ: Integrator| {
+        let (pts, _) = history(&harmonic(frame, DamperSpec::elastic(), a, l, t_end, integ));
+        error_vs(&pts, |t| harmonic_from_rest(&frame, a, l, t))
+    };
+    let dts = [0.04, 0.02, 0.01, 0.005];
+    let rk4: Vec<f64> = dts.iter().map(|&dt| end_error(Integrator::Rk4 { dt_s: dt })).collect();
+    let nm: Vec<f64> = dts.iter().map(|&dt| end_error(Integrator::Newmark { dt_s: dt })).collect();
+    for p in observed_order(&rk4) {
+        assert!((p - 4.0).abs() < 0.3, "RK4 order {p} ({rk4:?})");
+    }
+    for p in observed_order(&nm) {
+        assert!((p - 2.0).abs() < 0.2, "Newmark order {p} ({nm:?})");
+    }
+}
+
+#[test]
+fn rk4_is_fourth_order_on_the_smooth_friction_model_too() {
+    // No closed form here: the reference is RODAS4 at rtol 1e-12, a different method.
+    let case = |integ| validation(DamperKind::FrictionOnly, integ);
+    let t_end = 20.0;
+    let end = |integ| {
+        let (pts, _) = history(&Case { t_end_s: t_end, ..case(integ) });
+        pts.last().expect("records").disp
+    };
+    let reference = end(Integrator::Rodas4 { rtol: 1e-12 });
+    let errors: Vec<f64> =
+        [0.02, 0.01, 0.005].iter().map(|&dt| (end(Integrator::Rk4 { dt_s: dt }) - reference).abs()).collect();
+    for p in observed_order(&errors) {
+        assert!((p - 4.0).abs() < 0.5, "order {p} ({errors:?})");
+    }
+}
+
+#[test]
+fn adaptive_error_is_proportional_to_the_tolerance() {
+    let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
+    let (a, l) = (1.0, 1.7);
+    for make in [|rtol| Integrator::Dopri5 { rtol }, |rtol| Integrator::Rodas4 { rtol }] {
+        let errs: Vec<f64> = [1e-5, 1e-7, 1e-9]
+            .iter()
+            .map(|&rtol| {
+                let (pts, _) = history(&harmonic(frame, DamperSpec::elastic(), a, l, 30.0, make(rtol)));
+                error_vs(&pts, |t| harmonic_from_rest(&frame, a, l, t))
+            })
+            .collect();
+        for (w, rtol) in errs.windows(2).zip([1e-5, 1e-7]) {
+            let ratio = w[0] / w[1];
+            // 100× tighter tolerance: 100× smaller error, give or take a factor 5
+            assert!(
+                (20.0..500.0).contains(&ratio),
+                "{:?} at rtol {rtol}: ratio {ratio} ({errs:?})",
+                make(rtol)
+            );
+        }
+        assert!(errs[2] < 1e-7, "{errs:?}");
+    }
+}
+
+#[test]
+fn exact_integrators_do_not_depend_on_the_grid() {
+    for kind in [DamperKind::ElastoPlastic, DamperKind::Coulomb] {
+        let (coarse, _) = peak(&validation(kind, EXACT));
+        let (fine, _) = peak(&validation(kind, Integrator::Exact { max_step_s: Some(1e-3) }));
+        assert!(
+            (coarse.peak_disp - fine.peak_disp).abs() < 1e-12,
+            "{kind}: {} vs {}",
+            coarse.peak_disp,
+            fine.peak_disp
+        );
+        assert!((coarse.accumulated_slip - fine.accumulated_slip).abs() < 1e-10);
+    }
+}
+
+// ---------------------------------------------------------------- α → ∞ limits
+
+#[test]
+fn regularised_models_approach_their_rate_independent_limits() {
+    // damper_assembly → elasto_plastic and friction_only → coulomb as α grows: the peak
+    // difference falls by more than 3× per decade of α (measured: 3.6×, 5.7× for the assembly).
+    for (reg, limit) in [
+        (DamperKind::DamperAssembly, DamperKind::ElastoPlastic),
+        (DamperKind::FrictionOnly, DamperKind::Coulomb),
+    ] {
+        let (target, _) = peak(&validation(limit, EXACT));
+        let diffs: Vec<f64> = [1e2, 1e3, 1e4]
+            .iter()
+            .map(|&alpha| {
+                let mut c = validation(reg, Integrator::Rodas4 { rtol: 1e-9 });
+                c.damper.alpha_s_per_m = alpha;
+                (peak(&c).0.peak_disp - target.peak_disp).abs() / target.peak_disp
+            })
+            .collect();
+        println!("{reg} → {limit}: relative peak differences at α = 1e2, 1e3, 1e4 s/m: {diffs:?}");
+        for w in diffs.windows(2) {
+            let rate = w[0] / w[1];
+            assert!(rate > 3.0, "{reg} → {limit}: differences {diffs:?}");
+        }
+        assert!(diffs[2] < 3e-3, "{reg} → {limit}: {diffs:?}");
+    }
+}
+
+// ---------------------------------------------------------------- energy
+
+/// Fails the test if the dissipated energy ever decreases.
+struct MonotoneDissipation(f64);
+impl Sink for MonotoneDissipation {
+    fn record(&mut self, o: &Observation) {
+        assert!(
+            o.dissipated >= self.0 - 1e-15 * self.0.abs(),
+            "dissipation fell from {} to {} at t = {}",
+            self.0,
+            o.dissipated,
+            o.t
+        );
+        self.0 = o.dissipated;
+    }
+}
+
+#[test]
+fn energy_balance_closes_and_dissipation_never_decreases() {
+    // (model, integrator, bound on |residual| / input)
+    let cases = [
+        (DamperKind::Elastic, EXACT, 2e-4),
+        (DamperKind::Elastic, Integrator::Exact { max_step_s: Some(0.01) }, 1e-9),
+        (DamperKind::ElastoPlastic, EXACT, 5e-6),
+        (DamperKind::ElastoPlastic, Integrator::Newmark { dt_s: 1e-3 }, 1e-7),
+        (DamperKind::ElastoPlastic, Integrator::Rk4 { dt_s: 1e-3 }, 1e-7),
+        (DamperKind::Coulomb, Integrator::Exact { max_step_s: Some(0.05) }, 1e-7),
+        (DamperKind::FrictionOnly, Integrator::Rk4 { dt_s: 1e-3 }, 1e-10),
+        (DamperKind::FrictionOnly, Integrator::Dopri5 { rtol: 1e-8 }, 1e-7),
+        (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-8 }, 1e-7),
+        (DamperKind::DamperAssembly, Integrator::Rk4 { dt_s: 1e-4 }, 1e-10),
+    ];
+    for (kind, integ, bound) in cases {
+        let case = validation(kind, integ);
+        let mut sink = MonotoneDissipation(0.0);
+        let stats = simulate(&case, &mut sink).unwrap_or_else(|e| panic!("{kind} {integ:?}: {e}"));
+        let res = stats.energy.relative_residual().abs();
+        assert!(res < bound, "{kind} {integ:?}: energy residual {res:e} ≥ {bound:e} ({:?})", stats.energy);
+        if kind != DamperKind::Elastic {
+            assert!(stats.energy.damper > 1.0, "{kind}: the damper dissipated only {}", stats.energy.damper);
+        }
+    }
+}
+
+#[test]
+fn plastic_dissipation_is_slip_force_times_accumulated_slip() {
+    for integ in [EXACT, Integrator::Newmark { dt_s: 1e-3 }] {
+        let case = validation(DamperKind::ElastoPlastic, integ);
+        let (p, stats) = peak(&case);
+        let expected = 0.4 * p.accumulated_slip;
+        assert!(
+            (stats.energy.damper - expected).abs() < 1e-12 * expected,
+            "{integ:?}: {} vs {expected}",
+            stats.energy.damper
+        );
+    }
+}
+
+// ---------------------------------------------------------------- symmetry, homogeneity
+
+#[test]
+fn reversing_the_load_reverses_the_response() {
+    for (kind, integ) in [
+        (DamperKind::ElastoPlastic, EXACT),
+        (DamperKind::Coulomb, EXACT),
+        (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-8 }),
+        (DamperKind::FrictionOnly, Integrator::Rk4 { dt_s: 1e-3 }),
+    ] {
+        let plus = validation(kind, integ);
+        let mut minus = plus;
+        minus.excitation = Excitation::Harmonic(Harmonic::new(-1.0, 0.4).expect("valid"));
+        let (a, _) = history(&plus);
+        let (b, _) = history(&minus);
+        assert_eq!(a.len(), b.len(), "{kind}: same steps");
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.disp + y.disp).abs() < 1e-9, "{kind} at t = {}: {} vs {}", x.t, x.disp, y.disp);
+        }
+    }
+}
+
+#[test]
+fn rate_independent_models_are_homogeneous_of_degree_one() {
+    for kind in [DamperKind::ElastoPlastic, DamperKind::Coulomb] {
+        let base = validation(kind, Integrator::Exact { max_step_s: Some(0.05) });
+        let (p1, _) = peak(&base);
+        for s in [0.3, 7.0] {
+            let mut scaled = base;
+            scaled.damper.slip_force_n *= s;
+            scaled.excitation = Excitation::Harmonic(Harmonic::new(s, 0.4).expect("valid"));
+            let (ps, _) = peak(&scaled);
+            assert!((ps.peak_disp - s * p1.peak_disp).abs() < 1e-10 * s * p1.peak_disp, "{kind} s={s}");
+            assert!((ps.accumulated_slip - s * p1.accumulated_slip).abs() < 1e-9 * s * p1.accumulated_slip);
+        }
+    }
+}
+
+// ---------------------------------------------------------------- the validation case
+
+#[test]
+fn validation_case_is_converged_by_two_independent_integrators_per_model() {
+    // max |u| over 0–100 s for each model by two methods that share no code path.
+    let pairs = [
+        (DamperKind::FrictionOnly, Integrator::Rodas4 { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-4 }),
+        (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-5 }),
+        (DamperKind::ElastoPlastic, EXACT, Integrator::Newmark { dt_s: 2e-4 }),
+    ];
+    for (kind, a, b) in pairs {
+        let (pa, _) = peak(&validation(kind, a));
+        let (pb, _) = peak(&validation(kind, b));
+        let rel = (pa.peak_disp - pb.peak_disp).abs() / pa.peak_disp;
+        println!("validation {kind}: max|u| = {:.6} m ({a}) vs {:.6} m ({b})", pa.peak_disp, pb.peak_disp);
+        assert!(rel < 2e-5, "{kind}: {a} gives {} m, {b} gives {} m", pa.peak_disp, pb.peak_disp);
+    }
+    // coulomb: exact vs friction_only at α = 10⁵ (the α → ∞ limit, rate shown above)
+    let (pc, _) = peak(&validation(DamperKind::Coulomb, EXACT));
+    let mut fo = validation(DamperKind::FrictionOnly, Integrator::Rodas4 { rtol: 1e-9 });
+    fo.damper.alpha_s_per_m = 1e5;
+    let (pf, _) = peak(&fo);
+    assert!(
+        (pc.peak_disp - pf.peak_disp).abs() < 1e-3 * pc.peak_disp,
+        "coulomb {} vs friction_only α=1e5 {}",
+        pc.peak_disp,
+        pf.peak_disp
+    );
+    // the three staged/regularised models differ from each other by < 4 % here (paper: "almost same")
+    let all: Vec<f64> = [
+        DamperKind::FrictionOnly,
+        DamperKind::DamperAssembly,
+        DamperKind::ElastoPlastic,
+        DamperKind::Coulomb,
+    ]
+    .iter()
+    .map(|&k| peak(&validation(k, Integrator::default_for(k))).0.peak_disp)
+    .collect();
+    let (lo, hi) = all.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(hi / lo < 1.04, "{all:?}");
+    // and all are well below the bare frame's response
+    let (bare, _) = peak(&validation(DamperKind::Elastic, EXACT));
+    assert!(hi < 0.75 * bare.peak_disp, "{all:?} vs bare {}", bare.peak_disp);
+}
+
+#[test]
+fn the_papers_step_size_finding() {
+    // Fixed-step RK4: elasto_plastic is within 1e-3 of its exact answer at dt = 1e-3 s, while
+    // the damper assembly (paper's Eq. 6 form) is far off there and needs dt ≈ 1e-4 s.
+    let (ep_exact, _) = peak(&validation(DamperKind::ElastoPlastic, EXACT));
+    let (ep_rk4, _) = peak(&validation(DamperKind::ElastoPlastic, Integrator::Rk4 { dt_s: 1e-3 }));
+    assert!((ep_rk4.peak_disp - ep_exact.peak_disp).abs() < 1e-3 * ep_exact.peak_disp);
+    let (da_ref, _) = peak(&validation(DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-10 }));
+    let rk4_error = |dt: f64| {
+        let mut p = PeakSink::default();
+        match simulate(&validation(DamperKind::DamperAssembly, Integrator::Rk4 { dt_s: dt }), &mut p) {
+            Ok(_) => (p.peak_disp - da_ref.peak_disp).abs() / da_ref.peak_disp,
+            Err(_) => f64::INFINITY,
+        }
+    };
+    assert!(rk4_error(1e-3) > 0.5, "RK4 at 1e-3 s should be badly wrong: {}", rk4_error(1e-3));
+    assert!(rk4_error(1e-4) < 1e-5, "RK4 at 1e-4 s should be converged: {}", rk4_error(1e-4));
+    // the stiff method gets the same answer with a thousand times fewer force evaluations
+    let mut p = PeakSink::default();
+    let stats = simulate(&validation(DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-6 }), &mut p)
+        .expect("runs");
+    assert!((p.peak_disp - da_ref.peak_disp).abs() < 1e-5 * da_ref.peak_disp);
+    assert!(stats.work.rhs_evals * 100 < 4_000_000, "RODAS4 used {} evaluations", stats.work.rhs_evals);
+}
+
+// ---------------------------------------------------------------- cost snapshots
+
+#[test]
+fn work_counts_stay_where_they_were_measured() {
+    // Snapshots of the cost of the validation case (2026-12, this code). A change that makes a
+    // kernel do markedly more work fails here; update the numbers deliberately if it is meant.
+    let snapshot = [
+        (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-6 }, 10_129u64),
+        (DamperKind::FrictionOnly, Integrator::Dopri5 { rtol: 1e-8 }, 10_909),
+        (DamperKind::ElastoPlastic, EXACT, 7_382),
+    ];
+    for (kind, integ, evals) in snapshot {
+        let (_, stats) = peak(&validation(kind, integ));
+        let got = stats.work.rhs_evals;
+        assert!(got <= evals + evals / 5, "{kind} {integ:?}: {got} evaluations, snapshot {evals}");
+        assert!(
+            got >= evals / 2,
+            "{kind} {integ:?}: {got} evaluations, far below snapshot {evals}: update it"
+        );
+    }
+}
+
+// ---------------------------------------------------------------- bad input
+
+#[test]
+fn unsupported_pairs_and_bad_settings_are_errors_not_panics() {
+    let mut s = solvers::NullSink;
+    let e = simulate(&validation(DamperKind::Coulomb, Integrator::Rk4 { dt_s: 1e-3 }), &mut s)
+        .expect_err("coulomb is exact only");
+    assert!(matches!(e, solvers::SolveError::Unsupported { model: "coulomb", .. }), "{e}");
+    let e = simulate(&validation(DamperKind::FrictionOnly, EXACT), &mut s).expect_err("not piecewise linear");
+    assert!(matches!(e, solvers::SolveError::Unsupported { integrator: "exact", .. }), "{e}");
+    let e = simulate(&validation(DamperKind::Elastic, Integrator::Rk4 { dt_s: -1.0 }), &mut s)
+        .expect_err("negative step");
+    assert!(matches!(e, solvers::SolveError::BadSetting { name: "dt_s", .. }), "{e}");
+    let mut c = validation(DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-6 });
+    c.damper.alpha_s_per_m = -3.0;
+    let e = simulate(&c, &mut s).expect_err("alpha < 0");
+    assert!(e.to_string().contains("alpha_s_per_m = -3"), "{e}");
+    // a stiff explicit run that blows up is reported, not a NaN
+    let mut p = PeakSink::default();
+    let r = simulate(&validation(DamperKind::DamperAssembly, Integrator::Dopri5 { rtol: 1e-6 }), &mut p);
+    assert!(r.is_ok() || matches!(r, Err(solvers::SolveError::TooManySteps { .. })));
+    assert!(p.peak_disp.is_finite());
+}
+
+#[test]
+fn steady_amplitude_sanity_for_the_harmonic_stage() {
+    // The exact elastic run settles on the closed-form steady amplitude.
+    let frame = Frame::new(1.0, 10.0 / 1.3, 0.05).expect("valid");
+    let h = Harmonic::new(1.0, 10.0).expect("valid");
+    let t_end = 400.0 * h.period();
+    let case = Case {
+        frame,
+        damper: DamperSpec::elastic(),
+        excitation: Excitation::Harmonic(h),
+        t_end_s: t_end,
+        integrator: EXACT,
+    };
+    let mut range = RangeSink::new(t_end - 3.0 * h.period());
+    simulate(&case, &mut range).expect("runs");
+    let got = range.half();
+    let x = steady_amplitude(&frame, 1.0, 10.0);
+    assert!((got - x).abs() < 1e-9 * x, "{got} vs {x}");
+}

@@ -1,0 +1,3 @@
+//! Parquet tables of the pipeline (polars, eager only).
+//!
+//! (skeleton: filled in by its issue)
