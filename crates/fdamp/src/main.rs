@@ -1,2 +1,63 @@
-//! `fdamp`: the command-line face of the workspace.
-fn main() {}
+//! `fdamp`: the command-line face of the workspace. Runs one pipeline stage, one simulation, or
+//! inspects AT2 files. `cargo xtask` orchestrates the stages on top of `fdamp stage`.
+
+mod at2;
+mod simulate;
+mod stages;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Friction dampers on a linear SDOF frame: the Patankar & Shrikhande study, reproduced.
+///
+/// Start with `cargo xtask reproduce` to rebuild every table and figure; use the subcommands
+/// below for single stages, single runs and record inspection.
+#[derive(Parser, Debug)]
+#[command(name = "fdamp", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Inspect PEER AT2 ground-motion files.
+    At2 {
+        #[command(subcommand)]
+        command: At2Command,
+    },
+    /// Run one pipeline stage (unconditionally; `cargo xtask stage` skips fresh ones).
+    Stage(stages::StageArgs),
+    /// Run one simulation and print its peaks, energy residual and work counters.
+    Simulate(Box<simulate::SimulateArgs>),
+}
+
+#[derive(Subcommand, Debug)]
+enum At2Command {
+    /// Header fields, npts, dt_s, duration_s, pga_g (unscaled) and the time of the peak.
+    Info {
+        /// AT2 files (any number; a bad one is reported and the others still are).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// One JSON object per line instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::At2 { command: At2Command::Info { files, json } } => at2::info(&files, json),
+        Command::Stage(args) => stages::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

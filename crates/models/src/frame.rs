@@ -136,7 +136,7 @@ impl DamperKind {
 
 impl fmt::Display for DamperKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+        f.pad(self.as_str())
     }
 }
 

@@ -1,3 +1,33 @@
-//! pipeline.toml schema, resolved plan, stage fingerprints, manifests, atomic output commit.
+//! The study as data, and the bookkeeping that makes its stages incremental and safe.
 //!
-//! (skeleton: filled in by its issue)
+//! **For**: the schema of `pipeline.toml` ([`RawConfig`], a 1:1 serde image with the paper's
+//! values as defaults) and its validation into a [`Plan`] (grids expanded, model and integrator
+//! names checked, errors naming the TOML key); the stage graph ([`Stage`]); stage fingerprints
+//! ([`fingerprint`]) that hash a stage's resolved table, its input files' contents, its
+//! upstream stages' output hashes and the source of the code that computes it — never mtimes
+//! or absolute paths; stage manifests ([`Manifest`]); and the atomic commit of a stage's
+//! outputs ([`StageCommit`]: clear the manifest, write to a staging directory, rename, write the
+//! manifest last).
+//!
+//! **Not for**: computing anything physical, or reading tables (that is `tables`). This crate is
+//! cheap to build (no polars, no rayon) so that `xtask` can decide what is stale without
+//! building the numerics.
+
+mod commit;
+mod config;
+pub mod fingerprint;
+mod grid;
+mod manifest;
+mod stage;
+pub mod status;
+pub mod time;
+
+pub use commit::{StageCommit, atomic_write};
+pub use config::{
+    ConfigError, FrequencyPlan, MotionsPlan, Physics, Plan, RawConfig, ReportPlan, SpectraPlan, SteadyPlan,
+    ValidationPlan,
+};
+pub use fingerprint::{Fingerprinter, code_hash, sha256_file, sha256_hex};
+pub use grid::Spacing;
+pub use manifest::{FileEntry, Manifest, ManifestError, UpstreamEntry};
+pub use stage::Stage;

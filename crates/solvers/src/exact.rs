@@ -276,8 +276,12 @@ impl Driver<'_> {
         Ok(())
     }
 
-    /// Elastic phase: the first time in (t, tb] where |k_b (u − u_p)| reaches f_s, if any;
+    /// Elastic phase: the first time in (t, tb] where k_b (u − u_p) reaches ±f_s, if any;
     /// reports an interior displacement extremum to the sink when there is no yield.
+    ///
+    /// The event function is signed, `d k_b (u − u_p) − f_s` for the side d that is crossed:
+    /// with |·| the start of an elastic phase that begins on the opposite side of the yield
+    /// surface (f_d = −d f_s) would be a root too.
     fn find_yield<S: Sink>(
         &mut self,
         tr: &Trajectory<'_>,
@@ -287,26 +291,29 @@ impl Driver<'_> {
         sink: &mut S,
     ) -> Option<f64> {
         let (kb, up, f_s) = (self.kb, self.up, self.f_s);
-        let g = |t: f64| (kb * (tr.at(t).0 - up)).abs() - f_s;
         let mut end = None;
-        if (kb * (u1 - up)).abs() > f_s {
-            end = Some(tb);
+        let fd1 = kb * (u1 - up);
+        if fd1.abs() > f_s {
+            end = Some((tb, fd1.signum()));
         } else if self.v * v1 < 0.0 {
             let te = find_root(|t| tr.at(t).1, self.t, tb, self.v, v1);
             let ue = tr.at(te).0;
             self.work.rhs_evals += 40;
-            if (kb * (ue - up)).abs() > f_s {
-                end = Some(te);
+            let fde = kb * (ue - up);
+            if fde.abs() > f_s {
+                end = Some((te, fde.signum()));
             } else {
                 sink.extremum(te, ue);
             }
         }
-        let t_hi = end?;
-        let g0 = (kb * (self.u - up)).abs() - f_s;
+        let (t_hi, d) = end?;
+        let g = |t: f64| d * kb * (tr.at(t).0 - up) - f_s;
+        let g0 = d * kb * (self.u - up) - f_s;
         let t_lo = if g0 < 0.0 {
             self.t
         } else {
-            // starting on the yield surface (just after a slip end): find where it is inside
+            // starting on this side of the yield surface (just after a slip end): find where
+            // the motion is inside it
             match leave_zero(&g, self.t, t_hi - self.t, false) {
                 Some(t) => t,
                 None => return Some(self.t),
@@ -462,7 +469,6 @@ fn run<L: ExactLoad, S: Sink>(
         cache: [(f64::NAN, [[0.0; 2]; 2]); 2],
     };
     sink.record(&dr.observe(p0));
-    let mut last_p = p0;
     'segments: for i in 0..load.segment_count() {
         let (s0, s1, forcing) = load.segment(i);
         if s0 >= t_end {
@@ -475,16 +481,19 @@ fn run<L: ExactLoad, S: Sink>(
         for j in 0..n_sub {
             let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
             dr.step(forcing, tb, sink)?;
+            if sink.done() {
+                break 'segments;
+            }
             if dr.work.steps >= 50_000_000 {
                 return Err(SolveError::TooManySteps { t: dr.t, steps: dr.work.steps, limit: 50_000_000 });
             }
         }
-        last_p = forcing.value(s1);
         if s1 >= t_end {
             break 'segments;
         }
     }
-    Ok(ExactRun { t: dr.t, disp: dr.u, vel: dr.v, slip: dr.up, energy: dr.energy(last_p), work: dr.work })
+    let p_end = load.force(dr.t);
+    Ok(ExactRun { t: dr.t, disp: dr.u, vel: dr.v, slip: dr.up, energy: dr.energy(p_end), work: dr.work })
 }
 
 /// The bare frame, exactly (Nigam–Jennings for records; closed form for a sine).

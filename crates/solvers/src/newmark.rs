@@ -103,6 +103,9 @@ pub fn elasto_plastic<L: Load, S: Sink>(
         work.steps += 1;
         (t, u, v, a, p, fd, up) = (t1, u1, v1, a1, p1, fd1, up1);
         sink.record(&Observation { t, disp: u, vel: v, damper_force: fd, slip: up, dissipated: e_damp });
+        if sink.done() {
+            break;
+        }
     }
     let spring = if kb > 0.0 { 0.5 * fd * fd / kb } else { 0.0 };
     let energy = EnergyAccount {

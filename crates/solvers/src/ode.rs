@@ -113,6 +113,9 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         y = y1;
         t = t1;
         sink.record(&model.observe(t, &y));
+        if sink.done() {
+            break;
+        }
     }
     Ok(OdeRun { t, state: y, work })
 }
@@ -318,6 +321,9 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             y = y1;
             k1 = k7; // first same as last
             sink.record(&model.observe(t, &y));
+            if sink.done() {
+                break;
+            }
             if lands && t < t_end {
                 // the load's derivative jumps here: k7 used the left limit; f itself is continuous
                 k1 = model.rhs(&y, load.force(t));
@@ -381,7 +387,7 @@ pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     let mut work = Work::default();
     sink.record(&model.observe(t, &y));
     let mut h = initial_step(t_end, cfg.h_max);
-    while t < t_end {
+    while t < t_end && !sink.done() {
         if work.steps + work.rejected >= cfg.max_steps {
             return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
         }

@@ -97,7 +97,7 @@ impl Integrator {
 
 impl fmt::Display for Integrator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        f.pad(self.name())
     }
 }
 
@@ -133,7 +133,7 @@ pub struct Case<'a> {
 }
 
 /// What a run cost and its energy account at the end.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RunStats {
     /// Work counters.
     pub work: Work,

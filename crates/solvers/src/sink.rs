@@ -10,6 +10,10 @@ pub trait Sink {
     /// An extremum of the displacement strictly between two records, located by the
     /// integrator (velocity zero inside a step). Default: ignored.
     fn extremum(&mut self, _t: f64, _disp: f64) {}
+    /// Stop the run early (checked after every record; e.g. a steady state was reached).
+    fn done(&self) -> bool {
+        false
+    }
 }
 
 /// Discards everything.

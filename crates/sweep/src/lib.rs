@@ -1,3 +1,16 @@
-//! Case grids of the paper's studies, fanned out on rayon, with normalisation and failures.
+//! The paper's three studies as grids of cases, run in parallel.
 //!
-//! (skeleton: filled in by its issue)
+//! **For**: expanding a resolved [`pipeline::Plan`] table into cases, running them on rayon
+//! ([`par_map`]: results in case order whatever the thread count, a failing or panicking case
+//! becomes a [`Failure`] and the sweep goes on, a progress bar on a terminal), steady-state
+//! detection for the harmonic study ([`steady`]), and normalisation by the bare frame.
+//!
+//! **Not for**: integration (that is `solvers`), or files: rows come back as plain structs and
+//! the stage writes them. This is the only crate that uses parallelism; the kernels are serial.
+
+mod par;
+pub mod spectra;
+pub mod steady;
+pub mod studies;
+
+pub use par::{Failure, SweepReport, par_map};

@@ -1,0 +1,47 @@
+//! Stage `frequency_response`: steady amplitudes over β, γ², τ for each model
+//! (`response.parquet`), normalised by the bare frame's closed-form steady amplitude.
+
+use super::Outcome;
+use super::tables_out::{bools, f64s, failure_notes, i64s, strs, write_failures};
+use anyhow::Result;
+use pipeline::Plan;
+use serde_json::json;
+use std::path::Path;
+use tables::{Table, write_parquet};
+
+pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
+    let report = sweep::studies::frequency_response(&plan.frequency_response, &plan.physics);
+    let rows = &report.rows;
+    let t = Table::new()
+        .with("model", strs(rows, |r| r.model.as_str().into()))?
+        .with("integrator", strs(rows, |r| r.integrator.name().into()))?
+        .with("gamma2", f64s(rows, |r| r.gamma2))?
+        .with("tau", f64s(rows, |r| r.tau))?
+        .with("slip_force_n", f64s(rows, |r| r.slip_force_n))?
+        .with("beta", f64s(rows, |r| r.beta))?
+        .with("omega_rad_s", f64s(rows, |r| r.omega_rad_s))?
+        .with("amplitude_m", f64s(rows, |r| r.amplitude_m))?
+        .with("half_peak_to_peak_m", f64s(rows, |r| r.half_peak_to_peak_m))?
+        .with("bare_amplitude_m", f64s(rows, |r| r.bare_amplitude_m))?
+        .with("normalized", f64s(rows, |r| r.normalized))?
+        .with("slipped", bools(rows, |r| r.slipped))?
+        .with("cycles", i64s(rows, |r| i64::from(r.cycles)))?
+        .with("converged", bools(rows, |r| r.converged))?
+        .with("pi_alpha", f64s(rows, |r| r.pi_alpha))?
+        .with("energy_residual", f64s(rows, |r| r.energy_residual))?;
+    write_parquet(&t, &out.join("response.parquet"))?;
+    write_failures(out, &report.failures)?;
+    eprintln!("{}", report.summary_line("frequency_response"));
+    let unconverged = rows.iter().filter(|(_, r)| !r.converged).count();
+    let mut notes = failure_notes("frequency_response", &report.failures);
+    if unconverged > 0 {
+        notes.push(format!("{unconverged} rows hit the cycle cap before a steady state (converged = false)"));
+    }
+    Ok(Outcome {
+        synthetic: false,
+        notes,
+        summary: json!({ "cases": report.cases, "rows": rows.len(), "failures": report.failures.len(),
+                         "unconverged": unconverged, "wall_s": report.wall_s,
+                         "cases_per_s": report.cases as f64 / report.wall_s.max(1e-9) }),
+    })
+}

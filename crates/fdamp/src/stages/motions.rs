@@ -1,0 +1,147 @@
+//! Stage `motions`: read the listed AT2 records (or, when none is present, synthesise the
+//! stand-in set), scale each to the target PGA, and write `summary.parquet` and
+//! `records.parquet`. Missing records are named; nothing is substituted silently.
+
+use super::Outcome;
+use anyhow::Context;
+use motion::{Record, SyntheticSpec};
+use pipeline::Plan;
+use serde_json::json;
+use std::path::Path;
+use tables::{Column, Table, write_parquet};
+
+/// One record as the stage uses it.
+struct Input {
+    record: Record,
+    source_file: String,
+    sha256: String,
+}
+
+pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
+    let m = &plan.motions;
+    let mut notes = Vec::new();
+    let mut inputs = Vec::new();
+    let mut missing = Vec::new();
+    for name in &m.records {
+        let path = m.dir.join(name);
+        if !path.is_file() {
+            missing.push(name.clone());
+            continue;
+        }
+        let bytes = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        let record = motion::parse_at2(&bytes, &path.display().to_string())?;
+        inputs.push(Input {
+            record,
+            source_file: format!("{}/{}", m.dir_as_written.trim_end_matches('/'), name),
+            sha256: motion::sha256_hex(&bytes),
+        });
+    }
+    if !missing.is_empty() {
+        notes.push(format!(
+            "{} of {} listed records are not in {}: {} (see ground_motions/README.md for where to get them)",
+            missing.len(),
+            m.records.len(),
+            m.dir.display(),
+            missing.join(", ")
+        ));
+    }
+    let synthetic = inputs.is_empty();
+    if synthetic {
+        notes.push(
+            "no listed record is present: every result is computed from the SYNTHETIC stand-in set \
+             (motion::SyntheticSpec::preset_set), not from the paper's records"
+                .into(),
+        );
+        for spec in SyntheticSpec::preset_set() {
+            let record = motion::try_synthesize(&spec)?;
+            let text = motion::write_at2(&record);
+            // keep the generated record beside the tables, so it can be inspected or re-used
+            let file = format!("{}.AT2", spec.name);
+            pipeline::atomic_write(&out.join(&file), text.as_bytes())?;
+            inputs.push(Input {
+                record,
+                source_file: format!("synthetic:{file}"),
+                sha256: motion::sha256_hex(text.as_bytes()),
+            });
+        }
+    }
+    let g = plan.physics.g_mps2;
+    let mut summary = SummaryColumns::default();
+    let (mut rec_col, mut t_col, mut a_col) = (Vec::new(), Vec::new(), Vec::new());
+    for inp in &inputs {
+        let r = &inp.record;
+        let scaled =
+            r.scale_to_pga(m.target_pga_g, g).with_context(|| format!("scaling {}", inp.source_file))?;
+        summary.push(inp, scaled.scale_factor, synthetic);
+        for (i, a) in scaled.accel_mps2.iter().enumerate() {
+            rec_col.push(r.name.clone());
+            t_col.push(i as f64 * scaled.dt_s);
+            a_col.push(*a);
+        }
+    }
+    let n = inputs.len();
+    write_parquet(&summary.into_table()?, &out.join("summary.parquet"))?;
+    let records = Table::new()
+        .with("record", Column::Str(rec_col))?
+        .with("t_s", Column::F64(t_col))?
+        .with("accel_mps2", Column::F64(a_col))?;
+    write_parquet(&records, &out.join("records.parquet"))?;
+    Ok(Outcome {
+        synthetic,
+        notes,
+        summary: json!({
+            "records": inputs.iter().map(|i| i.record.name.clone()).collect::<Vec<_>>(),
+            "missing": missing,
+            "synthetic": synthetic,
+            "target_pga_g": m.target_pga_g,
+            "count": n,
+        }),
+    })
+}
+
+#[derive(Default)]
+struct SummaryColumns {
+    record: Vec<String>,
+    source_file: Vec<String>,
+    sha256: Vec<String>,
+    event: Vec<String>,
+    npts: Vec<i64>,
+    dt_s: Vec<f64>,
+    duration_s: Vec<f64>,
+    pga_g: Vec<f64>,
+    peak_time_s: Vec<f64>,
+    scale_factor: Vec<f64>,
+    synthetic: Vec<bool>,
+}
+
+impl SummaryColumns {
+    fn push(&mut self, inp: &Input, scale_factor: f64, synthetic: bool) {
+        let r = &inp.record;
+        self.record.push(r.name.clone());
+        self.source_file.push(inp.source_file.clone());
+        self.sha256.push(inp.sha256.clone());
+        self.event.push(r.header.event.clone());
+        self.npts.push(r.npts() as i64);
+        self.dt_s.push(r.dt_s());
+        self.duration_s.push(r.duration_s());
+        self.pga_g.push(r.pga_g());
+        self.peak_time_s.push(r.peak().time_s);
+        self.scale_factor.push(scale_factor);
+        self.synthetic.push(synthetic);
+    }
+
+    fn into_table(self) -> Result<Table, tables::TableError> {
+        Table::new()
+            .with("record", Column::Str(self.record))?
+            .with("source_file", Column::Str(self.source_file))?
+            .with("sha256", Column::Str(self.sha256))?
+            .with("event", Column::Str(self.event))?
+            .with("npts", Column::I64(self.npts))?
+            .with("dt_s", Column::F64(self.dt_s))?
+            .with("duration_s", Column::F64(self.duration_s))?
+            .with("pga_g", Column::F64(self.pga_g))?
+            .with("peak_time_s", Column::F64(self.peak_time_s))?
+            .with("scale_factor", Column::F64(self.scale_factor))?
+            .with("synthetic", Column::Bool(self.synthetic))
+    }
+}

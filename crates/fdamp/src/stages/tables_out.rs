@@ -1,0 +1,46 @@
+//! Shared pieces of the stages' table writing.
+
+use anyhow::Result;
+use std::path::Path;
+use sweep::Failure;
+use tables::{Column, Table, write_parquet};
+
+/// `failures.parquet`: one row per failed case (`case_index`, `case`, `error`); written even
+/// when empty, so readers can rely on it.
+pub fn write_failures(dir: &Path, failures: &[Failure]) -> Result<()> {
+    let t = Table::new()
+        .with("case_index", Column::I64(failures.iter().map(|f| f.index as i64).collect()))?
+        .with("case", Column::Str(failures.iter().map(|f| f.case.clone()).collect()))?
+        .with("error", Column::Str(failures.iter().map(|f| f.error.clone()).collect()))?;
+    write_parquet(&t, &dir.join("failures.parquet"))?;
+    Ok(())
+}
+
+/// Notes for failures: a count and the first few.
+pub fn failure_notes(label: &str, failures: &[Failure]) -> Vec<String> {
+    if failures.is_empty() {
+        return vec![];
+    }
+    let mut notes = vec![format!("{label}: {} cases failed (see failures.parquet)", failures.len())];
+    for f in failures.iter().take(3) {
+        notes.push(format!("  {}: {}", f.case, f.error));
+    }
+    notes
+}
+
+/// A column builder: `col(&rows, |r| r.x)`.
+pub fn f64s<R>(rows: &[(usize, R)], f: impl Fn(&R) -> f64) -> Column {
+    Column::F64(rows.iter().map(|(_, r)| f(r)).collect())
+}
+/// Integer column.
+pub fn i64s<R>(rows: &[(usize, R)], f: impl Fn(&R) -> i64) -> Column {
+    Column::I64(rows.iter().map(|(_, r)| f(r)).collect())
+}
+/// String column.
+pub fn strs<R>(rows: &[(usize, R)], f: impl Fn(&R) -> String) -> Column {
+    Column::Str(rows.iter().map(|(_, r)| f(r)).collect())
+}
+/// Boolean column.
+pub fn bools<R>(rows: &[(usize, R)], f: impl Fn(&R) -> bool) -> Column {
+    Column::Bool(rows.iter().map(|(_, r)| f(r)).collect())
+}

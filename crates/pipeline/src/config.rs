@@ -1,0 +1,795 @@
+//! `pipeline.toml`: the raw schema (defaults are the paper's values) and its resolution into a
+//! validated [`Plan`].
+
+use crate::grid::expand;
+use crate::stage::Stage;
+use models::DamperKind;
+use serde::Deserialize;
+use serde_json::{Value as Json, json};
+use solvers::Integrator;
+use solvers::spectrum::PeakReading;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Why a configuration could not be used.
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The IO error.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, or a value of the wrong type or an unknown key.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message (it names the line, the key and what was expected).
+        message: String,
+    },
+    /// A value of the right type that makes no sense.
+    #[error("{path}: `{key}`: {problem}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The TOML key, dotted (`spectra.periods_s`).
+        key: String,
+        /// What is wrong and what would be accepted.
+        problem: String,
+    },
+}
+
+/// `[physics]`: constants shared by every stage.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawPhysics {
+    /// Frame mass m, kg.
+    pub mass_kg: f64,
+    /// Gravity g, m/s² (converts τ to a slip force and g to m/s²).
+    pub g_mps2: f64,
+    /// Viscous damping ratio ξ of the frame.
+    pub xi: f64,
+    /// Regularisation α of the friction slider, s/m.
+    pub alpha_s_per_m: f64,
+}
+
+impl Default for RawPhysics {
+    fn default() -> Self {
+        Self { mass_kg: 1.0, g_mps2: 9.81, xi: 0.05, alpha_s_per_m: 100.0 }
+    }
+}
+
+/// `[motions]`: which records, where, and the PGA they are scaled to.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawMotions {
+    /// Directory of the AT2 files, relative to the config file.
+    pub dir: String,
+    /// File names of the records.
+    pub records: Vec<String>,
+    /// Target peak ground acceleration, g.
+    pub target_pga_g: f64,
+}
+
+impl Default for RawMotions {
+    fn default() -> Self {
+        Self {
+            dir: "ground_motions".into(),
+            records: vec![
+                "RSN77_SFERN_PUL164.AT2".into(),
+                "RSN1050_NORTHR_PAC175.AT2".into(),
+                "RSN825_CAPEMEND_CPM000.AT2".into(),
+                "RSN1601_DUZCE_ARE000.AT2".into(),
+            ],
+            target_pga_g: 0.36,
+        }
+    }
+}
+
+/// An integrator choice for one model: `{ method = "rk4", dt_s = 1e-4 }`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawIntegrator {
+    /// `rk4`, `dopri5`, `rodas4`, `exact` or `newmark`.
+    pub method: String,
+    /// Step of the fixed-step methods, s.
+    pub dt_s: Option<f64>,
+    /// Relative tolerance of the adaptive methods.
+    pub rtol: Option<f64>,
+    /// Longest grid step of the exact method, s.
+    pub max_step_s: Option<f64>,
+}
+
+/// `[validation]`: the paper's Figs 3–4 case.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawValidation {
+    /// Frame ω, rad/s.
+    pub omega_rad_s: f64,
+    /// Slip force, N (the paper's τ = 0.4 read with g normalised to 1).
+    pub slip_force_n: f64,
+    /// γ² = k_b/k.
+    pub gamma2: f64,
+    /// Force amplitude A, N.
+    pub force_amplitude_n: f64,
+    /// Forcing frequency λ, rad/s.
+    pub forcing_rad_s: f64,
+    /// Duration, s.
+    pub t_end_s: f64,
+    /// Models to run.
+    pub models: Vec<String>,
+    /// Thinning of the stored histories, s (0 keeps every step).
+    pub output_interval_s: f64,
+    /// Integrator per model (defaults: exact where possible, rodas4 otherwise).
+    pub integrators: BTreeMap<String, RawIntegrator>,
+}
+
+impl Default for RawValidation {
+    fn default() -> Self {
+        Self {
+            omega_rad_s: 1.0,
+            slip_force_n: 0.4,
+            gamma2: 100.0,
+            force_amplitude_n: 1.0,
+            forcing_rad_s: 0.4,
+            t_end_s: 100.0,
+            models: ["friction_only", "damper_assembly", "elasto_plastic", "coulomb"]
+                .map(String::from)
+                .into(),
+            output_interval_s: 0.02,
+            integrators: BTreeMap::new(),
+        }
+    }
+}
+
+/// `[frequency_response.steady]`: how a steady state is recognised.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawSteady {
+    /// Converged when the cycle peak changes by less than this, relative, over `window_cycles`.
+    pub rel_tol: f64,
+    /// Consecutive cycles that must agree.
+    pub window_cycles: u32,
+    /// Cycles always run before testing.
+    pub min_cycles: u32,
+    /// Give up (row marked unconverged) after this many forcing cycles.
+    pub max_cycles: u32,
+}
+
+impl Default for RawSteady {
+    fn default() -> Self {
+        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 2000 }
+    }
+}
+
+fn range(min: f64, max: f64, count: i64, log: bool) -> toml::Value {
+    let mut t = toml::Table::new();
+    t.insert("min".into(), min.into());
+    t.insert("max".into(), max.into());
+    t.insert("count".into(), count.into());
+    t.insert("spacing".into(), (if log { "log" } else { "linear" }).into());
+    toml::Value::Table(t)
+}
+
+fn list(v: &[f64]) -> toml::Value {
+    toml::Value::Array(v.iter().map(|&x| x.into()).collect())
+}
+
+const PAPER_GAMMA2: [f64; 8] = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0];
+const PAPER_TAU: [f64; 7] = [0.02, 0.04, 0.06, 0.08, 0.10, 0.12, 0.14];
+
+/// `[frequency_response]`: Figs 5–6.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawFrequencyResponse {
+    /// Force amplitude A, N.
+    pub force_amplitude_n: f64,
+    /// Forcing frequency λ, rad/s; the frame's ω = λ/β.
+    pub forcing_rad_s: f64,
+    /// β = λ/ω grid.
+    pub beta: toml::Value,
+    /// γ² grid.
+    pub gamma2: toml::Value,
+    /// τ grid (f_s = τ m g).
+    pub tau: toml::Value,
+    /// Models to run.
+    pub models: Vec<String>,
+    /// Steady-state detection.
+    pub steady: RawSteady,
+    /// Integrator per model.
+    pub integrators: BTreeMap<String, RawIntegrator>,
+}
+
+impl Default for RawFrequencyResponse {
+    fn default() -> Self {
+        Self {
+            force_amplitude_n: 1.0,
+            forcing_rad_s: 10.0,
+            beta: range(0.05, 10.0, 200, true),
+            gamma2: list(&PAPER_GAMMA2),
+            tau: list(&PAPER_TAU),
+            models: ["friction_only", "damper_assembly", "elasto_plastic"].map(String::from).into(),
+            steady: RawSteady::default(),
+            integrators: BTreeMap::new(),
+        }
+    }
+}
+
+/// `[spectra]`: Figs 8–11.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawSpectra {
+    /// Period grid, s.
+    pub periods_s: toml::Value,
+    /// γ² grid.
+    pub gamma2: toml::Value,
+    /// τ grid.
+    pub tau: toml::Value,
+    /// Models to run.
+    pub models: Vec<String>,
+    /// Sub-step the record so that the grid step is at most this fraction of the shortest
+    /// period in play.
+    pub max_step_fraction: f64,
+    /// `continuous` (the true maximum inside a step) or `samples` (at grid instants).
+    pub peak: String,
+    /// Integrator per model.
+    pub integrators: BTreeMap<String, RawIntegrator>,
+}
+
+impl Default for RawSpectra {
+    fn default() -> Self {
+        Self {
+            periods_s: range(0.05, 5.0, 100, true),
+            gamma2: list(&PAPER_GAMMA2),
+            tau: list(&PAPER_TAU),
+            models: ["damper_assembly", "elasto_plastic"].map(String::from).into(),
+            max_step_fraction: 0.1,
+            peak: "continuous".into(),
+            integrators: BTreeMap::new(),
+        }
+    }
+}
+
+/// `[report]`: which slices of the grids the figures show.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawReport {
+    /// γ² of Fig. 5 (every τ).
+    pub fig05_gamma2: f64,
+    /// γ² values of Fig. 6.
+    pub fig06_gamma2: Vec<f64>,
+    /// τ values of Fig. 6.
+    pub fig06_tau: Vec<f64>,
+    /// γ² of Figs 8, 9, 10, 11 (one figure each).
+    pub spectra_gamma2: Vec<f64>,
+}
+
+impl Default for RawReport {
+    fn default() -> Self {
+        Self {
+            fig05_gamma2: 1.0,
+            fig06_gamma2: vec![0.5, 1.0, 2.0],
+            fig06_tau: vec![0.04, 0.10],
+            spectra_gamma2: vec![0.25, 0.5, 1.0, 2.0],
+        }
+    }
+}
+
+/// `pipeline.toml`, 1:1. Every table and key is optional; missing ones take the paper's values.
+/// A top-level `base = "other.toml"` (relative to this file) starts from that file instead.
+#[derive(Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawConfig {
+    /// A configuration this one overrides, key by key.
+    pub base: Option<String>,
+    /// `[physics]`.
+    pub physics: RawPhysics,
+    /// `[motions]`.
+    pub motions: RawMotions,
+    /// `[validation]`.
+    pub validation: RawValidation,
+    /// `[frequency_response]`.
+    pub frequency_response: RawFrequencyResponse,
+    /// `[spectra]`.
+    pub spectra: RawSpectra,
+    /// `[report]`.
+    pub report: RawReport,
+}
+
+/// Resolved `[physics]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Physics {
+    /// kg.
+    pub mass_kg: f64,
+    /// m/s².
+    pub g_mps2: f64,
+    /// −.
+    pub xi: f64,
+    /// s/m.
+    pub alpha_s_per_m: f64,
+}
+
+/// Resolved `[motions]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionsPlan {
+    /// The directory as written in the config (for messages and manifests).
+    pub dir_as_written: String,
+    /// The directory, joined to the config file's directory.
+    pub dir: PathBuf,
+    /// File names.
+    pub records: Vec<String>,
+    /// g.
+    pub target_pga_g: f64,
+}
+
+/// Resolved `[validation]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidationPlan {
+    /// rad/s.
+    pub omega_rad_s: f64,
+    /// N.
+    pub slip_force_n: f64,
+    /// −.
+    pub gamma2: f64,
+    /// N.
+    pub force_amplitude_n: f64,
+    /// rad/s.
+    pub forcing_rad_s: f64,
+    /// s.
+    pub t_end_s: f64,
+    /// Models with their integrators, in the order given.
+    pub models: Vec<(DamperKind, Integrator)>,
+    /// s.
+    pub output_interval_s: f64,
+}
+
+/// Resolved `[frequency_response.steady]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SteadyPlan {
+    /// Relative tolerance on the cycle peak.
+    pub rel_tol: f64,
+    /// Cycles that must agree.
+    pub window_cycles: u32,
+    /// Cycles run before testing.
+    pub min_cycles: u32,
+    /// Cap on cycles.
+    pub max_cycles: u32,
+}
+
+/// Resolved `[frequency_response]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrequencyPlan {
+    /// N.
+    pub force_amplitude_n: f64,
+    /// rad/s.
+    pub forcing_rad_s: f64,
+    /// β points.
+    pub beta: Vec<f64>,
+    /// γ² points.
+    pub gamma2: Vec<f64>,
+    /// τ points.
+    pub tau: Vec<f64>,
+    /// Models with their integrators.
+    pub models: Vec<(DamperKind, Integrator)>,
+    /// Steady-state detection.
+    pub steady: SteadyPlan,
+}
+
+/// Resolved `[spectra]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectraPlan {
+    /// s.
+    pub periods_s: Vec<f64>,
+    /// γ² points.
+    pub gamma2: Vec<f64>,
+    /// τ points.
+    pub tau: Vec<f64>,
+    /// Models with their integrators.
+    pub models: Vec<(DamperKind, Integrator)>,
+    /// Grid step ≤ this fraction of the shortest period in play.
+    pub max_step_fraction: f64,
+    /// Peak reading.
+    pub peak: PeakReading,
+}
+
+/// Resolved `[report]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportPlan {
+    /// γ² of Fig. 5.
+    pub fig05_gamma2: f64,
+    /// γ² of Fig. 6.
+    pub fig06_gamma2: Vec<f64>,
+    /// τ of Fig. 6.
+    pub fig06_tau: Vec<f64>,
+    /// γ² of Figs 8–11.
+    pub spectra_gamma2: Vec<f64>,
+}
+
+/// The validated study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// The config file this came from (as given).
+    pub config_path: PathBuf,
+    /// `[physics]`.
+    pub physics: Physics,
+    /// `[motions]`.
+    pub motions: MotionsPlan,
+    /// `[validation]`.
+    pub validation: ValidationPlan,
+    /// `[frequency_response]`.
+    pub frequency_response: FrequencyPlan,
+    /// `[spectra]`.
+    pub spectra: SpectraPlan,
+    /// `[report]`.
+    pub report: ReportPlan,
+}
+
+/// Merge `over` into `base`, key by key (tables recursively; other values replaced).
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+fn load_table(path: &Path, depth: u32) -> Result<toml::Table, ConfigError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.into(), source })?;
+    let mut table: toml::Table = toml::from_str(&text)
+        .map_err(|e| ConfigError::Parse { path: path.into(), message: e.to_string() })?;
+    if let Some(base) = table.remove("base") {
+        let Some(b) = base.as_str() else {
+            return Err(ConfigError::Invalid {
+                path: path.into(),
+                key: "base".into(),
+                problem: "expected a file name".into(),
+            });
+        };
+        if depth > 8 {
+            return Err(ConfigError::Invalid {
+                path: path.into(),
+                key: "base".into(),
+                problem: "more than 8 levels of base files (a cycle?)".into(),
+            });
+        }
+        let base_path = path.parent().unwrap_or(Path::new(".")).join(b);
+        let mut merged = load_table(&base_path, depth + 1)?;
+        merge(&mut merged, table);
+        table = merged;
+    }
+    Ok(table)
+}
+
+impl RawConfig {
+    /// Read `path` (following `base`), with the paper's values for everything not given.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let table = load_table(path, 0)?;
+        let raw: RawConfig = toml::Table::try_into(table)
+            .map_err(|e| ConfigError::Parse { path: path.into(), message: e.to_string() })?;
+        Ok(raw)
+    }
+
+    /// Validate and expand. `path` is the file this came from: relative directories are joined
+    /// to its directory, and every error names it with the offending key.
+    pub fn resolve(&self, path: &Path) -> Result<Plan, ConfigError> {
+        let bad =
+            |key: &str, problem: String| ConfigError::Invalid { path: path.into(), key: key.into(), problem };
+        let positive = |key: &str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(key, format!("{v} must be a finite number > 0")))
+            }
+        };
+        let p = &self.physics;
+        let physics = Physics {
+            mass_kg: positive("physics.mass_kg", p.mass_kg)?,
+            g_mps2: positive("physics.g_mps2", p.g_mps2)?,
+            xi: if (0.0..1.0).contains(&p.xi) {
+                p.xi
+            } else {
+                return Err(bad("physics.xi", format!("{} must be in [0, 1)", p.xi)));
+            },
+            alpha_s_per_m: positive("physics.alpha_s_per_m", p.alpha_s_per_m)?,
+        };
+        let m = &self.motions;
+        if m.records.is_empty() {
+            return Err(bad("motions.records", "the list is empty; name at least one AT2 file".into()));
+        }
+        let config_dir = path.parent().unwrap_or(Path::new("."));
+        let motions = MotionsPlan {
+            dir_as_written: m.dir.clone(),
+            dir: config_dir.join(&m.dir),
+            records: m.records.clone(),
+            target_pga_g: positive("motions.target_pga_g", m.target_pga_g)?,
+        };
+        let grid = |key: &str, v: &toml::Value| -> Result<Vec<f64>, ConfigError> {
+            let g = expand(v).map_err(|e| bad(key, e))?;
+            if let Some(x) = g.iter().find(|x| !(**x > 0.0 && x.is_finite())) {
+                return Err(bad(key, format!("{x} is not a finite number > 0")));
+            }
+            Ok(g)
+        };
+        let models = |key: &str, names: &[String], settings: &BTreeMap<String, RawIntegrator>| {
+            let mut out = Vec::new();
+            if names.is_empty() {
+                return Err(bad(key, "no models: name at least one".into()));
+            }
+            for (i, n) in names.iter().enumerate() {
+                let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
+                out.push((kind, Integrator::default_for(kind)));
+            }
+            let ikey = key.replace("models", "integrators");
+            for (name, raw) in settings {
+                let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
+                let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
+                    .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
+                for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)] {
+                    if let Some(v) = v {
+                        positive(&format!("{ikey}.{name}.{key_s}"), v)?;
+                    }
+                }
+                for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
+                    slot.1 = integ;
+                }
+            }
+            Ok(out)
+        };
+        let v = &self.validation;
+        let validation = ValidationPlan {
+            omega_rad_s: positive("validation.omega_rad_s", v.omega_rad_s)?,
+            slip_force_n: positive("validation.slip_force_n", v.slip_force_n)?,
+            gamma2: positive("validation.gamma2", v.gamma2)?,
+            force_amplitude_n: positive("validation.force_amplitude_n", v.force_amplitude_n)?,
+            forcing_rad_s: positive("validation.forcing_rad_s", v.forcing_rad_s)?,
+            t_end_s: positive("validation.t_end_s", v.t_end_s)?,
+            models: models("validation.models", &v.models, &v.integrators)?,
+            output_interval_s: if v.output_interval_s >= 0.0 {
+                v.output_interval_s
+            } else {
+                return Err(bad("validation.output_interval_s", "must be >= 0".into()));
+            },
+        };
+        let f = &self.frequency_response;
+        let st = &f.steady;
+        if st.max_cycles < st.min_cycles || st.window_cycles == 0 {
+            return Err(bad(
+                "frequency_response.steady",
+                "need window_cycles >= 1 and max_cycles >= min_cycles".into(),
+            ));
+        }
+        let frequency_response = FrequencyPlan {
+            force_amplitude_n: positive("frequency_response.force_amplitude_n", f.force_amplitude_n)?,
+            forcing_rad_s: positive("frequency_response.forcing_rad_s", f.forcing_rad_s)?,
+            beta: grid("frequency_response.beta", &f.beta)?,
+            gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
+            tau: grid("frequency_response.tau", &f.tau)?,
+            models: models("frequency_response.models", &f.models, &f.integrators)?,
+            steady: SteadyPlan {
+                rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
+                window_cycles: st.window_cycles,
+                min_cycles: st.min_cycles,
+                max_cycles: st.max_cycles,
+            },
+        };
+        let s = &self.spectra;
+        let spectra = SpectraPlan {
+            periods_s: grid("spectra.periods_s", &s.periods_s)?,
+            gamma2: grid("spectra.gamma2", &s.gamma2)?,
+            tau: grid("spectra.tau", &s.tau)?,
+            models: models("spectra.models", &s.models, &s.integrators)?,
+            max_step_fraction: match s.max_step_fraction {
+                x if x > 0.0 && x <= 0.5 => x,
+                x => return Err(bad("spectra.max_step_fraction", format!("{x} must be in (0, 0.5]"))),
+            },
+            peak: match s.peak.as_str() {
+                "continuous" => PeakReading::Continuous,
+                "samples" => PeakReading::Samples,
+                other => {
+                    return Err(bad(
+                        "spectra.peak",
+                        format!("\"{other}\": expected \"continuous\" or \"samples\""),
+                    ));
+                }
+            },
+        };
+        let r = &self.report;
+        let report = ReportPlan {
+            fig05_gamma2: r.fig05_gamma2,
+            fig06_gamma2: r.fig06_gamma2.clone(),
+            fig06_tau: r.fig06_tau.clone(),
+            spectra_gamma2: r.spectra_gamma2.clone(),
+        };
+        Ok(Plan {
+            config_path: path.into(),
+            physics,
+            motions,
+            validation,
+            frequency_response,
+            spectra,
+            report,
+        })
+    }
+}
+
+fn integ_json(models: &[(DamperKind, Integrator)]) -> Json {
+    Json::Array(
+        models
+            .iter()
+            .map(|(k, i)| {
+                let settings = match i {
+                    Integrator::Rk4 { dt_s } | Integrator::Newmark { dt_s } => json!({ "dt_s": dt_s }),
+                    Integrator::Dopri5 { rtol } | Integrator::Rodas4 { rtol } => json!({ "rtol": rtol }),
+                    Integrator::Exact { max_step_s } => json!({ "max_step_s": max_step_s }),
+                };
+                json!({ "model": k.as_str(), "integrator": i.name(), "settings": settings })
+            })
+            .collect(),
+    )
+}
+
+impl Plan {
+    /// Read and resolve a config file.
+    pub fn load(path: &Path) -> Result<Plan, ConfigError> {
+        RawConfig::load(path)?.resolve(path)
+    }
+
+    /// The resolved tables a stage depends on, as canonical JSON (the stage fingerprint hashes
+    /// this: comments, formatting and other tables do not count).
+    pub fn stage_params(&self, stage: Stage) -> Json {
+        let mut out = serde_json::Map::new();
+        for table in stage.tables() {
+            out.insert((*table).into(), self.table_json(table));
+        }
+        Json::Object(out)
+    }
+
+    fn table_json(&self, table: &str) -> Json {
+        match table {
+            "physics" => {
+                let p = &self.physics;
+                json!({ "mass_kg": p.mass_kg, "g_mps2": p.g_mps2, "xi": p.xi, "alpha_s_per_m": p.alpha_s_per_m })
+            }
+            "motions" => {
+                let m = &self.motions;
+                json!({ "dir": m.dir_as_written, "records": m.records, "target_pga_g": m.target_pga_g })
+            }
+            "validation" => {
+                let v = &self.validation;
+                json!({ "omega_rad_s": v.omega_rad_s, "slip_force_n": v.slip_force_n, "gamma2": v.gamma2,
+                        "force_amplitude_n": v.force_amplitude_n, "forcing_rad_s": v.forcing_rad_s,
+                        "t_end_s": v.t_end_s, "models": integ_json(&v.models), "output_interval_s": v.output_interval_s })
+            }
+            "frequency_response" => {
+                let f = &self.frequency_response;
+                json!({ "force_amplitude_n": f.force_amplitude_n, "forcing_rad_s": f.forcing_rad_s,
+                        "beta": f.beta, "gamma2": f.gamma2, "tau": f.tau, "models": integ_json(&f.models),
+                        "steady": { "rel_tol": f.steady.rel_tol, "window_cycles": f.steady.window_cycles,
+                                    "min_cycles": f.steady.min_cycles, "max_cycles": f.steady.max_cycles } })
+            }
+            "spectra" => {
+                let s = &self.spectra;
+                json!({ "periods_s": s.periods_s, "gamma2": s.gamma2, "tau": s.tau, "models": integ_json(&s.models),
+                        "max_step_fraction": s.max_step_fraction,
+                        "peak": match s.peak { PeakReading::Continuous => "continuous", PeakReading::Samples => "samples" } })
+            }
+            "report" => {
+                let r = &self.report;
+                json!({ "fig05_gamma2": r.fig05_gamma2, "fig06_gamma2": r.fig06_gamma2, "fig06_tau": r.fig06_tau,
+                        "spectra_gamma2": r.spectra_gamma2 })
+            }
+            _ => Json::Null,
+        }
+    }
+
+    /// All resolved tables (for the archive's top-level manifest).
+    pub fn all_params(&self) -> Json {
+        let mut out = serde_json::Map::new();
+        for t in ["physics", "motions", "validation", "frequency_response", "spectra", "report"] {
+            out.insert(t.into(), self.table_json(t));
+        }
+        Json::Object(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn resolve(text: &str) -> Result<Plan, ConfigError> {
+        let raw: RawConfig = toml::from_str(text)
+            .map_err(|e| ConfigError::Parse { path: "t.toml".into(), message: e.to_string() })?;
+        raw.resolve(Path::new("dir/t.toml"))
+    }
+
+    #[test]
+    fn an_empty_file_is_the_papers_study() {
+        let p = resolve("").expect("defaults are valid");
+        assert_eq!(p.frequency_response.beta.len(), 200);
+        assert_eq!(p.spectra.periods_s.len(), 100);
+        assert_eq!(p.spectra.gamma2, PAPER_GAMMA2.to_vec());
+        assert_eq!(p.motions.dir, Path::new("dir/ground_motions"));
+        assert_eq!(p.validation.models.len(), 4);
+        assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-6 }));
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let e = resolve("[spectra]\ntau = [0.1, -2]\n").expect_err("negative tau").to_string();
+        assert!(e.contains("`spectra.tau`") && e.contains("-2"), "{e}");
+        let e = resolve("[spectra]\nmodels = [\"maxwell\"]\n").expect_err("bad model").to_string();
+        assert!(e.contains("spectra.models[0]") && e.contains("elasto_plastic"), "{e}");
+        let e = resolve("[spectra.integrators.damper_assembly]\nmethod = \"euler\"\n")
+            .expect_err("bad")
+            .to_string();
+        assert!(e.contains("spectra.integrators.damper_assembly.method") && e.contains("rodas4"), "{e}");
+        let e = resolve("[physics]\nxi = 1.5\n").expect_err("xi").to_string();
+        assert!(e.contains("physics.xi"), "{e}");
+        let e = resolve("[physics]\nmass = 1.0\n").expect_err("unknown key").to_string();
+        assert!(e.contains("mass") && e.contains("mass_kg"), "{e}");
+        let e = resolve("[frequency_response]\nbeta = { min = 0, max = 1, count = 5, spacing = \"log\" }\n")
+            .expect_err("log from 0")
+            .to_string();
+        assert!(e.contains("frequency_response.beta") && e.contains("min > 0"), "{e}");
+    }
+
+    #[test]
+    fn integrators_can_be_chosen_per_model() {
+        let p =
+            resolve("[spectra.integrators.damper_assembly]\nmethod = \"rk4\"\ndt_s = 1e-4\n").expect("valid");
+        assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rk4 { dt_s: 1e-4 }));
+        assert_eq!(p.spectra.models[1].1, Integrator::Exact { max_step_s: None });
+    }
+
+    #[test]
+    fn stage_params_ignore_other_tables() {
+        let a = resolve("").expect("valid");
+        let b = resolve("[spectra]\ntau = [0.5]\n").expect("valid");
+        assert_eq!(a.stage_params(Stage::Validation), b.stage_params(Stage::Validation));
+        assert_ne!(a.stage_params(Stage::Spectra), b.stage_params(Stage::Spectra));
+    }
+
+    #[test]
+    fn base_files_are_overridden_key_by_key() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::write(dir.path().join("a.toml"), "[physics]\nxi = 0.02\nmass_kg = 3.0\n").expect("write");
+        std::fs::write(dir.path().join("b.toml"), "base = \"a.toml\"\n[physics]\nxi = 0.03\n")
+            .expect("write");
+        let p = Plan::load(&dir.path().join("b.toml")).expect("valid");
+        assert_eq!((p.physics.xi, p.physics.mass_kg), (0.03, 3.0));
+    }
+}
+
+#[cfg(test)]
+mod shipped {
+    use super::*;
+
+    fn workspace() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    }
+
+    #[test]
+    fn the_shipped_pipeline_toml_states_the_defaults() {
+        // pipeline.toml documents every key; it must say exactly what the code defaults to.
+        let path = workspace().join("pipeline.toml");
+        let shipped = Plan::load(&path).expect("pipeline.toml resolves");
+        let defaults = RawConfig::default().resolve(&path).expect("defaults resolve");
+        assert_eq!(shipped, defaults);
+    }
+
+    #[test]
+    fn the_shared_records_config_resolves() {
+        let p = Plan::load(&workspace().join("configs/shared_records.toml")).expect("resolves");
+        assert_eq!(p.motions.records.len(), 4);
+        assert!(p.motions.dir.ends_with("shared/ground_motions"));
+        assert_eq!(p.spectra.periods_s.len(), 100, "the rest comes from the base file");
+    }
+}

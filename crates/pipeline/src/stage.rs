@@ -1,0 +1,121 @@
+//! The stage graph.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// A pipeline stage. Data flows one way:
+/// motions → spectra; validation and frequency_response from the config alone; all → report.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Stage {
+    /// Read, check and scale the ground-motion records.
+    Motions,
+    /// Time histories of the paper's validation case (Figs 3–4).
+    Validation,
+    /// Steady-state frequency response over β, γ², τ (Figs 5–6).
+    FrequencyResponse,
+    /// Normalised displacement response spectra (Figs 8–11).
+    Spectra,
+    /// Figures and the HTML report.
+    Report,
+}
+
+impl Stage {
+    /// Every stage in dependency order.
+    pub const ALL: [Stage; 5] =
+        [Stage::Motions, Stage::Validation, Stage::FrequencyResponse, Stage::Spectra, Stage::Report];
+
+    /// The name used on the command line and as the directory under `results/`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Motions => "motions",
+            Stage::Validation => "validation",
+            Stage::FrequencyResponse => "frequency_response",
+            Stage::Spectra => "spectra",
+            Stage::Report => "report",
+        }
+    }
+
+    /// Stages whose outputs this one reads.
+    pub fn upstream(self) -> &'static [Stage] {
+        match self {
+            Stage::Motions | Stage::Validation | Stage::FrequencyResponse => &[],
+            Stage::Spectra => &[Stage::Motions],
+            Stage::Report => &[Stage::Motions, Stage::Validation, Stage::FrequencyResponse, Stage::Spectra],
+        }
+    }
+
+    /// The `pipeline.toml` tables this stage's results depend on.
+    pub fn tables(self) -> &'static [&'static str] {
+        match self {
+            Stage::Motions => &["physics", "motions"],
+            Stage::Validation => &["physics", "validation"],
+            Stage::FrequencyResponse => &["physics", "frequency_response"],
+            Stage::Spectra => &["physics", "spectra"],
+            Stage::Report => &["report"],
+        }
+    }
+
+    /// Workspace paths whose source computes this stage (hashed into its fingerprint).
+    pub fn code_paths(self) -> &'static [&'static str] {
+        match self {
+            Stage::Motions => &[
+                "Cargo.lock",
+                "crates/pipeline/src",
+                "crates/tables/src",
+                "crates/motion/src",
+                "crates/fdamp/src/stages/motions.rs",
+            ],
+            Stage::Validation => &[
+                "Cargo.lock",
+                "crates/pipeline/src",
+                "crates/tables/src",
+                "crates/models/src",
+                "crates/solvers/src",
+                "crates/sweep/src",
+                "crates/fdamp/src/stages/validation.rs",
+            ],
+            Stage::FrequencyResponse => &[
+                "Cargo.lock",
+                "crates/pipeline/src",
+                "crates/tables/src",
+                "crates/models/src",
+                "crates/solvers/src",
+                "crates/sweep/src",
+                "crates/fdamp/src/stages/frequency_response.rs",
+            ],
+            Stage::Spectra => &[
+                "Cargo.lock",
+                "crates/pipeline/src",
+                "crates/tables/src",
+                "crates/models/src",
+                "crates/solvers/src",
+                "crates/sweep/src",
+                "crates/motion/src",
+                "crates/fdamp/src/stages/spectra.rs",
+            ],
+            Stage::Report => &[
+                "Cargo.lock",
+                "crates/pipeline/src",
+                "crates/tables/src",
+                "crates/report/src",
+                "crates/fdamp/src/stages/report.rs",
+            ],
+        }
+    }
+}
+
+impl fmt::Display for Stage {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl FromStr for Stage {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Stage::ALL.into_iter().find(|st| st.name() == s).ok_or_else(|| {
+            let names: Vec<_> = Stage::ALL.iter().map(|s| s.name()).collect();
+            format!("unknown stage \"{s}\": expected one of {}", names.join(", "))
+        })
+    }
+}

@@ -1,0 +1,150 @@
+//! The response-spectrum study (Figs 8–11): peak |u| of the damped frame under each record,
+//! normalised by the bare frame's peak at the same period and ξ.
+//!
+//! The input is linear between the record's samples (the exact integrators follow it exactly);
+//! the integration grid is sub-stepped to at most `max_step_fraction` of the shortest period in
+//! play (T/√(1+γ²) for the staged models). With `peak = "continuous"` the peak is the maximum of
+//! the continuous solution: located exactly inside steps by the exact integrators, on the cubic
+//! Hermite interpolant by RODAS4 and RK4.
+
+use crate::par::{SweepReport, par_map};
+use crate::studies::slip_tolerance;
+use models::{DamperKind, DamperSpec, Frame, GroundMotion};
+use pipeline::{Physics, SpectraPlan};
+use solvers::spectrum::{SpectrumOptions, elastic_peaks};
+use solvers::{Case, Excitation, Integrator, PeakSink};
+
+/// A scaled record as the study needs it.
+#[derive(Clone, Debug)]
+pub struct RecordInput<'a> {
+    /// Record name.
+    pub name: String,
+    /// Synthetic stand-in?
+    pub synthetic: bool,
+    /// Sample interval, s.
+    pub dt_s: f64,
+    /// Scaled ground acceleration, m/s².
+    pub accel_mps2: &'a [f64],
+}
+
+/// One row of the spectra table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpectrumRow {
+    /// Index of the record in the input list.
+    pub record: usize,
+    /// Model.
+    pub model: DamperKind,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// γ².
+    pub gamma2: f64,
+    /// τ.
+    pub tau: f64,
+    /// Natural period of the bare frame, s.
+    pub period_s: f64,
+    /// Peak |u| with the damper, m.
+    pub peak_disp_m: f64,
+    /// Time of the peak, s.
+    pub peak_time_s: f64,
+    /// Peak |u| of the bare frame, m.
+    pub bare_peak_disp_m: f64,
+    /// peak / bare.
+    pub normalized: f64,
+    /// Slip episodes.
+    pub slip_count: u64,
+    /// Largest |damper force|, N.
+    pub max_damper_force_n: f64,
+    /// Energy dissipated by the slider, J.
+    pub dissipated_energy_j: f64,
+    /// Relative energy residual.
+    pub energy_residual: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct SpecCase {
+    record: usize,
+    model: DamperKind,
+    integrator: Integrator,
+    gamma2: f64,
+    tau: f64,
+    period: usize,
+}
+
+/// The bare frame's peak displacement per record and period (the normaliser), m.
+pub fn bare_spectra(plan: &SpectraPlan, physics: &Physics, records: &[RecordInput<'_>]) -> Vec<Vec<f64>> {
+    let opts = SpectrumOptions { xi: physics.xi, max_step_fraction: plan.max_step_fraction, peak: plan.peak };
+    records.iter().map(|r| elastic_peaks(&plan.periods_s, r.dt_s, r.accel_mps2, &opts)).collect()
+}
+
+/// The spectra over the plan's grid, in the order record, model, γ², τ, period.
+pub fn spectra(
+    plan: &SpectraPlan,
+    physics: &Physics,
+    records: &[RecordInput<'_>],
+) -> SweepReport<SpectrumRow> {
+    let bare = bare_spectra(plan, physics, records);
+    let mut cases = Vec::new();
+    for record in 0..records.len() {
+        for &(model, integrator) in &plan.models {
+            for &gamma2 in &plan.gamma2 {
+                for &tau in &plan.tau {
+                    for period in 0..plan.periods_s.len() {
+                        cases.push(SpecCase { record, model, integrator, gamma2, tau, period });
+                    }
+                }
+            }
+        }
+    }
+    par_map(
+        "spectra",
+        &cases,
+        |c| {
+            format!(
+                "record {}, model {}, gamma2 {}, tau {}, period {} s",
+                records[c.record].name, c.model, c.gamma2, c.tau, plan.periods_s[c.period]
+            )
+        },
+        |c| {
+            let rec = &records[c.record];
+            let period = plan.periods_s[c.period];
+            let frame = Frame::with_period(physics.mass_kg, period, physics.xi).map_err(|e| e.to_string())?;
+            let f_s = c.tau * physics.mass_kg * physics.g_mps2;
+            let damper = DamperSpec {
+                kind: c.model,
+                gamma2: c.gamma2,
+                slip_force_n: f_s,
+                alpha_s_per_m: physics.alpha_s_per_m,
+            };
+            let g =
+                GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
+            let shortest = if c.model.has_staging() { period / (1.0 + c.gamma2).sqrt() } else { period };
+            let integrator = match c.integrator {
+                Integrator::Exact { max_step_s: None } => {
+                    Integrator::Exact { max_step_s: Some(plan.max_step_fraction * shortest) }
+                }
+                other => other,
+            };
+            let case =
+                Case { frame, damper, excitation: Excitation::Ground(g), t_end_s: g.duration(), integrator };
+            let mut peaks = PeakSink::new(f_s, slip_tolerance(c.model));
+            let stats = solvers::simulate(&case, &mut peaks).map_err(|e| e.to_string())?;
+            let bare_peak = bare[c.record][c.period];
+            Ok(SpectrumRow {
+                record: c.record,
+                model: c.model,
+                integrator: c.integrator,
+                gamma2: c.gamma2,
+                tau: c.tau,
+                period_s: period,
+                peak_disp_m: peaks.peak_disp,
+                peak_time_s: peaks.peak_time,
+                bare_peak_disp_m: bare_peak,
+                normalized: peaks.peak_disp / bare_peak,
+                slip_count: peaks.slip_count,
+                max_damper_force_n: peaks.max_damper_force,
+                dissipated_energy_j: stats.energy.damper,
+                energy_residual: stats.energy.relative_residual(),
+            })
+        },
+    )
+}

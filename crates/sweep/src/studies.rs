@@ -1,0 +1,209 @@
+//! The harmonic studies: the validation case (Figs 3–4) and the frequency response (Figs 5–6).
+
+use crate::par::{SweepReport, par_map};
+use crate::steady::steady_state;
+use models::linear::steady_amplitude;
+use models::{DamperKind, DamperSpec, Frame, Harmonic, Observation};
+use pipeline::{FrequencyPlan, Physics, ValidationPlan};
+use solvers::{Case, Excitation, HistorySink, Integrator, PeakSink, RunStats, Sink};
+
+/// Relative distance to f_s that counts as slipping: exact for the rate-independent models; the
+/// regularised slider's force only tends to f_s, so 5 % there.
+pub fn slip_tolerance(kind: DamperKind) -> f64 {
+    if kind.is_regularised() { 0.05 } else { 1e-9 }
+}
+
+/// One model's run of the validation case.
+#[derive(Clone, Debug)]
+pub struct ValidationRun {
+    /// Model.
+    pub model: DamperKind,
+    /// Integrator used.
+    pub integrator: Integrator,
+    /// The history, thinned to the plan's output interval.
+    pub points: Vec<Observation>,
+    /// Peaks over the run.
+    pub peaks: PeakSink,
+    /// Work and energy.
+    pub stats: RunStats,
+}
+
+struct Both<'a>(&'a mut HistorySink, &'a mut PeakSink);
+impl Sink for Both<'_> {
+    fn record(&mut self, o: &Observation) {
+        self.0.record(o);
+        self.1.record(o);
+    }
+    fn extremum(&mut self, t: f64, u: f64) {
+        self.1.extremum(t, u);
+    }
+}
+
+/// The validation case for each model of the plan.
+pub fn validation(plan: &ValidationPlan, physics: &Physics) -> SweepReport<ValidationRun> {
+    par_map(
+        "validation",
+        &plan.models,
+        |(k, i)| format!("model {k}, integrator {i}"),
+        |&(model, integrator)| {
+            let frame =
+                Frame::new(physics.mass_kg, plan.omega_rad_s, physics.xi).map_err(|e| e.to_string())?;
+            let damper = DamperSpec {
+                kind: model,
+                gamma2: plan.gamma2,
+                slip_force_n: plan.slip_force_n,
+                alpha_s_per_m: physics.alpha_s_per_m,
+            };
+            let h = Harmonic::new(plan.force_amplitude_n, plan.forcing_rad_s).map_err(|e| e.to_string())?;
+            let case = Case {
+                frame,
+                damper,
+                excitation: Excitation::Harmonic(h),
+                t_end_s: plan.t_end_s,
+                integrator,
+            };
+            let mut hist = HistorySink::new(plan.output_interval_s);
+            let mut peaks = PeakSink::new(plan.slip_force_n, slip_tolerance(model));
+            let stats =
+                solvers::simulate(&case, &mut Both(&mut hist, &mut peaks)).map_err(|e| e.to_string())?;
+            Ok(ValidationRun { model, integrator, points: hist.finish(), peaks, stats })
+        },
+    )
+}
+
+/// One row of the frequency-response table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrequencyRow {
+    /// Model.
+    pub model: DamperKind,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// γ² (friction_only has no staging: its rows repeat for every γ²).
+    pub gamma2: f64,
+    /// τ.
+    pub tau: f64,
+    /// Slip force f_s = τ m g, N.
+    pub slip_force_n: f64,
+    /// β = λ/ω.
+    pub beta: f64,
+    /// Frame ω, rad/s.
+    pub omega_rad_s: f64,
+    /// Steady max |u|, m.
+    pub amplitude_m: f64,
+    /// Steady half peak-to-peak, m.
+    pub half_peak_to_peak_m: f64,
+    /// Bare frame's steady amplitude (closed form), m.
+    pub bare_amplitude_m: f64,
+    /// amplitude / bare.
+    pub normalized: f64,
+    /// Did the slider reach its slip force?
+    pub slipped: bool,
+    /// Forcing cycles run.
+    pub cycles: u32,
+    /// Did the steady-state test pass before the cap?
+    pub converged: bool,
+    /// Π_α = α A λ / k: the regularisation's dimensionless group (large: Coulomb-like).
+    pub pi_alpha: f64,
+    /// Energy residual of the run, relative.
+    pub energy_residual: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct FreqCase {
+    model: DamperKind,
+    integrator: Integrator,
+    gamma2: f64,
+    tau: f64,
+    beta: f64,
+}
+
+/// The frequency response over the plan's grid, in the order model, γ², τ, β.
+pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepReport<FrequencyRow> {
+    // friction_only does not depend on γ²: compute it once and repeat its rows
+    let mut cases = Vec::new();
+    for &(model, integrator) in &plan.models {
+        let gammas: &[f64] = if model.has_staging() { &plan.gamma2 } else { &plan.gamma2[..1] };
+        for &gamma2 in gammas {
+            for &tau in &plan.tau {
+                for &beta in &plan.beta {
+                    cases.push(FreqCase { model, integrator, gamma2, tau, beta });
+                }
+            }
+        }
+    }
+    let lambda = plan.forcing_rad_s;
+    let amp = plan.force_amplitude_n;
+    let report = par_map(
+        "frequency_response",
+        &cases,
+        |c| format!("model {}, gamma2 {}, tau {}, beta {}", c.model, c.gamma2, c.tau, c.beta),
+        |c| {
+            let frame =
+                Frame::new(physics.mass_kg, lambda / c.beta, physics.xi).map_err(|e| e.to_string())?;
+            let f_s = c.tau * physics.mass_kg * physics.g_mps2;
+            let damper = DamperSpec {
+                kind: c.model,
+                gamma2: c.gamma2,
+                slip_force_n: f_s,
+                alpha_s_per_m: physics.alpha_s_per_m,
+            };
+            let h = Harmonic::new(amp, lambda).map_err(|e| e.to_string())?;
+            let case = Case {
+                frame,
+                damper,
+                excitation: Excitation::Harmonic(h),
+                t_end_s: 0.0,
+                integrator: c.integrator,
+            };
+            let s = steady_state(&case, &plan.steady, slip_tolerance(c.model)).map_err(|e| e.to_string())?;
+            let bare = steady_amplitude(&frame, amp, lambda);
+            Ok(FrequencyRow {
+                model: c.model,
+                integrator: c.integrator,
+                gamma2: c.gamma2,
+                tau: c.tau,
+                slip_force_n: f_s,
+                beta: c.beta,
+                omega_rad_s: frame.omega(),
+                amplitude_m: s.amplitude_m,
+                half_peak_to_peak_m: s.half_peak_to_peak_m,
+                bare_amplitude_m: bare,
+                normalized: s.amplitude_m / bare,
+                slipped: s.max_damper_force_n >= f_s * (1.0 - slip_tolerance(c.model)),
+                cycles: s.cycles,
+                converged: s.converged,
+                pi_alpha: physics.alpha_s_per_m * amp * lambda / frame.stiffness(),
+                energy_residual: s.stats.energy.relative_residual(),
+            })
+        },
+    );
+    expand_unstaged(report, &plan.gamma2)
+}
+
+/// Repeat the rows (and failures) of models without staging for every γ², in table order.
+fn expand_unstaged(r: SweepReport<FrequencyRow>, gamma2: &[f64]) -> SweepReport<FrequencyRow> {
+    let mut rows = Vec::new();
+    let mut block: Vec<(usize, FrequencyRow)> = Vec::new();
+    let flush = |block: &mut Vec<(usize, FrequencyRow)>, rows: &mut Vec<(usize, FrequencyRow)>| {
+        for &g in gamma2 {
+            for (i, row) in block.iter() {
+                rows.push((*i, FrequencyRow { gamma2: g, ..row.clone() }));
+            }
+        }
+        block.clear();
+    };
+    for (i, row) in r.rows {
+        if row.model.has_staging() {
+            flush(&mut block, &mut rows);
+            rows.push((i, row));
+        } else {
+            if block.last().is_some_and(|(_, b)| b.model != row.model) {
+                flush(&mut block, &mut rows);
+            }
+            block.push((i, row));
+        }
+    }
+    flush(&mut block, &mut rows);
+    let n_extra = rows.len() + r.failures.len();
+    SweepReport { rows, failures: r.failures, cases: n_extra.max(r.cases), wall_s: r.wall_s }
+}
