@@ -1,44 +1,55 @@
 //! Smooth (or, for elasto_plastic, piecewise-smooth) first-order forms of the models, for the
 //! Runge–Kutta and Rosenbrock integrators.
 //!
-//! Every state vector carries, after the mechanical states, the running energy integrals
-//! `E_in = ∫ f u̇ dt`, `E_visc = ∫ c u̇² dt` and (for damped models) `E_damp`, so that the
-//! integrators integrate the energy account at their own order and the residual of
-//! [`EnergyAccount`] measures their error rather than a separate quadrature's.
+//! The state holds the mechanical variables only. The energy account is integrated by the
+//! integrators alongside, by quadrature of the model's [`Powers`] over each step, so that the
+//! implicit solves stay as small as the mechanics (3×3 for the staged models).
 //!
 //! | model | state |
 //! |---|---|
-//! | [`ElasticOde`] | u, u̇, E_in, E_visc |
-//! | [`FrictionOnlyOde`] | u, u̇, E_in, E_visc, E_damp |
-//! | [`AssemblyOde`] (the paper's Eq. 6) | u, u̇, u_p, E_in, E_visc, E_damp |
-//! | [`AssemblySlipRateOde`] | u, u̇, s = α u̇_p, E_in, E_visc, E_damp |
-//! | [`ElastoPlasticOde`] (the paper's Eq. 8) | u, u̇, u_p, E_in, E_visc, E_damp |
+//! | [`ElasticOde`] | u, u̇ |
+//! | [`FrictionOnlyOde`] | u, u̇ |
+//! | [`AssemblyOde`] (the paper's Eq. 6) | u, u̇, u_p |
+//! | [`AssemblySlipRateOde`] | u, u̇, s = α u̇_p |
+//! | [`ElastoPlasticOde`] (the paper's Eq. 8) | u, u̇, u_p |
 
-use crate::{DamperKind, DamperSpec, EnergyAccount, Frame, ModelError, Observation};
+use crate::{DamperKind, DamperSpec, Frame, ModelError, Observation};
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
+
+/// The power flows of a state, W: what the energy account integrates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Powers {
+    /// Input power f u̇.
+    pub input: f64,
+    /// Viscous dissipation c u̇².
+    pub viscous: f64,
+    /// Slider dissipation f_d u̇_p (≥ 0).
+    pub damper: f64,
+}
 
 /// A first-order system `y' = F(y, f)` driven by the external force `f(t)` (N).
 ///
-/// `N` is the full state length (mechanical states first, then energy integrals). The trait is
-/// implemented by small `Copy` structs and used generically, so integrators monomorphise over it.
+/// Implemented by small `Copy` structs and used generically, so integrators monomorphise over it.
 pub trait OdeModel<const N: usize>: Sync {
-    /// Leading components that carry the dynamics (the rest are energy quadratures): error
-    /// control looks at these only.
-    const DYNAMIC: usize;
     /// The law, for reports.
     fn kind(&self) -> DamperKind;
     /// The state at rest, damper unslipped.
-    fn at_rest(&self) -> [f64; N];
+    fn at_rest(&self) -> [f64; N] {
+        [0.0; N]
+    }
     /// `F(y, f)`.
     fn rhs(&self, y: &[f64; N], f: f64) -> [f64; N];
     /// `∂F/∂y`, analytic.
     fn jacobian(&self, y: &[f64; N], f: f64) -> [[f64; N]; N];
     /// `∂F/∂f` (so that `∂F/∂t = ∂F/∂f · f'(t)`).
     fn force_sensitivity(&self, y: &[f64; N]) -> [f64; N];
-    /// Displacement, velocity, damper force and slip at `t`.
+    /// Displacement, velocity, damper force and slip at `t` (`dissipated` is left 0: the
+    /// integrator fills it in).
     fn observe(&self, t: f64, y: &[f64; N]) -> Observation;
-    /// The energy account of state `y`.
-    fn energy(&self, y: &[f64; N]) -> EnergyAccount;
+    /// Power flows at state `y` under force `f`.
+    fn powers(&self, y: &[f64; N], f: f64) -> Powers;
+    /// Stored energy (kinetic, strain) of state `y`, J.
+    fn stored(&self, y: &[f64; N]) -> (f64, f64);
     /// Absolute floor of the error scale of component `i` (in its units), so that components
     /// that start at zero do not demand a relative accuracy of nothing.
     fn abs_floor(&self, i: usize) -> f64;
@@ -57,9 +68,21 @@ impl FrameConsts {
     fn new(frame: &Frame) -> Self {
         Self { m: frame.mass(), inv_m: 1.0 / frame.mass(), c: frame.damping(), k: frame.stiffness() }
     }
-    /// A displacement scale: the static deflection under the slip force (or 1 mm).
+    /// A displacement scale: a millionth of the static deflection under the slip force (or of 1 mm).
     fn disp_floor(&self, f_s: f64) -> f64 {
         1e-6 * if f_s > 0.0 { f_s / self.k } else { 1e-3 }
+    }
+    fn floor(&self, f_s: f64, i: usize) -> f64 {
+        let d = self.disp_floor(f_s);
+        if i == 1 { d * (self.k * self.inv_m).sqrt() } else { d }
+    }
+    #[inline]
+    fn kinetic(&self, v: f64) -> f64 {
+        0.5 * self.m * v * v
+    }
+    #[inline]
+    fn frame_powers(&self, v: f64, f: f64, damper: f64) -> Powers {
+        Powers { input: f * v, viscous: self.c * v * v, damper }
     }
 }
 
@@ -76,51 +99,34 @@ impl ElasticOde {
     }
 }
 
-impl OdeModel<4> for ElasticOde {
-    const DYNAMIC: usize = 2;
+impl OdeModel<2> for ElasticOde {
     fn kind(&self) -> DamperKind {
         DamperKind::Elastic
     }
-    fn at_rest(&self) -> [f64; 4] {
-        [0.0; 4]
+    #[inline]
+    fn rhs(&self, y: &[f64; 2], f: f64) -> [f64; 2] {
+        let FrameConsts { inv_m, c, k, .. } = self.fr;
+        [y[1], (f - c * y[1] - k * y[0]) * inv_m]
+    }
+    fn jacobian(&self, _y: &[f64; 2], _f: f64) -> [[f64; 2]; 2] {
+        let FrameConsts { inv_m, c, k, .. } = self.fr;
+        [[0.0, 1.0], [-k * inv_m, -c * inv_m]]
+    }
+    fn force_sensitivity(&self, _y: &[f64; 2]) -> [f64; 2] {
+        [0.0, self.fr.inv_m]
+    }
+    fn observe(&self, t: f64, y: &[f64; 2]) -> Observation {
+        Observation { t, disp: y[0], vel: y[1], ..Observation::default() }
     }
     #[inline]
-    fn rhs(&self, y: &[f64; 4], f: f64) -> [f64; 4] {
-        let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let (u, v) = (y[0], y[1]);
-        [v, (f - c * v - k * u) * inv_m, f * v, c * v * v]
+    fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
+        self.fr.frame_powers(y[1], f, 0.0)
     }
-    fn jacobian(&self, y: &[f64; 4], f: f64) -> [[f64; 4]; 4] {
-        let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let v = y[1];
-        [
-            [0.0, 1.0, 0.0, 0.0],
-            [-k * inv_m, -c * inv_m, 0.0, 0.0],
-            [0.0, f, 0.0, 0.0],
-            [0.0, 2.0 * c * v, 0.0, 0.0],
-        ]
-    }
-    fn force_sensitivity(&self, y: &[f64; 4]) -> [f64; 4] {
-        [0.0, self.fr.inv_m, y[1], 0.0]
-    }
-    fn observe(&self, t: f64, y: &[f64; 4]) -> Observation {
-        Observation { t, disp: y[0], vel: y[1], damper_force: 0.0, slip: 0.0, dissipated: 0.0 }
-    }
-    fn energy(&self, y: &[f64; 4]) -> EnergyAccount {
-        EnergyAccount {
-            input: y[2],
-            kinetic: 0.5 * self.fr.m * y[1] * y[1],
-            strain: 0.5 * self.fr.k * y[0] * y[0],
-            viscous: y[3],
-            damper: 0.0,
-        }
+    fn stored(&self, y: &[f64; 2]) -> (f64, f64) {
+        (self.fr.kinetic(y[1]), 0.5 * self.fr.k * y[0] * y[0])
     }
     fn abs_floor(&self, i: usize) -> f64 {
-        match i {
-            0 => self.fr.disp_floor(0.0),
-            1 => self.fr.disp_floor(0.0) * (self.fr.k * self.fr.inv_m).sqrt(),
-            _ => 1e-12,
-        }
+        self.fr.floor(0.0, i)
     }
 }
 
@@ -144,64 +150,37 @@ impl FrictionOnlyOde {
     }
 }
 
-impl OdeModel<5> for FrictionOnlyOde {
-    const DYNAMIC: usize = 2;
+impl OdeModel<2> for FrictionOnlyOde {
     fn kind(&self) -> DamperKind {
         DamperKind::FrictionOnly
     }
-    fn at_rest(&self) -> [f64; 5] {
-        [0.0; 5]
-    }
     #[inline]
-    fn rhs(&self, y: &[f64; 5], f: f64) -> [f64; 5] {
+    fn rhs(&self, y: &[f64; 2], f: f64) -> [f64; 2] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (u, v) = (y[0], y[1]);
-        let fd = self.friction(v);
-        [v, (f - c * v - k * u - fd) * inv_m, f * v, c * v * v, fd * v]
+        [v, (f - c * v - k * u - self.friction(v)) * inv_m]
     }
-    fn jacobian(&self, y: &[f64; 5], f: f64) -> [[f64; 5]; 5] {
+    fn jacobian(&self, y: &[f64; 2], _f: f64) -> [[f64; 2]; 2] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let v = y[1];
-        let av = self.alpha * v;
+        let av = self.alpha * y[1];
         let dfd = self.f_s * FRAC_2_PI * self.alpha / (1.0 + av * av);
-        let fd = self.friction(v);
-        [
-            [0.0, 1.0, 0.0, 0.0, 0.0],
-            [-k * inv_m, -(c + dfd) * inv_m, 0.0, 0.0, 0.0],
-            [0.0, f, 0.0, 0.0, 0.0],
-            [0.0, 2.0 * c * v, 0.0, 0.0, 0.0],
-            [0.0, fd + dfd * v, 0.0, 0.0, 0.0],
-        ]
+        [[0.0, 1.0], [-k * inv_m, -(c + dfd) * inv_m]]
     }
-    fn force_sensitivity(&self, y: &[f64; 5]) -> [f64; 5] {
-        [0.0, self.fr.inv_m, y[1], 0.0, 0.0]
+    fn force_sensitivity(&self, _y: &[f64; 2]) -> [f64; 2] {
+        [0.0, self.fr.inv_m]
     }
-    fn observe(&self, t: f64, y: &[f64; 5]) -> Observation {
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: self.friction(y[1]),
-            slip: y[0],
-            dissipated: y[4],
-        }
+    fn observe(&self, t: f64, y: &[f64; 2]) -> Observation {
+        Observation { t, disp: y[0], vel: y[1], damper_force: self.friction(y[1]), slip: y[0], dissipated: 0.0 }
     }
-    fn energy(&self, y: &[f64; 5]) -> EnergyAccount {
-        EnergyAccount {
-            input: y[2],
-            kinetic: 0.5 * self.fr.m * y[1] * y[1],
-            strain: 0.5 * self.fr.k * y[0] * y[0],
-            viscous: y[3],
-            damper: y[4],
-        }
+    #[inline]
+    fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
+        self.fr.frame_powers(y[1], f, self.friction(y[1]) * y[1])
+    }
+    fn stored(&self, y: &[f64; 2]) -> (f64, f64) {
+        (self.fr.kinetic(y[1]), 0.5 * self.fr.k * y[0] * y[0])
     }
     fn abs_floor(&self, i: usize) -> f64 {
-        let d = self.fr.disp_floor(self.f_s);
-        match i {
-            0 => d,
-            1 => d * (self.fr.k * self.fr.inv_m).sqrt(),
-            _ => 1e-12,
-        }
+        self.fr.floor(self.f_s, i)
     }
 }
 
@@ -217,6 +196,10 @@ impl Staging {
     fn new(frame: &Frame, damper: &DamperSpec) -> Result<Self, ModelError> {
         damper.validate()?;
         Ok(Self { kb: damper.brace_stiffness(frame), f_s: damper.slip_force_n, alpha: damper.alpha_s_per_m })
+    }
+    #[inline]
+    fn strain(&self, fr: &FrameConsts, u: f64, fd: f64) -> f64 {
+        0.5 * fr.k * u * u + 0.5 * fd * fd / self.kb
     }
 }
 
@@ -237,75 +220,48 @@ impl AssemblyOde {
     pub fn new(frame: &Frame, damper: &DamperSpec) -> Result<Self, ModelError> {
         Ok(Self { fr: FrameConsts::new(frame), st: Staging::new(frame, damper)? })
     }
+    #[inline]
+    fn slip_rate(&self, fd: f64) -> f64 {
+        (FRAC_PI_2 * fd / self.st.f_s).tan() / self.st.alpha
+    }
 }
 
-impl OdeModel<6> for AssemblyOde {
-    const DYNAMIC: usize = 3;
+impl OdeModel<3> for AssemblyOde {
     fn kind(&self) -> DamperKind {
         DamperKind::DamperAssembly
     }
-    fn at_rest(&self) -> [f64; 6] {
-        [0.0; 6]
-    }
     #[inline]
-    fn rhs(&self, y: &[f64; 6], f: f64) -> [f64; 6] {
+    fn rhs(&self, y: &[f64; 3], f: f64) -> [f64; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let Staging { kb, f_s, alpha } = self.st;
         let (u, v, up) = (y[0], y[1], y[2]);
-        let fd = kb * (u - up);
-        let vp = (FRAC_PI_2 * fd / f_s).tan() / alpha;
-        [v, (f - c * v - k * u - fd) * inv_m, vp, f * v, c * v * v, fd * vp]
+        let fd = self.st.kb * (u - up);
+        [v, (f - c * v - k * u - fd) * inv_m, self.slip_rate(fd)]
     }
-    fn jacobian(&self, y: &[f64; 6], f: f64) -> [[f64; 6]; 6] {
+    fn jacobian(&self, y: &[f64; 3], _f: f64) -> [[f64; 3]; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let Staging { kb, f_s, alpha } = self.st;
-        let (u, v, up) = (y[0], y[1], y[2]);
-        let fd = kb * (u - up);
-        let th = FRAC_PI_2 * fd / f_s;
-        let vp = th.tan() / alpha;
+        let th = FRAC_PI_2 * kb * (y[0] - y[2]) / f_s;
         let sec2 = 1.0 + th.tan() * th.tan();
         let dvp_du = sec2 * FRAC_PI_2 * kb / (f_s * alpha);
-        // E_damp' = fd vp: d/du = kb vp + fd dvp/du, d/dup = −(same).
-        let de = kb * vp + fd * dvp_du;
-        [
-            [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
-            [-(k + kb) * inv_m, -c * inv_m, kb * inv_m, 0.0, 0.0, 0.0],
-            [dvp_du, 0.0, -dvp_du, 0.0, 0.0, 0.0],
-            [0.0, f, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 2.0 * c * v, 0.0, 0.0, 0.0, 0.0],
-            [de, 0.0, -de, 0.0, 0.0, 0.0],
-        ]
+        [[0.0, 1.0, 0.0], [-(k + kb) * inv_m, -c * inv_m, kb * inv_m], [dvp_du, 0.0, -dvp_du]]
     }
-    fn force_sensitivity(&self, y: &[f64; 6]) -> [f64; 6] {
-        [0.0, self.fr.inv_m, 0.0, y[1], 0.0, 0.0]
+    fn force_sensitivity(&self, _y: &[f64; 3]) -> [f64; 3] {
+        [0.0, self.fr.inv_m, 0.0]
     }
-    fn observe(&self, t: f64, y: &[f64; 6]) -> Observation {
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: self.st.kb * (y[0] - y[2]),
-            slip: y[2],
-            dissipated: y[5],
-        }
+    fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
+        let fd = self.st.kb * (y[0] - y[2]);
+        Observation { t, disp: y[0], vel: y[1], damper_force: fd, slip: y[2], dissipated: 0.0 }
     }
-    fn energy(&self, y: &[f64; 6]) -> EnergyAccount {
-        let e = y[0] - y[2];
-        EnergyAccount {
-            input: y[3],
-            kinetic: 0.5 * self.fr.m * y[1] * y[1],
-            strain: 0.5 * self.fr.k * y[0] * y[0] + 0.5 * self.st.kb * e * e,
-            viscous: y[4],
-            damper: y[5],
-        }
+    #[inline]
+    fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
+        let fd = self.st.kb * (y[0] - y[2]);
+        self.fr.frame_powers(y[1], f, fd * self.slip_rate(fd))
+    }
+    fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
+        (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.st.kb * (y[0] - y[2])))
     }
     fn abs_floor(&self, i: usize) -> f64 {
-        let d = self.fr.disp_floor(self.st.f_s);
-        match i {
-            0 | 2 => d,
-            1 => d * (self.fr.k * self.fr.inv_m).sqrt(),
-            _ => 1e-12,
-        }
+        self.fr.floor(self.st.f_s, if i == 2 { 0 } else { i })
     }
 }
 
@@ -334,70 +290,45 @@ impl AssemblySlipRateOde {
     }
 }
 
-impl OdeModel<6> for AssemblySlipRateOde {
-    const DYNAMIC: usize = 3;
+impl OdeModel<3> for AssemblySlipRateOde {
     fn kind(&self) -> DamperKind {
         DamperKind::DamperAssembly
     }
-    fn at_rest(&self) -> [f64; 6] {
-        [0.0; 6]
-    }
     #[inline]
-    fn rhs(&self, y: &[f64; 6], f: f64) -> [f64; 6] {
+    fn rhs(&self, y: &[f64; 3], f: f64) -> [f64; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (u, v, s) = (y[0], y[1], y[2]);
         let fd = self.force(s);
-        let vp = s / self.st.alpha;
-        [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - vp), f * v, c * v * v, fd * vp]
+        [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s / self.st.alpha)]
     }
-    fn jacobian(&self, y: &[f64; 6], f: f64) -> [[f64; 6]; 6] {
+    fn jacobian(&self, y: &[f64; 3], _f: f64) -> [[f64; 3]; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (v, s) = (y[1], y[2]);
         let a = self.st.alpha;
         let q = 1.0 + s * s;
         let dfd_ds = self.st.f_s * FRAC_2_PI / q;
-        let fd = self.force(s);
         [
-            [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
-            [-k * inv_m, -c * inv_m, -dfd_ds * inv_m, 0.0, 0.0, 0.0],
-            [0.0, self.gain * q, self.gain * (2.0 * s * (v - s / a) - q / a), 0.0, 0.0, 0.0],
-            [0.0, f, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 2.0 * c * v, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, (dfd_ds * s + fd) / a, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-k * inv_m, -c * inv_m, -dfd_ds * inv_m],
+            [0.0, self.gain * q, self.gain * (2.0 * s * (v - s / a) - q / a)],
         ]
     }
-    fn force_sensitivity(&self, y: &[f64; 6]) -> [f64; 6] {
-        [0.0, self.fr.inv_m, 0.0, y[1], 0.0, 0.0]
+    fn force_sensitivity(&self, _y: &[f64; 3]) -> [f64; 3] {
+        [0.0, self.fr.inv_m, 0.0]
     }
-    fn observe(&self, t: f64, y: &[f64; 6]) -> Observation {
+    fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
         let fd = self.force(y[2]);
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: fd,
-            slip: y[0] - fd / self.st.kb,
-            dissipated: y[5],
-        }
+        Observation { t, disp: y[0], vel: y[1], damper_force: fd, slip: y[0] - fd / self.st.kb, dissipated: 0.0 }
     }
-    fn energy(&self, y: &[f64; 6]) -> EnergyAccount {
-        let fd = self.force(y[2]);
-        EnergyAccount {
-            input: y[3],
-            kinetic: 0.5 * self.fr.m * y[1] * y[1],
-            strain: 0.5 * self.fr.k * y[0] * y[0] + 0.5 * fd * fd / self.st.kb,
-            viscous: y[4],
-            damper: y[5],
-        }
+    #[inline]
+    fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
+        self.fr.frame_powers(y[1], f, self.force(y[2]) * y[2] / self.st.alpha)
+    }
+    fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
+        (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.force(y[2])))
     }
     fn abs_floor(&self, i: usize) -> f64 {
-        let d = self.fr.disp_floor(self.st.f_s);
-        match i {
-            0 => d,
-            1 => d * (self.fr.k * self.fr.inv_m).sqrt(),
-            2 => 1e-6,
-            _ => 1e-12,
-        }
+        if i == 2 { 1e-6 } else { self.fr.floor(self.st.f_s, i) }
     }
 }
 
@@ -422,67 +353,43 @@ impl ElastoPlasticOde {
     }
 }
 
-impl OdeModel<6> for ElastoPlasticOde {
-    const DYNAMIC: usize = 3;
+impl OdeModel<3> for ElastoPlasticOde {
     fn kind(&self) -> DamperKind {
         DamperKind::ElastoPlastic
     }
-    fn at_rest(&self) -> [f64; 6] {
-        [0.0; 6]
-    }
     #[inline]
-    fn rhs(&self, y: &[f64; 6], f: f64) -> [f64; 6] {
+    fn rhs(&self, y: &[f64; 3], f: f64) -> [f64; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (u, v, up) = (y[0], y[1], y[2]);
         let fd = self.st.kb * (u - up);
         let vp = if self.plastic(fd, v) { v } else { 0.0 };
-        [v, (f - c * v - k * u - fd) * inv_m, vp, f * v, c * v * v, fd * vp]
+        [v, (f - c * v - k * u - fd) * inv_m, vp]
     }
-    fn jacobian(&self, y: &[f64; 6], f: f64) -> [[f64; 6]; 6] {
+    fn jacobian(&self, y: &[f64; 3], _f: f64) -> [[f64; 3]; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let kb = self.st.kb;
-        let (u, v, up) = (y[0], y[1], y[2]);
-        let fd = kb * (u - up);
-        let p = if self.plastic(fd, v) { 1.0 } else { 0.0 };
-        [
-            [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
-            [-(k + kb) * inv_m, -c * inv_m, kb * inv_m, 0.0, 0.0, 0.0],
-            [0.0, p, 0.0, 0.0, 0.0, 0.0],
-            [0.0, f, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 2.0 * c * v, 0.0, 0.0, 0.0, 0.0],
-            [p * kb * v, p * fd, -p * kb * v, 0.0, 0.0, 0.0],
-        ]
+        let fd = kb * (y[0] - y[2]);
+        let p = if self.plastic(fd, y[1]) { 1.0 } else { 0.0 };
+        [[0.0, 1.0, 0.0], [-(k + kb) * inv_m, -c * inv_m, kb * inv_m], [0.0, p, 0.0]]
     }
-    fn force_sensitivity(&self, y: &[f64; 6]) -> [f64; 6] {
-        [0.0, self.fr.inv_m, 0.0, y[1], 0.0, 0.0]
+    fn force_sensitivity(&self, _y: &[f64; 3]) -> [f64; 3] {
+        [0.0, self.fr.inv_m, 0.0]
     }
-    fn observe(&self, t: f64, y: &[f64; 6]) -> Observation {
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: self.st.kb * (y[0] - y[2]),
-            slip: y[2],
-            dissipated: y[5],
-        }
+    fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
+        let fd = self.st.kb * (y[0] - y[2]);
+        Observation { t, disp: y[0], vel: y[1], damper_force: fd, slip: y[2], dissipated: 0.0 }
     }
-    fn energy(&self, y: &[f64; 6]) -> EnergyAccount {
-        let e = y[0] - y[2];
-        EnergyAccount {
-            input: y[3],
-            kinetic: 0.5 * self.fr.m * y[1] * y[1],
-            strain: 0.5 * self.fr.k * y[0] * y[0] + 0.5 * self.st.kb * e * e,
-            viscous: y[4],
-            damper: y[5],
-        }
+    #[inline]
+    fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
+        let fd = self.st.kb * (y[0] - y[2]);
+        let vp = if self.plastic(fd, y[1]) { y[1] } else { 0.0 };
+        self.fr.frame_powers(y[1], f, fd * vp)
+    }
+    fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
+        (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.st.kb * (y[0] - y[2])))
     }
     fn abs_floor(&self, i: usize) -> f64 {
-        let d = self.fr.disp_floor(self.st.f_s);
-        match i {
-            0 | 2 => d,
-            1 => d * (self.fr.k * self.fr.inv_m).sqrt(),
-            _ => 1e-12,
-        }
+        self.fr.floor(self.st.f_s, if i == 2 { 0 } else { i })
     }
 }
 
@@ -532,20 +439,20 @@ mod tests {
     #[test]
     fn analytic_jacobians_match_finite_differences() {
         let (frame, d) = setup();
-        check_jacobian(&ElasticOde::new(&frame), [0.1, -0.3, 0.0, 0.0], 0.4);
+        check_jacobian(&ElasticOde::new(&frame), [0.1, -0.3], 0.4);
         let fo = FrictionOnlyOde::new(&frame, &DamperSpec { kind: DamperKind::FrictionOnly, ..d });
-        check_jacobian(&fo.expect("valid"), [0.1, 0.03, 0.0, 0.0, 0.0], -0.2);
+        check_jacobian(&fo.expect("valid"), [0.1, 0.03], -0.2);
         // u - u_p chosen so that |f_d| < f_s (inside the tan's principal branch).
-        check_jacobian(&AssemblyOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 0.0, 0.0, 0.0, 0.0], 0.2);
+        check_jacobian(&AssemblyOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 0.0], 0.2);
         check_jacobian(
             &AssemblySlipRateOde::new(&frame, &d).expect("valid"),
-            [0.1, 0.3, 2.5, 0.0, 0.0, 0.0],
+            [0.1, 0.3, 2.5],
             0.2,
         );
         let ep = ElastoPlasticOde::new(&frame, &DamperSpec { kind: DamperKind::ElastoPlastic, ..d });
         let ep = ep.expect("valid");
-        check_jacobian(&ep, [0.1, 0.3, 0.05, 0.0, 0.0, 0.0], 0.2); // elastic phase
-        check_jacobian(&ep, [0.2, 0.3, -0.1, 0.0, 0.0, 0.0], 0.2); // plastic phase
+        check_jacobian(&ep, [0.1, 0.3, 0.05], 0.2); // elastic phase
+        check_jacobian(&ep, [0.2, 0.3, -0.1], 0.2); // plastic phase
     }
 
     #[test]
@@ -556,13 +463,16 @@ mod tests {
         let b = AssemblySlipRateOde::new(&frame, &d).expect("valid");
         let (u, v, up) = (0.05, 0.4, 0.0); // |f_d| = 0.39 N < f_s
         let fd = d.brace_stiffness(&frame) * (u - up);
-        let ya = [u, v, up, 0.0, 0.0, 0.0];
+        let ya = [u, v, up];
         let s = d.alpha_s_per_m * a.rhs(&ya, 0.0)[2];
-        let yb = [u, v, s, 0.0, 0.0, 0.0];
+        let yb = [u, v, s];
         let (oa, ob) = (a.observe(0.0, &ya), b.observe(0.0, &yb));
         assert!((oa.damper_force - fd).abs() < 1e-12);
         assert!((ob.damper_force - fd).abs() < 1e-12 * fd.abs().max(1.0));
         assert!((ob.slip - up).abs() < 1e-12);
         assert!((a.rhs(&ya, 0.3)[1] - b.rhs(&yb, 0.3)[1]).abs() < 1e-12);
+        let (pa, pb) = (a.powers(&ya, 0.3), b.powers(&yb, 0.3));
+        assert!((pa.damper - pb.damper).abs() < 1e-12 && pa.damper > 0.0);
+        assert!((a.stored(&ya).1 - b.stored(&yb).1).abs() < 1e-12);
     }
 }

@@ -1,32 +1,80 @@
 //! Runge–Kutta-type integrators for the [`OdeModel`] forms: fixed-step RK4 (the paper's),
-//! adaptive Dormand–Prince 5(4) with dense output, and the L-stable Rosenbrock method RODAS4
-//! with an analytic Jacobian for the stiff damper-assembly model.
+//! adaptive Dormand–Prince 5(4) with dense output, and the L-stable Rosenbrock methods RODAS3
+//! and RODAS4 with an analytic Jacobian for the stiff damper-assembly model.
 //!
-//! All three push every accepted step into the sink, and the interior extremum of u inside a
-//! step (velocity zero) as located by their interpolant: cubic Hermite for RK4 and RODAS4,
-//! the 4th-order dense output for Dormand–Prince.
+//! All push every accepted step into the sink, and the interior extremum of u inside a step
+//! (velocity zero) as located by their interpolant: cubic Hermite for RK4 and the Rosenbrock
+//! methods, the 4th-order dense output for Dormand–Prince.
+//!
+//! The energy account is integrated alongside by Simpson's rule on the model's [`Powers`] at
+//! the step's ends and at a cubic-Hermite mid-step state (built from the right-hand sides the
+//! methods evaluate anyway), so its residual reflects the integrator's error.
 
 use crate::linalg::Lu;
 use crate::sink::{Sink, hermite_extremum};
 use crate::{SolveError, Work};
-use models::Load;
-use models::ode::OdeModel;
+use models::ode::{OdeModel, Powers};
+use models::{EnergyAccount, Load, Observation};
 
-/// The state at the end of an ODE run and what it cost.
+/// The state at the end of an ODE run, its energy account and what it cost.
 #[derive(Clone, Copy, Debug)]
 pub struct OdeRun<const N: usize> {
     /// Final time, s.
     pub t: f64,
     /// Final state.
     pub state: [f64; N],
+    /// Energy account at the end.
+    pub energy: EnergyAccount,
     /// Work counters.
     pub work: Work,
+}
+
+/// Running energy integrals.
+#[derive(Clone, Copy, Debug, Default)]
+struct EnergySum {
+    input: f64,
+    viscous: f64,
+    damper: f64,
+}
+
+impl EnergySum {
+    /// Simpson over [t, t + h] from the end states, their derivatives and the end/mid forces.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn add<const N: usize, M: OdeModel<N>>(
+        &mut self,
+        model: &M,
+        h: f64,
+        (y0, f0, p0): (&[f64; N], &[f64; N], f64),
+        (y1, f1, p1): (&[f64; N], &[f64; N], f64),
+        pm: f64,
+    ) {
+        let mut ym = [0.0; N];
+        for i in 0..N {
+            ym[i] = 0.5 * (y0[i] + y1[i]) + 0.125 * h * (f0[i] - f1[i]);
+        }
+        let (a, b, c): (Powers, Powers, Powers) = (model.powers(y0, p0), model.powers(&ym, pm), model.powers(y1, p1));
+        let w = h / 6.0;
+        self.input += w * (a.input + 4.0 * b.input + c.input);
+        self.viscous += w * (a.viscous + 4.0 * b.viscous + c.viscous);
+        self.damper += w * (a.damper + 4.0 * b.damper + c.damper);
+    }
+
+    fn account<const N: usize, M: OdeModel<N>>(&self, model: &M, y: &[f64; N]) -> EnergyAccount {
+        let (kinetic, strain) = model.stored(y);
+        EnergyAccount { input: self.input, kinetic, strain, viscous: self.viscous, damper: self.damper }
+    }
+}
+
+#[inline]
+fn observe<const N: usize, M: OdeModel<N>>(model: &M, t: f64, y: &[f64; N], e: &EnergySum) -> Observation {
+    Observation { dissipated: e.damper, ..model.observe(t, y) }
 }
 
 /// Error control of the adaptive integrators.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AdaptiveConfig {
-    /// Relative tolerance on every dynamic state, relative to the largest magnitude it has
+    /// Relative tolerance on every state, relative to the largest magnitude it has
     /// reached so far (so the error is controlled relative to the response amplitude).
     pub rtol: f64,
     /// Largest step, s.
@@ -93,31 +141,36 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     let mut y = model.at_rest();
     let mut t = 0.0;
     let mut work = Work::default();
-    sink.record(&model.observe(t, &y));
+    let mut e = EnergySum::default();
+    sink.record(&observe(model, t, &y, &e));
+    let mut p = load.force(t);
+    let mut k1 = model.rhs(&y, p);
+    work.rhs_evals += 1;
     let n = (t_end / dt - 1e-9).ceil().max(0.0) as u64;
     for i in 0..n {
         let t1 = if i + 1 == n { t_end } else { (i + 1) as f64 * dt };
         let h = t1 - t;
-        let th = t + 0.5 * h;
-        let k1 = model.rhs(&y, load.force(t));
-        let k2 = model.rhs(&axpy(&y, &[(0.5 * h, &k1)]), load.force(th));
-        let k3 = model.rhs(&axpy(&y, &[(0.5 * h, &k2)]), load.force(th));
-        let k4 = model.rhs(&axpy(&y, &[(h, &k3)]), load.force(t1));
+        let pm = load.force(t + 0.5 * h);
+        let p1 = load.force(t1);
+        let k2 = model.rhs(&axpy(&y, &[(0.5 * h, &k1)]), pm);
+        let k3 = model.rhs(&axpy(&y, &[(0.5 * h, &k2)]), pm);
+        let k4 = model.rhs(&axpy(&y, &[(h, &k3)]), p1);
         let y1 = axpy(&y, &[(h / 6.0, &k1), (h / 3.0, &k2), (h / 3.0, &k3), (h / 6.0, &k4)]);
+        check_finite(t1, &y1)?;
+        let f1 = model.rhs(&y1, p1); // the next step's k1
         work.rhs_evals += 4;
         work.steps += 1;
-        check_finite(t1, &y1)?;
+        e.add(model, h, (&y, &k1, p), (&y1, &f1, p1), pm);
         if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
             sink.extremum(te, ue);
         }
-        y = y1;
-        t = t1;
-        sink.record(&model.observe(t, &y));
+        (y, t, p, k1) = (y1, t1, p1, f1);
+        sink.record(&observe(model, t, &y, &e));
         if sink.done() {
             break;
         }
     }
-    Ok(OdeRun { t, state: y, work })
+    Ok(OdeRun { t, state: y, energy: e.account(model, &y), work })
 }
 
 /// Step-size control shared by the adaptive methods.
@@ -125,7 +178,6 @@ struct Controller<const N: usize> {
     cfg: AdaptiveConfig,
     /// running max |y_i|, floored by the model's absolute scale
     reference: [f64; N],
-    dynamic: usize,
     /// 1 / (error order)
     inv_order: f64,
     rejected_last: bool,
@@ -137,22 +189,22 @@ impl<const N: usize> Controller<N> {
         for (i, r) in reference.iter_mut().enumerate() {
             *r = model.abs_floor(i);
         }
-        Self { cfg, reference, dynamic: M::DYNAMIC, inv_order: 1.0 / error_order, rejected_last: false }
+        Self { cfg, reference, inv_order: 1.0 / error_order, rejected_last: false }
     }
 
-    /// RMS of err_i / (rtol · max(|y_i|, |y1_i|, reference_i)) over the dynamic components.
+    /// RMS of err_i / (rtol · max(|y_i|, |y1_i|, reference_i)).
     fn norm(&self, y: &[f64; N], y1: &[f64; N], err: &[f64; N]) -> f64 {
         let mut s = 0.0;
-        for i in 0..self.dynamic {
+        for i in 0..N {
             let sc = self.cfg.rtol * y[i].abs().max(y1[i].abs()).max(self.reference[i]);
             let e = err[i] / sc;
             s += e * e;
         }
-        (s / self.dynamic as f64).sqrt()
+        (s / N as f64).sqrt()
     }
 
     fn accept(&mut self, y1: &[f64; N]) {
-        for i in 0..self.dynamic {
+        for i in 0..N {
             self.reference[i] = self.reference[i].max(y1[i].abs());
         }
     }
@@ -266,11 +318,13 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     let mut y = model.at_rest();
     let mut t = 0.0;
     let mut work = Work::default();
-    sink.record(&model.observe(t, &y));
-    let mut k1 = model.rhs(&y, load.force(t));
+    let mut e = EnergySum::default();
+    sink.record(&observe(model, t, &y, &e));
+    let mut p = load.force(t);
+    let mut k1 = model.rhs(&y, p);
     work.rhs_evals += 1;
     let mut h = initial_step(t_end, cfg.h_max);
-    while t < t_end {
+    while t < t_end && !sink.done() {
         if work.steps + work.rejected >= cfg.max_steps {
             return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
         }
@@ -288,18 +342,20 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         let y6 =
             axpy(&y, &[(hh * A61, &k1), (hh * A62, &k2), (hh * A63, &k3), (hh * A64, &k4), (hh * A65, &k5)]);
         let t1 = if lands { stop } else { t + hh };
-        let k6 = model.rhs(&y6, load.force(t1));
+        let p1 = load.force(t1);
+        let k6 = model.rhs(&y6, p1);
         let y1 =
             axpy(&y, &[(hh * A71, &k1), (hh * A73, &k3), (hh * A74, &k4), (hh * A75, &k5), (hh * A76, &k6)]);
-        let k7 = model.rhs(&y1, load.force(t1));
+        // first same as last: k7 is the next step's k1 (the force is continuous at kinks)
+        let k7 = model.rhs(&y1, p1);
         work.rhs_evals += 6;
         let mut err = [0.0; N];
         for i in 0..N {
             err[i] = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         }
-        let e = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
-        let h_next = ctl.propose(hh, e);
-        if e <= 1.0 {
+        let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
+        let h_next = ctl.propose(hh, en);
+        if en <= 1.0 {
             let mut r = [[0.0; N]; 5];
             for i in 0..N {
                 let ydiff = y1[i] - y[i];
@@ -308,27 +364,19 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 r[1][i] = ydiff;
                 r[2][i] = bspl;
                 r[3][i] = ydiff - hh * k7[i] - bspl;
-                r[4][i] = hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+                r[4][i] =
+                    hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
             }
             let dense = DenseStep { t0: t, h: hh, r };
             if y[1] * y1[1] < 0.0 {
                 let tz = crate::phase::find_root(|s| dense.at(s)[1], t, t1, y[1], y1[1]);
                 sink.extremum(tz, dense.at(tz)[0]);
             }
+            e.add(model, t1 - t, (&y, &k1, p), (&y1, &k7, p1), load.force(0.5 * (t + t1)));
             ctl.accept(&y1);
             work.steps += 1;
-            t = t1;
-            y = y1;
-            k1 = k7; // first same as last
-            sink.record(&model.observe(t, &y));
-            if sink.done() {
-                break;
-            }
-            if lands && t < t_end {
-                // the load's derivative jumps here: k7 used the left limit; f itself is continuous
-                k1 = model.rhs(&y, load.force(t));
-                work.rhs_evals += 1;
-            }
+            (t, y, p, k1) = (t1, y1, p1, k7);
+            sink.record(&observe(model, t, &y, &e));
         } else {
             work.rejected += 1;
         }
@@ -337,39 +385,81 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             return Err(SolveError::Diverged { t, what: "step size" });
         }
     }
-    Ok(OdeRun { t, state: y, work })
+    Ok(OdeRun { t, state: y, energy: e.account(model, &y), work })
 }
 
-// RODAS4 (Hairer & Wanner, Solving ODEs II, §VI.4), in the form
-// (I/(hγ) − J) K_i = F(t + α_i h, y + Σ a_ij K_j) + Σ (c_ij/h) K_j + γ_i h ∂F/∂t,
-// y1 = y + Σ m_j K_j, error estimate K_6.
-const RODAS_GAMMA: f64 = 0.25;
-const RODAS_ALPHA: [f64; 6] = [0.0, 0.386, 0.210, 0.630, 1.0, 1.0];
-const RODAS_GAMMAI: [f64; 6] = [0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0];
-const RODAS_A: [[f64; 5]; 6] = [
-    [0.0; 5],
-    [0.1544e+01, 0.0, 0.0, 0.0, 0.0],
-    [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0],
-    [0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817, 0.0, 0.0],
-    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 0.0],
-    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0],
-];
-const RODAS_C: [[f64; 5]; 6] = [
-    [0.0; 5],
-    [-0.56688e+01, 0.0, 0.0, 0.0, 0.0],
-    [-0.2430093356833875e+01, -0.2063599157091915, 0.0, 0.0, 0.0],
-    [-0.1073529058151375, -0.9594562251023355e+01, -0.2047028614809616e+02, 0.0, 0.0],
-    [0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02, 0.1170890893206160e+02, 0.0],
-    [
-        0.8083246795921522e+01,
-        -0.7981132988064893e+01,
-        -0.3152159432874371e+02,
-        0.1631930543123136e+02,
-        -0.6058818238834054e+01,
+/// A Rosenbrock method in the form (Hairer & Wanner, *Solving ODEs II*, §IV.7)
+/// `(I/(hγ) − J) K_i = F(t + α_i h, y + Σ a_ij K_j) + Σ (c_ij/h) K_j + γ_i h ∂F/∂t`,
+/// `y1 = y + Σ m_j K_j`, error estimate `Σ e_j K_j`.
+struct Tableau<const S: usize> {
+    gamma: f64,
+    alpha: [f64; S],
+    gamma_i: [f64; S],
+    a: [[f64; S]; S],
+    c: [[f64; S]; S],
+    m: [f64; S],
+    e: [f64; S],
+    /// stage i needs a new F evaluation (false: reuse stage i − 1's)
+    new_f: [bool; S],
+    /// order of the error estimate's leading term (step-size exponent 1/q)
+    error_order: f64,
+}
+
+// RODAS3: 4 stages, 3 function evaluations, order 3 with an embedded 2nd-order estimate,
+// stiffly accurate and L-stable (Sandu et al. 1997; coefficients as in KPP/FATODE).
+const RODAS3: Tableau<4> = Tableau {
+    gamma: 0.5,
+    alpha: [0.0, 0.0, 1.0, 1.0],
+    gamma_i: [0.5, 1.5, 0.0, 0.0],
+    a: [[0.0; 4], [0.0, 0.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0], [2.0, 0.0, 1.0, 0.0]],
+    c: [[0.0; 4], [4.0, 0.0, 0.0, 0.0], [1.0, -1.0, 0.0, 0.0], [1.0, -1.0, -8.0 / 3.0, 0.0]],
+    m: [2.0, 0.0, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 1.0],
+    new_f: [true, false, true, true],
+    error_order: 3.0,
+};
+
+// RODAS4: 6 stages, order 4 with an embedded 3rd-order estimate, stiffly accurate, L-stable
+// (Hairer & Wanner, Solving ODEs II, §VI.4; coefficients of their code RODAS).
+const RODAS4: Tableau<6> = Tableau {
+    gamma: 0.25,
+    alpha: [0.0, 0.386, 0.210, 0.630, 1.0, 1.0],
+    gamma_i: [0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0],
+    a: [
+        [0.0; 6],
+        [0.1544e+01, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0, 0.0],
+        [0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817, 0.0, 0.0, 0.0],
+        [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 0.0, 0.0],
+        [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0, 0.0],
     ],
-];
-const RODAS_M: [f64; 6] =
-    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0, 1.0];
+    c: [
+        [0.0; 6],
+        [-0.56688e+01, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [-0.2430093356833875e+01, -0.2063599157091915, 0.0, 0.0, 0.0, 0.0],
+        [-0.1073529058151375, -0.9594562251023355e+01, -0.2047028614809616e+02, 0.0, 0.0, 0.0],
+        [
+            0.7496443313967647e+01,
+            -0.1024680431464352e+02,
+            -0.3399990352819905e+02,
+            0.1170890893206160e+02,
+            0.0,
+            0.0,
+        ],
+        [
+            0.8083246795921522e+01,
+            -0.7981132988064893e+01,
+            -0.3152159432874371e+02,
+            0.1631930543123136e+02,
+            -0.6058818238834054e+01,
+            0.0,
+        ],
+    ],
+    m: [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0, 1.0],
+    e: [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+    new_f: [true; 6],
+    error_order: 4.0,
+};
 
 /// Adaptive RODAS4 over `[0, t_end]` from rest, with the model's analytic Jacobian and the
 /// load's analytic time derivative. Steps end on the load's kinks.
@@ -380,29 +470,53 @@ pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
+    rosenbrock(&RODAS4, model, load, t_end, cfg, sink)
+}
+
+/// Adaptive RODAS3 (order 3, three force evaluations a step): cheaper per step than RODAS4,
+/// which pays off where the load's kinks, not accuracy, set the steps (records).
+pub fn rodas3<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    t_end: f64,
+    cfg: AdaptiveConfig,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
+    rosenbrock(&RODAS3, model, load, t_end, cfg, sink)
+}
+
+fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    tab: &Tableau<ST>,
+    model: &M,
+    load: &L,
+    t_end: f64,
+    cfg: AdaptiveConfig,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
     cfg.validate()?;
-    let mut ctl = Controller::new(model, cfg, 4.0);
+    let mut ctl = Controller::new(model, cfg, tab.error_order);
     let mut y = model.at_rest();
     let mut t = 0.0;
     let mut work = Work::default();
-    sink.record(&model.observe(t, &y));
+    let mut e = EnergySum::default();
+    sink.record(&observe(model, t, &y, &e));
+    let mut p0 = load.force(t);
+    let mut fy0 = model.rhs(&y, p0);
+    work.rhs_evals += 1;
     let mut h = initial_step(t_end, cfg.h_max);
     while t < t_end && !sink.done() {
         if work.steps + work.rejected >= cfg.max_steps {
             return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
         }
         let stop = load.next_breakpoint(t).min(t_end);
-        let f0 = load.force(t);
-        let jac = model.jacobian(&y, f0);
+        let jac = model.jacobian(&y, p0);
         let sens = model.force_sensitivity(&y);
         let rate = load.rate(t);
         let mut dfdt = [0.0; N];
         for i in 0..N {
             dfdt[i] = sens[i] * rate;
         }
-        let fy0 = model.rhs(&y, f0);
         work.jacobian_evals += 1;
-        work.rhs_evals += 1;
         // retry loop with this Jacobian
         loop {
             let (hh, lands) = ctl.clip(t, h, stop);
@@ -414,7 +528,7 @@ pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 for j in 0..N {
                     g[i][j] = -jac[i][j];
                 }
-                g[i][i] += 1.0 / (hh * RODAS_GAMMA);
+                g[i][i] += 1.0 / (hh * tab.gamma);
             }
             work.lu_decompositions += 1;
             let Some(lu) = Lu::factor(g) else {
@@ -422,54 +536,63 @@ pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 h *= 0.5;
                 continue;
             };
-            let mut k = [[0.0; N]; 6];
-            for s in 0..6 {
-                let fs = if s == 0 {
-                    fy0
-                } else {
+            let mut k = [[0.0; N]; ST];
+            let mut fs = fy0;
+            for s in 0..ST {
+                if s > 0 && tab.new_f[s] {
                     let mut ys = y;
                     for (j, kj) in k.iter().enumerate().take(s) {
-                        let a = RODAS_A[s][j];
-                        for i in 0..N {
-                            ys[i] += a * kj[i];
+                        let a = tab.a[s][j];
+                        if a != 0.0 {
+                            for i in 0..N {
+                                ys[i] += a * kj[i];
+                            }
                         }
                     }
-                    let ts = if s >= 4 && lands { stop } else { t + RODAS_ALPHA[s] * hh };
+                    let ts = if tab.alpha[s] == 1.0 && lands { stop } else { t + tab.alpha[s] * hh };
                     work.rhs_evals += 1;
-                    model.rhs(&ys, load.force(ts))
-                };
+                    fs = model.rhs(&ys, load.force(ts));
+                }
                 let mut b = fs;
                 for (j, kj) in k.iter().enumerate().take(s) {
-                    let c = RODAS_C[s][j] / hh;
-                    for i in 0..N {
-                        b[i] += c * kj[i];
+                    let c = tab.c[s][j] / hh;
+                    if c != 0.0 {
+                        for i in 0..N {
+                            b[i] += c * kj[i];
+                        }
                     }
                 }
-                let gh = RODAS_GAMMAI[s] * hh;
-                for i in 0..N {
-                    b[i] += gh * dfdt[i];
+                let gh = tab.gamma_i[s] * hh;
+                if gh != 0.0 {
+                    for i in 0..N {
+                        b[i] += gh * dfdt[i];
+                    }
                 }
                 k[s] = lu.solve(&b);
             }
             let mut y1 = y;
+            let mut err = [0.0; N];
             for (s, ks) in k.iter().enumerate() {
                 for i in 0..N {
-                    y1[i] += RODAS_M[s] * ks[i];
+                    y1[i] += tab.m[s] * ks[i];
+                    err[i] += tab.e[s] * ks[i];
                 }
             }
-            let e = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &k[5]) } else { f64::INFINITY };
-            let h_next = ctl.propose(hh, e);
-            h = h_next;
-            if e <= 1.0 {
+            let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
+            h = ctl.propose(hh, en);
+            if en <= 1.0 {
                 let t1 = if lands { stop } else { t + hh };
+                let p1 = load.force(t1);
+                let fy1 = model.rhs(&y1, p1);
+                work.rhs_evals += 1;
+                e.add(model, t1 - t, (&y, &fy0, p0), (&y1, &fy1, p1), load.force(0.5 * (t + t1)));
                 if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
                     sink.extremum(te, ue);
                 }
                 ctl.accept(&y1);
                 work.steps += 1;
-                t = t1;
-                y = y1;
-                sink.record(&model.observe(t, &y));
+                (t, y, p0, fy0) = (t1, y1, p1, fy1);
+                sink.record(&observe(model, t, &y, &e));
                 break;
             }
             work.rejected += 1;
@@ -478,5 +601,5 @@ pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             }
         }
     }
-    Ok(OdeRun { t, state: y, work })
+    Ok(OdeRun { t, state: y, energy: e.account(model, &y), work })
 }

@@ -3,7 +3,7 @@
 //! [`Case`]; everything below is generic code with no `dyn` in the loop.
 
 use crate::exact::{self, ExactLoad};
-use crate::ode::{AdaptiveConfig, dopri5, rk4, rodas4};
+use crate::ode::{AdaptiveConfig, dopri5, rk4, rodas3, rodas4};
 use crate::sink::Sink;
 use crate::{SolveError, Work, newmark};
 use models::ode::{
@@ -27,8 +27,14 @@ pub enum Integrator {
         /// Relative tolerance.
         rtol: f64,
     },
-    /// Adaptive L-stable Rosenbrock RODAS4; damper_assembly in the slip-rate form.
+    /// Adaptive L-stable Rosenbrock RODAS4 (order 4); damper_assembly in the slip-rate form.
     Rodas4 {
+        /// Relative tolerance.
+        rtol: f64,
+    },
+    /// Adaptive L-stable Rosenbrock RODAS3 (order 3, cheaper steps); damper_assembly in the
+    /// slip-rate form.
+    Rodas3 {
         /// Relative tolerance.
         rtol: f64,
     },
@@ -46,7 +52,7 @@ pub enum Integrator {
 
 impl Integrator {
     /// Every integrator name.
-    pub const NAMES: [&'static str; 5] = ["rk4", "dopri5", "rodas4", "exact", "newmark"];
+    pub const NAMES: [&'static str; 6] = ["rk4", "dopri5", "rodas3", "rodas4", "exact", "newmark"];
 
     /// The name used in files and on the command line.
     pub fn name(&self) -> &'static str {
@@ -54,6 +60,7 @@ impl Integrator {
             Integrator::Rk4 { .. } => "rk4",
             Integrator::Dopri5 { .. } => "dopri5",
             Integrator::Rodas4 { .. } => "rodas4",
+            Integrator::Rodas3 { .. } => "rodas3",
             Integrator::Exact { .. } => "exact",
             Integrator::Newmark { .. } => "newmark",
         }
@@ -83,6 +90,7 @@ impl Integrator {
             "rk4" => Integrator::Rk4 { dt_s: dt_s.unwrap_or(1e-3) },
             "dopri5" => Integrator::Dopri5 { rtol: rtol.unwrap_or(1e-6) },
             "rodas4" => Integrator::Rodas4 { rtol: rtol.unwrap_or(1e-6) },
+            "rodas3" => Integrator::Rodas3 { rtol: rtol.unwrap_or(1e-6) },
             "exact" => Integrator::Exact { max_step_s },
             "newmark" => Integrator::Newmark { dt_s: dt_s.unwrap_or(1e-3) },
             other => {
@@ -171,15 +179,18 @@ fn ode<const N: usize, M: OdeModel<N>, L: ExactLoad, S: Sink>(
         Integrator::Rodas4 { rtol } => {
             rodas4(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
         }
+        Integrator::Rodas3 { rtol } => {
+            rodas3(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+        }
         other => {
             return Err(SolveError::Unsupported {
                 integrator: other.name(),
                 model: model.kind().as_str(),
-                why: "not a Runge-Kutta method; use rk4, dopri5 or rodas4",
+                why: "not a Runge-Kutta method; use rk4, dopri5, rodas3 or rodas4",
             });
         }
     };
-    Ok(RunStats { work: run.work, energy: model.energy(&run.state) })
+    Ok(RunStats { work: run.work, energy: run.energy })
 }
 
 fn dispatch<L: ExactLoad, S: Sink>(
