@@ -170,7 +170,14 @@ impl OdeModel<2> for FrictionOnlyOde {
         [0.0, self.fr.inv_m]
     }
     fn observe(&self, t: f64, y: &[f64; 2]) -> Observation {
-        Observation { t, disp: y[0], vel: y[1], damper_force: self.friction(y[1]), slip: y[0], dissipated: 0.0 }
+        Observation {
+            t,
+            disp: y[0],
+            vel: y[1],
+            damper_force: self.friction(y[1]),
+            slip: y[0],
+            dissipated: 0.0,
+        }
     }
     #[inline]
     fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
@@ -318,7 +325,14 @@ impl OdeModel<3> for AssemblySlipRateOde {
     }
     fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
         let fd = self.force(y[2]);
-        Observation { t, disp: y[0], vel: y[1], damper_force: fd, slip: y[0] - fd / self.st.kb, dissipated: 0.0 }
+        Observation {
+            t,
+            disp: y[0],
+            vel: y[1],
+            damper_force: fd,
+            slip: y[0] - fd / self.st.kb,
+            dissipated: 0.0,
+        }
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
@@ -444,11 +458,7 @@ mod tests {
         check_jacobian(&fo.expect("valid"), [0.1, 0.03], -0.2);
         // u - u_p chosen so that |f_d| < f_s (inside the tan's principal branch).
         check_jacobian(&AssemblyOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 0.0], 0.2);
-        check_jacobian(
-            &AssemblySlipRateOde::new(&frame, &d).expect("valid"),
-            [0.1, 0.3, 2.5],
-            0.2,
-        );
+        check_jacobian(&AssemblySlipRateOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 2.5], 0.2);
         let ep = ElastoPlasticOde::new(&frame, &DamperSpec { kind: DamperKind::ElastoPlastic, ..d });
         let ep = ep.expect("valid");
         check_jacobian(&ep, [0.1, 0.3, 0.05], 0.2); // elastic phase

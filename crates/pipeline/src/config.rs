@@ -627,7 +627,9 @@ fn integ_json(models: &[(DamperKind, Integrator)]) -> Json {
             .map(|(k, i)| {
                 let settings = match i {
                     Integrator::Rk4 { dt_s } | Integrator::Newmark { dt_s } => json!({ "dt_s": dt_s }),
-                    Integrator::Dopri5 { rtol } | Integrator::Rodas4 { rtol } | Integrator::Rodas3 { rtol } => {
+                    Integrator::Dopri5 { rtol }
+                    | Integrator::Rodas4 { rtol }
+                    | Integrator::Rodas3 { rtol } => {
                         json!({ "rtol": rtol })
                     }
                     Integrator::Exact { max_step_s } => json!({ "max_step_s": max_step_s }),

@@ -274,9 +274,11 @@ fn rk4_is_fourth_order_on_the_smooth_friction_model_too() {
 fn adaptive_error_is_proportional_to_the_tolerance() {
     let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
     let (a, l) = (1.0, 1.7);
-    for make in
-        [|rtol| Integrator::Dopri5 { rtol }, |rtol| Integrator::Rodas4 { rtol }, |rtol| Integrator::Rodas3 { rtol }]
-    {
+    for make in [
+        |rtol| Integrator::Dopri5 { rtol },
+        |rtol| Integrator::Rodas4 { rtol },
+        |rtol| Integrator::Rodas3 { rtol },
+    ] {
         let errs: Vec<f64> = [1e-5, 1e-7, 1e-9]
             .iter()
             .map(|&rtol| {
