@@ -1,11 +1,48 @@
-//! `cargo xtask archive`: (written with the orchestration issue).
+//! `cargo xtask archive [--verify FILE]`: pack the current results for publication.
 
 use crate::orchestrate::Context;
+use pipeline::archive::{ArchiveManifest, create};
+use serde_json::json;
+use std::process::Command;
 
-pub fn create(_ctx: &Context) -> anyhow::Result<()> {
-    anyhow::bail!("archive is not implemented yet")
+fn output(cmd: &str, args: &[&str], dir: &std::path::Path) -> Option<String> {
+    let out = Command::new(cmd).args(args).current_dir(dir).output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
-pub fn verify(_file: &std::path::Path) -> anyhow::Result<()> {
-    anyhow::bail!("archive --verify is not implemented yet")
+pub fn create_archive(ctx: &Context) -> anyhow::Result<()> {
+    let plan = ctx.plan()?;
+    let rev = output("git", &["rev-parse", "HEAD"], &ctx.root).unwrap_or_else(|| "unknown".into());
+    let dirty = output("git", &["status", "--porcelain"], &ctx.root).is_some_and(|s| !s.is_empty());
+    let short: String = rev.chars().take(10).collect();
+    let manifest = ArchiveManifest {
+        created_utc: pipeline::time::now_utc(),
+        git_revision: rev,
+        git_dirty: dirty,
+        config: plan.all_params(),
+        tools: json!({
+            "rustc": output("rustc", &["--version"], &ctx.root),
+            "cargo": output("cargo", &["--version"], &ctx.root),
+            "fdamp": env!("CARGO_PKG_VERSION"),
+        }),
+        synthetic: false,
+        files: vec![],
+    };
+    let tag = if dirty { format!("{short}-dirty") } else { short };
+    let path = create(&ctx.results, &ctx.results.join("archive"), &tag, manifest)?;
+    println!("{} (verified)", path.display());
+    Ok(())
+}
+
+pub fn verify(file: &std::path::Path) -> anyhow::Result<()> {
+    let m = pipeline::archive::verify(file)?;
+    println!(
+        "{}: {} files verified; git {}{}; {}",
+        file.display(),
+        m.files.len(),
+        m.git_revision,
+        if m.git_dirty { " (dirty tree)" } else { "" },
+        if m.synthetic { "SYNTHETIC records" } else { "real records" }
+    );
+    Ok(())
 }

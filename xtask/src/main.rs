@@ -67,7 +67,7 @@ fn main() -> ExitCode {
         Command::Reproduce { force } => ctx.reproduce(force),
         Command::Stage { name, force } => ctx.stage(&name, force),
         Command::Status => ctx.status(),
-        Command::Archive { verify: None } => archive::create(&ctx),
+        Command::Archive { verify: None } => archive::create_archive(&ctx),
         Command::Archive { verify: Some(f) } => archive::verify(&f),
         Command::Bench => orchestrate::bench(&ctx),
     };

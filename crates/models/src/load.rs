@@ -56,6 +56,7 @@ impl Load for Harmonic {
 pub struct GroundMotion<'a> {
     mass_kg: f64,
     dt_s: f64,
+    inv_dt: f64,
     accel_mps2: &'a [f64],
 }
 
@@ -74,7 +75,7 @@ impl<'a> GroundMotion<'a> {
                 problem: format!("sample {i} is {} (not finite)", accel_mps2[i]),
             });
         }
-        Ok(Self { mass_kg, dt_s, accel_mps2 })
+        Ok(Self { mass_kg, dt_s, inv_dt: 1.0 / dt_s, accel_mps2 })
     }
     /// Sample interval, s.
     pub fn dt(&self) -> f64 {
@@ -100,7 +101,7 @@ impl<'a> GroundMotion<'a> {
 
     #[inline]
     fn segment(&self, t: f64) -> (usize, f64) {
-        let x = (t / self.dt_s).max(0.0);
+        let x = (t * self.inv_dt).max(0.0);
         let i = x.floor();
         (i as usize, x - i)
     }
@@ -123,7 +124,7 @@ impl Load for GroundMotion<'_> {
         if i + 1 >= self.accel_mps2.len() {
             return 0.0;
         }
-        -self.mass_kg * (self.accel_mps2[i + 1] - self.accel_mps2[i]) / self.dt_s
+        -self.mass_kg * (self.accel_mps2[i + 1] - self.accel_mps2[i]) * self.inv_dt
     }
     #[inline]
     fn next_breakpoint(&self, t: f64) -> f64 {

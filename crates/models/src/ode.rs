@@ -197,12 +197,19 @@ struct Staging {
     kb: f64,
     f_s: f64,
     alpha: f64,
+    inv_alpha: f64,
 }
 
 impl Staging {
     fn new(frame: &Frame, damper: &DamperSpec) -> Result<Self, ModelError> {
         damper.validate()?;
-        Ok(Self { kb: damper.brace_stiffness(frame), f_s: damper.slip_force_n, alpha: damper.alpha_s_per_m })
+        let alpha = damper.alpha_s_per_m;
+        Ok(Self {
+            kb: damper.brace_stiffness(frame),
+            f_s: damper.slip_force_n,
+            alpha,
+            inv_alpha: 1.0 / alpha,
+        })
     }
     #[inline]
     fn strain(&self, fr: &FrameConsts, u: f64, fd: f64) -> f64 {
@@ -246,7 +253,7 @@ impl OdeModel<3> for AssemblyOde {
     }
     fn jacobian(&self, y: &[f64; 3], _f: f64) -> [[f64; 3]; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let Staging { kb, f_s, alpha } = self.st;
+        let Staging { kb, f_s, alpha, .. } = self.st;
         let th = FRAC_PI_2 * kb * (y[0] - y[2]) / f_s;
         let sec2 = 1.0 + th.tan() * th.tan();
         let dvp_du = sec2 * FRAC_PI_2 * kb / (f_s * alpha);
@@ -306,7 +313,7 @@ impl OdeModel<3> for AssemblySlipRateOde {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (u, v, s) = (y[0], y[1], y[2]);
         let fd = self.force(s);
-        [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s / self.st.alpha)]
+        [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)]
     }
     fn jacobian(&self, y: &[f64; 3], _f: f64) -> [[f64; 3]; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
@@ -336,7 +343,7 @@ impl OdeModel<3> for AssemblySlipRateOde {
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
-        self.fr.frame_powers(y[1], f, self.force(y[2]) * y[2] / self.st.alpha)
+        self.fr.frame_powers(y[1], f, self.force(y[2]) * y[2] * self.st.inv_alpha)
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.force(y[2])))

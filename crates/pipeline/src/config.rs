@@ -518,31 +518,37 @@ impl RawConfig {
             }
             Ok(g)
         };
-        let models = |key: &str, names: &[String], settings: &BTreeMap<String, RawIntegrator>| {
-            let mut out = Vec::new();
-            if names.is_empty() {
-                return Err(bad(key, "no models: name at least one".into()));
-            }
-            for (i, n) in names.iter().enumerate() {
-                let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
-                out.push((kind, Integrator::default_for(kind)));
-            }
-            let ikey = key.replace("models", "integrators");
-            for (name, raw) in settings {
-                let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
-                let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
-                    .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
-                for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)] {
-                    if let Some(v) = v {
-                        positive(&format!("{ikey}.{name}.{key_s}"), v)?;
+        let models =
+            |key: &str, names: &[String], settings: &BTreeMap<String, RawIntegrator>, rtol: Option<f64>| {
+                let mut out = Vec::new();
+                if names.is_empty() {
+                    return Err(bad(key, "no models: name at least one".into()));
+                }
+                for (i, n) in names.iter().enumerate() {
+                    let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
+                    let integ = match (Integrator::default_for(kind), rtol) {
+                        (Integrator::Rodas4 { rtol: r }, Some(t)) => Integrator::Rodas4 { rtol: r.min(t) },
+                        (i, _) => i,
+                    };
+                    out.push((kind, integ));
+                }
+                let ikey = key.replace("models", "integrators");
+                for (name, raw) in settings {
+                    let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
+                    let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
+                        .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
+                    for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)]
+                    {
+                        if let Some(v) = v {
+                            positive(&format!("{ikey}.{name}.{key_s}"), v)?;
+                        }
+                    }
+                    for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
+                        slot.1 = integ;
                     }
                 }
-                for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
-                    slot.1 = integ;
-                }
-            }
-            Ok(out)
-        };
+                Ok(out)
+            };
         let v = &self.validation;
         let validation = ValidationPlan {
             omega_rad_s: positive("validation.omega_rad_s", v.omega_rad_s)?,
@@ -551,7 +557,7 @@ impl RawConfig {
             force_amplitude_n: positive("validation.force_amplitude_n", v.force_amplitude_n)?,
             forcing_rad_s: positive("validation.forcing_rad_s", v.forcing_rad_s)?,
             t_end_s: positive("validation.t_end_s", v.t_end_s)?,
-            models: models("validation.models", &v.models, &v.integrators)?,
+            models: models("validation.models", &v.models, &v.integrators, None)?,
             output_interval_s: if v.output_interval_s >= 0.0 {
                 v.output_interval_s
             } else {
@@ -572,7 +578,8 @@ impl RawConfig {
             beta: grid("frequency_response.beta", &f.beta)?,
             gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
             tau: grid("frequency_response.tau", &f.tau)?,
-            models: models("frequency_response.models", &f.models, &f.integrators)?,
+            // the integrator's noise must sit well below the steady-state test's tolerance
+            models: models("frequency_response.models", &f.models, &f.integrators, Some(st.rel_tol))?,
             steady: SteadyPlan {
                 rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
                 window_cycles: st.window_cycles,
@@ -585,7 +592,7 @@ impl RawConfig {
             periods_s: grid("spectra.periods_s", &s.periods_s)?,
             gamma2: grid("spectra.gamma2", &s.gamma2)?,
             tau: grid("spectra.tau", &s.tau)?,
-            models: models("spectra.models", &s.models, &s.integrators)?,
+            models: models("spectra.models", &s.models, &s.integrators, None)?,
             max_step_fraction: match s.max_step_fraction {
                 x if x > 0.0 && x <= 0.5 => x,
                 x => return Err(bad("spectra.max_step_fraction", format!("{x} must be in (0, 0.5]"))),
@@ -722,7 +729,12 @@ mod tests {
         assert_eq!(p.spectra.gamma2, PAPER_GAMMA2.to_vec());
         assert_eq!(p.motions.dir, Path::new("dir/ground_motions"));
         assert_eq!(p.validation.models.len(), 4);
-        assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-6 }));
+        assert_eq!(
+            p.frequency_response.models[0].1,
+            Integrator::Rodas4 { rtol: 1e-6 },
+            "tied to steady.rel_tol"
+        );
+        assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-4 }));
     }
 
     #[test]

@@ -13,11 +13,13 @@
 //! cheap to build (no polars, no rayon) so that `xtask` can decide what is stale without
 //! building the numerics.
 
+pub mod archive;
 mod commit;
 mod config;
 pub mod fingerprint;
 mod grid;
 mod manifest;
+pub mod orchestrate;
 mod stage;
 pub mod status;
 pub mod time;

@@ -7,6 +7,8 @@
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Lu<const N: usize> {
     lu: [[f64; N]; N],
+    /// 1 / U_ii: back substitution multiplies (divisions would sit on its critical path)
+    inv_diag: [f64; N],
     perm: [usize; N],
 }
 
@@ -44,7 +46,11 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Some(Self { lu: a, perm })
+        let mut inv_diag = [0.0; N];
+        for i in 0..N {
+            inv_diag[i] = 1.0 / a[i][i];
+        }
+        Some(Self { lu: a, inv_diag, perm })
     }
 
     /// Solve `A x = b`.
@@ -65,7 +71,7 @@ impl<const N: usize> Lu<N> {
             for j in i + 1..N {
                 s -= self.lu[i][j] * x[j];
             }
-            x[i] = s / self.lu[i][i];
+            x[i] = s * self.inv_diag[i];
         }
         x
     }

@@ -35,6 +35,8 @@ struct EnergySum {
     input: f64,
     viscous: f64,
     damper: f64,
+    /// the powers at the end of the last step: the start of the next
+    last: Option<Powers>,
 }
 
 impl EnergySum {
@@ -53,8 +55,9 @@ impl EnergySum {
         for i in 0..N {
             ym[i] = 0.5 * (y0[i] + y1[i]) + 0.125 * h * (f0[i] - f1[i]);
         }
-        let (a, b, c): (Powers, Powers, Powers) =
-            (model.powers(y0, p0), model.powers(&ym, pm), model.powers(y1, p1));
+        let a = self.last.unwrap_or_else(|| model.powers(y0, p0));
+        let (b, c) = (model.powers(&ym, pm), model.powers(y1, p1));
+        self.last = Some(c);
         let w = h / 6.0;
         self.input += w * (a.input + 4.0 * b.input + c.input);
         self.viscous += w * (a.viscous + 4.0 * b.viscous + c.viscous);
@@ -181,6 +184,8 @@ struct Controller<const N: usize> {
     reference: [f64; N],
     /// 1 / (error order)
     inv_order: f64,
+    /// the error order, when it is a whole number
+    order: u32,
     rejected_last: bool,
 }
 
@@ -190,7 +195,8 @@ impl<const N: usize> Controller<N> {
         for (i, r) in reference.iter_mut().enumerate() {
             *r = model.abs_floor(i);
         }
-        Self { cfg, reference, inv_order: 1.0 / error_order, rejected_last: false }
+        let order = if error_order.fract() == 0.0 { error_order as u32 } else { 0 };
+        Self { cfg, reference, inv_order: 1.0 / error_order, order, rejected_last: false }
     }
 
     /// RMS of err_i / (rtol · max(|y_i|, |y1_i|, reference_i)).
@@ -213,7 +219,13 @@ impl<const N: usize> Controller<N> {
     /// Next step after an attempt with error norm `e` (accepted iff e ≤ 1).
     fn propose(&mut self, h: f64, e: f64) -> f64 {
         let e = e.max(1e-10);
-        let mut fac = (0.9 * e.powf(-self.inv_order)).clamp(0.2, 5.0);
+        // e^(−1/q); the common orders without `powf` (a measurable share of a cheap step)
+        let root = match self.order {
+            4 => 1.0 / e.sqrt().sqrt(),
+            3 => 1.0 / e.cbrt(),
+            _ => e.powf(-self.inv_order),
+        };
+        let mut fac = (0.9 * root).clamp(0.2, 5.0);
         if e > 1.0 {
             self.rejected_last = true;
             fac = fac.min(0.9);
@@ -544,12 +556,13 @@ fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>
             if hh <= 1e-14 * t.abs().max(1.0) {
                 return Err(SolveError::StepUnderflow { t, h: hh });
             }
+            let inv_h = 1.0 / hh;
             let mut g = [[0.0; N]; N];
             for i in 0..N {
                 for j in 0..N {
                     g[i][j] = -jac[i][j];
                 }
-                g[i][i] += 1.0 / (hh * tab.gamma);
+                g[i][i] += inv_h / tab.gamma;
             }
             work.lu_decompositions += 1;
             let Some(lu) = Lu::factor(g) else {
@@ -576,7 +589,7 @@ fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>
                 }
                 let mut b = fs;
                 for (j, kj) in k.iter().enumerate().take(s) {
-                    let c = tab.c[s][j] / hh;
+                    let c = tab.c[s][j] * inv_h;
                     if c != 0.0 {
                         for i in 0..N {
                             b[i] += c * kj[i];

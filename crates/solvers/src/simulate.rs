@@ -66,14 +66,17 @@ impl Integrator {
         }
     }
 
-    /// The accurate default for a model: exact where the model is piecewise linear, RODAS4
-    /// (rtol 1e-6) for the regularised ones.
+    /// The accurate default for a model: exact where the model is piecewise linear, RODAS4 for
+    /// the regularised ones. Its rtol 1e-4 is relative to each state's running maximum, which
+    /// puts peak errors near 1e-5 (measured 1.9e-5 on RSN77 at T = 0.5 s, 7e-7 on the
+    /// validation case; `tests/efficiency.rs`), at little more cost than the record's kinks
+    /// impose anyway.
     pub fn default_for(kind: DamperKind) -> Integrator {
         match kind {
             DamperKind::Elastic | DamperKind::ElastoPlastic | DamperKind::Coulomb => {
                 Integrator::Exact { max_step_s: None }
             }
-            DamperKind::FrictionOnly | DamperKind::DamperAssembly => Integrator::Rodas4 { rtol: 1e-6 },
+            DamperKind::FrictionOnly | DamperKind::DamperAssembly => Integrator::Rodas4 { rtol: 1e-4 },
         }
     }
 

@@ -22,6 +22,8 @@
 //!   the record's 4171 kinks at ≥ 6 evaluations a step, so 25 026 is its floor and 7.3× the best
 //!   ratio possible here, while RK4 is already stable at 11 steps per sample.
 //! - damper_assembly, α = 1000: RK4 needs dt = 8e-5 s (2.1e6), RODAS4 rtol 5e-5 (3.8e4): 55×.
+//! - RODAS3 (three evaluations a step) is reliable from rtol 1e-4 at α = 100 with 18 494
+//!   evaluations: 9.9× fewer than RK4, at the 10× up to a rounding; 75× at α = 1000.
 
 mod common;
 
@@ -54,7 +56,7 @@ fn run(rec: &Record, kind: DamperKind, alpha: f64, integrator: Integrator, refer
     let mut sink = PeakSink::default();
     let setting = match integrator {
         Integrator::Rk4 { dt_s } => dt_s,
-        Integrator::Rodas4 { rtol } => rtol,
+        Integrator::Rodas4 { rtol } | Integrator::Rodas3 { rtol } => rtol,
         _ => f64::NAN,
     };
     match simulate(&case(rec, d, integrator), &mut sink) {
@@ -148,7 +150,7 @@ fn elasto_plastic_rk4_needs_500_steps_a_sample_where_exact_needs_one() {
 
 /// RK4 (paper's form) and RODAS4 (slip-rate form) on damper_assembly at `alpha` against RODAS4
 /// at rtol 1e-10: the reliable settings and their force evaluations.
-fn assembly_search(rec: &Record, alpha: f64, finest_divisor: u32) -> (Vec<Row>, Vec<Row>) {
+fn assembly_search(rec: &Record, alpha: f64, finest_divisor: u32) -> (Vec<Row>, Vec<Row>, Vec<Row>) {
     let kind = DamperKind::DamperAssembly;
     let reference = run(rec, kind, alpha, Integrator::Rodas4 { rtol: 1e-10 }, 1.0).peak_m;
     let rk4: Vec<Row> = RK4_DIVISORS
@@ -163,7 +165,10 @@ fn assembly_search(rec: &Record, alpha: f64, finest_divisor: u32) -> (Vec<Row>, 
         &rk4,
     );
     print_table("", &rodas);
-    (rk4, rodas)
+    let rodas3: Vec<Row> =
+        RTOLS.iter().map(|&rtol| run(rec, kind, alpha, Integrator::Rodas3 { rtol }, reference)).collect();
+    print_table("", &rodas3);
+    (rk4, rodas, rodas3)
 }
 
 #[test]
@@ -171,8 +176,17 @@ fn rodas4_needs_fewer_force_evaluations_than_rk4_on_the_assembly() {
     let rec = record();
     let samples = rec.accel_mps2.len() as u64;
     let mut ratios = Vec::new();
+    let mut ratios3 = Vec::new();
     for (alpha, finest) in [(100.0, 100), (1000.0, 200)] {
-        let (rk4, rodas) = assembly_search(&rec, alpha, finest);
+        let (rk4, rodas, rodas3) = assembly_search(&rec, alpha, finest);
+        let c = reliable(&rodas3).expect("RODAS3 meets 1e-4 at its finest tolerance");
+        let ratio3 = evals(reliable(&rk4).expect("RK4")) as f64 / evals(c) as f64;
+        println!(
+            "α = {alpha}: RODAS3 reliable from rtol {:.0e} ({}): {ratio3:.1}× fewer than RK4",
+            c.setting,
+            evals(c)
+        );
+        ratios3.push(ratio3);
         let a = reliable(&rk4).expect("RK4 meets 1e-4 at its finest step");
         let b = reliable(&rodas).expect("RODAS4 meets 1e-4 at its finest tolerance");
         let ratio = evals(a) as f64 / evals(b) as f64;
@@ -195,5 +209,7 @@ fn rodas4_needs_fewer_force_evaluations_than_rk4_on_the_assembly() {
         assert!(ratio > 5.5, "α = 100: {ratio:.2}×");
         let (_, _, _, ratio) = ratios[1];
         assert!(ratio > 40.0, "α = 1000: {ratio:.2}×");
+        println!("RODAS3 ratios: {ratios3:?}");
+        assert!(ratios3[0] > 9.5 && ratios3[1] > 60.0, "RODAS3: {ratios3:?}");
     }
 }

@@ -59,7 +59,8 @@ fn frequency_response_rows_that_never_slipped_are_the_stiffened_frame() {
 
 #[test]
 fn a_vanishing_slip_load_gives_the_bare_frame_and_high_beta_ignores_tau() {
-    let plan = freq_plan(vec![0.5, 10.0], vec![1.0], vec![1e-6, 0.02, 0.08, 0.14], &[DamperKind::ElastoPlastic]);
+    let plan =
+        freq_plan(vec![0.5, 10.0], vec![1.0], vec![1e-6, 0.02, 0.08, 0.14], &[DamperKind::ElastoPlastic]);
     let r = frequency_response(&plan, &physics());
     let row = |tau: f64, beta: f64| {
         r.rows.iter().map(|(_, x)| x).find(|x| x.tau == tau && x.beta == beta).expect("row").normalized
@@ -76,7 +77,12 @@ fn a_vanishing_slip_load_gives_the_bare_frame_and_high_beta_ignores_tau() {
 
 #[test]
 fn results_do_not_depend_on_the_thread_count() {
-    let plan = freq_plan(vec![0.4, 1.0, 3.0], vec![0.5, 1.0], vec![0.04, 0.1], &[DamperKind::ElastoPlastic, DamperKind::FrictionOnly]);
+    let plan = freq_plan(
+        vec![0.4, 1.0, 3.0],
+        vec![0.5, 1.0],
+        vec![0.04, 0.1],
+        &[DamperKind::ElastoPlastic, DamperKind::FrictionOnly],
+    );
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
     let a = one.install(|| frequency_response(&plan, &physics()));
     let b = frequency_response(&plan, &physics());
@@ -114,7 +120,8 @@ fn spectra_rows_that_never_slipped_are_the_stiffened_frame_and_tau_to_zero_is_ba
             no_slip += 1;
             // the stiffened frame: period T/√(1+γ²), damping ξ/√(1+γ²), from the NJ spectrum
             let s = (1.0 + row.gamma2).sqrt();
-            let opts = SpectrumOptions { xi: 0.05 / s, max_step_fraction: 0.1, peak: PeakReading::Continuous };
+            let opts =
+                SpectrumOptions { xi: 0.05 / s, max_step_fraction: 0.1, peak: PeakReading::Continuous };
             let stiff = elastic_peaks(&[row.period_s / s], dt, &acc, &opts)[0];
             assert!((row.peak_disp_m - stiff).abs() < 1e-9 * stiff, "{row:?}: stiffened {stiff}");
         }

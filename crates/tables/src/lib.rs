@@ -67,12 +67,19 @@ pub enum TableError {
     },
 }
 
-/// Named columns of equal length, in order.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// Named columns of equal length, in order. Equality compares names and values only (not the
+/// file a table was read from).
+#[derive(Clone, Debug, Default)]
 pub struct Table {
     names: Vec<String>,
     columns: Vec<Column>,
     origin: String,
+}
+
+impl PartialEq for Table {
+    fn eq(&self, other: &Self) -> bool {
+        self.names == other.names && self.columns == other.columns
+    }
 }
 
 impl Table {

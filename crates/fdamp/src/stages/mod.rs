@@ -5,6 +5,7 @@
 
 mod frequency_response;
 mod motions;
+mod report;
 mod spectra;
 mod tables_out;
 mod validation;
@@ -71,7 +72,7 @@ pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
         Stage::Validation => validation::run(&plan, commit.dir()),
         Stage::FrequencyResponse => frequency_response::run(&plan, commit.dir()),
         Stage::Spectra => spectra::run(&plan, &args.results, commit.dir()),
-        other => bail!("stage {other} is not implemented yet"),
+        Stage::Report => report::run(&plan, &args.results, commit.dir()),
     }
     .with_context(|| format!("stage {stage}"))?;
     if std::env::var(ABORT_HOOK).is_ok_and(|s| s == stage.name()) {

@@ -1,0 +1,144 @@
+//! Stage `report`: every figure of the paper as SVG and `report.html`, from the tables of the
+//! other stages. The drawing is the `report` crate's; this module reads the tables, states the
+//! parameters each figure came from, and gathers the provenance. All files are written flat
+//! into the stage directory (the stage commit hashes its top-level files only).
+
+use super::Outcome;
+use anyhow::{Context, Result};
+use models::DamperKind;
+use pipeline::{Manifest, Plan, Stage};
+use report::data::{FrequencyResponse, Motions, Spectra, Validation};
+use report::figures::{self, Figure};
+use report::page::{self, PageInput, Provenance, StageInfo};
+use serde_json::json;
+use solvers::Integrator;
+use std::path::Path;
+use std::process::Command;
+
+/// `friction_only rodas4, damper_assembly rodas4, …`
+fn integrators(models: &[(DamperKind, Integrator)]) -> String {
+    models.iter().map(|(k, i)| format!("{} {}", k.as_str(), i.name())).collect::<Vec<_>>().join(", ")
+}
+
+/// `git rev-parse --short HEAD` and `git status --porcelain` in the workspace, best effort.
+fn git(root: &Path) -> (String, Vec<String>) {
+    let run = |args: &[&str]| {
+        Command::new("git")
+            .arg("-C")
+            .arg(root)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
+    };
+    let rev = run(&["rev-parse", "--short", "HEAD"]).map(|s| s.trim().to_string()).filter(|s| !s.is_empty());
+    let status = run(&["status", "--porcelain"]).map(|s| s.lines().map(str::to_string).collect());
+    (rev.unwrap_or_else(|| "unknown".into()), status.unwrap_or_else(|| vec!["unknown".into()]))
+}
+
+pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
+    let dir = |s: Stage| results.join(s.name());
+    let read_err = |s: Stage| format!("reading the output of stage {s}");
+    let motions = Motions::read(&dir(Stage::Motions)).with_context(|| read_err(Stage::Motions))?;
+    let validation =
+        Validation::read(&dir(Stage::Validation)).with_context(|| read_err(Stage::Validation))?;
+    let frequency = FrequencyResponse::read(&dir(Stage::FrequencyResponse))
+        .with_context(|| read_err(Stage::FrequencyResponse))?;
+    let spectra = Spectra::read(&dir(Stage::Spectra)).with_context(|| read_err(Stage::Spectra))?;
+
+    let ph = &plan.physics;
+    let v = &plan.validation;
+    let fr = &plan.frequency_response;
+    let sp = &plan.spectra;
+    let rp = &plan.report;
+    let physics = format!("m = {} kg, ξ = {}, α = {} s/m", ph.mass_kg, ph.xi, ph.alpha_s_per_m);
+    let validation_setup = format!(
+        "ω = {} rad/s, {physics}, f_s = {} N, γ² = {}, f(t) = {} sin({} t) N, 0–{} s",
+        v.omega_rad_s, v.slip_force_n, v.gamma2, v.force_amplitude_n, v.forcing_rad_s, v.t_end_s
+    );
+    let frequency_setup = format!(
+        "f(t) = {} sin({} t) N, ω = λ/β, {physics}, f_s = τ m g (g = {} m/s²); {}",
+        fr.force_amplitude_n,
+        fr.forcing_rad_s,
+        ph.g_mps2,
+        integrators(&fr.models)
+    );
+    let spectra_setup = format!(
+        "records scaled to {} g PGA; {physics}, f_s = τ m g; {}",
+        plan.motions.target_pga_g,
+        integrators(&sp.models)
+    );
+    let motions_setup = format!("every record scaled to PGA = {} g", plan.motions.target_pga_g);
+
+    let mut figs: Vec<Figure> = vec![
+        figures::validation_histories(&validation, &validation_setup, out)?,
+        figures::hysteresis(&validation, &validation_setup, out)?,
+        figures::freq_response_tau(&frequency, rp.fig05_gamma2, &frequency_setup, out)?,
+        figures::freq_response_models(&frequency, &rp.fig06_gamma2, &rp.fig06_tau, &frequency_setup, out)?,
+        figures::ground_motions(&motions, &motions_setup, out)?,
+    ];
+    for (i, &g) in rp.spectra_gamma2.iter().enumerate() {
+        figs.push(figures::spectra(&spectra, i, g, &spectra_setup, out)?);
+    }
+
+    let mut notes: Vec<String> = Vec::new();
+    for n in figs.iter().flat_map(|f| &f.notes) {
+        if !notes.contains(n) {
+            notes.push(n.clone());
+        }
+    }
+    let mut stages = Vec::new();
+    for s in Stage::Report.upstream() {
+        let m = Manifest::read(results, *s)?.with_context(|| format!("stage {s} has no manifest"))?;
+        stages.push(StageInfo {
+            stage: m.stage,
+            fingerprint: m.fingerprint,
+            started_utc: m.started_utc,
+            wall_s: m.wall_s,
+            synthetic: m.synthetic,
+            inputs: m.inputs.into_iter().map(|f| (f.path, f.sha256)).collect(),
+            notes: m.notes,
+        });
+    }
+    let synthetic = stages.iter().any(|s| s.synthetic) || motions.synthetic() || spectra.synthetic();
+
+    let params = plan.all_params();
+    let (git_revision, git_status) = git(&super::workspace_root());
+    let provenance = Provenance {
+        git_revision,
+        git_status,
+        config_path: plan.config_path.display().to_string(),
+        config_hash: pipeline::sha256_hex(params.to_string().as_bytes()),
+        generated_utc: pipeline::time::now_utc(),
+        program_version: format!("fdamp {}", env!("CARGO_PKG_VERSION")),
+    };
+    let params_json = serde_json::to_string_pretty(&params)?;
+    let html = page::write(
+        &PageInput {
+            provenance: &provenance,
+            stages: &stages,
+            motions: &motions,
+            validation: &validation,
+            frequency: &frequency,
+            spectra: &spectra,
+            figures: &figs,
+            notes: &notes,
+            params_json: &params_json,
+        },
+        &out.join("report.html"),
+    )?;
+    if synthetic {
+        notes.push("figures 7 onwards are drawn from SYNTHETIC records".into());
+    }
+    let sizes: serde_json::Map<String, serde_json::Value> =
+        figs.iter().map(|f| (f.file.clone(), json!(f.svg.len()))).collect();
+    eprintln!("report: {} figures and report.html ({} KB)", figs.len(), html.len() / 1024);
+    Ok(Outcome {
+        synthetic,
+        notes,
+        summary: json!({ "figures": figs.iter().map(|f| f.file.clone()).collect::<Vec<_>>(),
+                         "svg_bytes": sizes, "html_bytes": html.len(),
+                         "config_hash": provenance.config_hash, "git_revision": provenance.git_revision }),
+    })
+}

@@ -1,0 +1,211 @@
+//! End to end: the pipeline on a small study in a temporary directory, through the `fdamp`
+//! binary and the same staleness logic `cargo xtask` uses. Checks the tables' columns and a few
+//! physically known values, incremental re-runs, recovery from an interrupted stage, thread-count
+//! independence, and archives.
+
+use pipeline::orchestrate::{Action, run_stages};
+use pipeline::{Plan, Stage};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+struct Study {
+    _dir: tempfile::TempDir,
+    base: PathBuf,
+    config: PathBuf,
+    results: PathBuf,
+}
+
+const CONFIG: &str = r#"
+# a small study for the end-to-end tests
+[motions]
+dir = "gm"
+records = ["A.AT2", "B.AT2", "MISSING.AT2"]
+
+[validation]
+t_end_s = 30.0
+
+[frequency_response]
+beta = [0.5, 1.0, 10.0]
+gamma2 = [0.5, 1.0]
+tau = [0.000001, 0.04, 0.1]
+steady = { rel_tol = 1e-6, window_cycles = 3, min_cycles = 10, max_cycles = 400 }
+
+[spectra]
+periods_s = [0.2, 1.0]
+gamma2 = [0.5]
+tau = [0.04, 3.0]
+
+[report]
+fig05_gamma2 = 1.0
+fig06_gamma2 = [0.5, 1.0]
+fig06_tau = [0.04, 0.1]
+spectra_gamma2 = [0.5]
+"#;
+
+fn write_record(path: &Path, seed: u64, pga: f64) {
+    let mut spec = motion::SyntheticSpec::preset_set()[0].clone();
+    spec.seed = seed;
+    spec.duration_s = 8.0;
+    spec.strong_end_s = 4.0;
+    spec.pga_g = pga;
+    let r = motion::synthesize(&spec);
+    std::fs::write(path, motion::write_at2(&r)).expect("write record");
+}
+
+fn study() -> Study {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let base = dir.path().to_path_buf();
+    std::fs::create_dir_all(base.join("gm")).expect("mkdir");
+    write_record(&base.join("gm/A.AT2"), 1, 0.5);
+    write_record(&base.join("gm/B.AT2"), 2, 0.2);
+    std::fs::write(base.join("study.toml"), CONFIG).expect("write config");
+    Study { config: base.join("study.toml"), results: base.join("results"), base, _dir: dir }
+}
+
+fn fdamp(s: &Study, stage: Stage, env: &[(&str, &str)]) -> Result<(), String> {
+    let out = Command::new(env!("CARGO_BIN_EXE_fdamp"))
+        .args(["stage", stage.name(), "--config"])
+        .arg(&s.config)
+        .arg("--results")
+        .arg(&s.results)
+        .envs(env.iter().copied())
+        .output()
+        .map_err(|e| e.to_string())?;
+    if out.status.success() { Ok(()) } else { Err(String::from_utf8_lossy(&out.stderr).into_owned()) }
+}
+
+/// `cargo xtask reproduce`, with the test build of fdamp: which stages ran.
+fn reproduce(s: &Study) -> Vec<Stage> {
+    let plan = Plan::load(&s.config).expect("config");
+    let mut runner = |st: Stage| fdamp(s, st, &[]);
+    let actions = run_stages(&plan, &s.results, &root(), &Stage::ALL, &[], &mut runner, &mut |_| {})
+        .unwrap_or_else(|e| panic!("{e}"));
+    actions.into_iter().filter(|(_, a)| matches!(a, Action::Ran(_))).map(|(st, _)| st).collect()
+}
+
+fn table(s: &Study, stage: &str, file: &str) -> tables::Table {
+    tables::read_parquet(&s.results.join(stage).join(file), None).expect("table")
+}
+
+#[test]
+fn the_study_runs_and_reruns_only_what_changed() {
+    let s = study();
+    assert_eq!(reproduce(&s), Stage::ALL.to_vec(), "a fresh study runs every stage");
+
+    // --- tables: columns are a contract; a few values physics fixes
+    let summary = table(&s, "motions", "summary.parquet");
+    assert_eq!(summary.strs("record").expect("col"), &["A", "B"], "listed records present, in order");
+    assert!(summary.bools("synthetic").expect("col").iter().all(|x| !x), "read from files: not synthetic");
+    for col in ["npts", "dt_s", "duration_s", "pga_g", "scale_factor", "sha256", "source_file"] {
+        assert!(summary.names().iter().any(|n| n == col), "summary.parquet lacks {col}");
+    }
+    let m = pipeline::Manifest::read(&s.results, Stage::Motions).expect("readable").expect("present");
+    assert!(m.notes.iter().any(|n| n.contains("MISSING.AT2")), "the missing record is named: {:?}", m.notes);
+    let h = table(&s, "validation", "histories.parquet");
+    for col in ["model", "t_s", "disp_m", "vel_mps", "damper_force_n", "slip_disp_m"] {
+        h.f64s(col).map(|_| ()).or_else(|_| h.strs(col).map(|_| ())).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let fr = table(&s, "frequency_response", "response.parquet");
+    let (models, tau, beta, norm) = (
+        fr.strs("model").expect("col"),
+        fr.f64s("tau").expect("col"),
+        fr.f64s("beta").expect("col"),
+        fr.f64s("normalized").expect("col"),
+    );
+    assert_eq!(fr.rows(), 3 * 2 * 3 * 3, "every model, gamma2, tau, beta");
+    for i in 0..fr.rows() {
+        if tau[i] < 1e-5 {
+            assert!(
+                (norm[i] - 1.0).abs() < 2e-3,
+                "tau -> 0 is the bare frame: {} at beta {}",
+                norm[i],
+                beta[i]
+            );
+        }
+        assert!(norm[i].is_finite() && norm[i] > 0.0);
+    }
+    assert!(models.iter().any(|m| m == "friction_only"));
+    let sp = table(&s, "spectra", "spectra.parquet");
+    assert_eq!(sp.rows(), 2 * 2 * 2 * 2, "records x models x tau x periods (one gamma2)");
+    let (tau, slips, norm) = (
+        sp.f64s("tau").expect("col"),
+        sp.i64s("slip_count").expect("col"),
+        sp.f64s("normalized").expect("col"),
+    );
+    for i in 0..sp.rows() {
+        if tau[i] == 3.0 {
+            // (that such rows equal the stiffened linear frame is checked in sweep/tests/studies.rs)
+            assert_eq!(slips[i], 0, "tau = 3 never slips under 0.36 g");
+        }
+        assert!(norm[i].is_finite() && norm[i] > 0.0);
+    }
+    for st in ["validation", "frequency_response", "spectra"] {
+        assert_eq!(table(&s, st, "failures.parquet").names(), &["case_index", "case", "error"]);
+    }
+    for fig in ["fig03_validation_histories.svg", "fig05_freq_response_tau.svg", "report.html"] {
+        assert!(s.results.join("report").join(fig).is_file(), "report/{fig} missing");
+    }
+
+    // --- incrementality
+    assert!(reproduce(&s).is_empty(), "a second run does nothing");
+    let text = std::fs::read_to_string(&s.config).expect("read");
+    std::fs::write(&s.config, format!("# an edited comment\n{text}")).expect("write");
+    assert!(reproduce(&s).is_empty(), "comments are not parameters");
+    std::fs::write(&s.config, text.replace("tau = [0.04, 3.0]", "tau = [0.05, 3.0]")).expect("write");
+    assert_eq!(reproduce(&s), vec![Stage::Spectra, Stage::Report], "a [spectra] value");
+    write_record(&s.base.join("gm/B.AT2"), 3, 0.2);
+    assert_eq!(reproduce(&s), vec![Stage::Motions, Stage::Spectra, Stage::Report], "an input record");
+    std::fs::remove_file(s.results.join("validation/histories.parquet")).expect("rm");
+    // the re-run writes identical tables, so the report downstream stays fresh
+    assert_eq!(reproduce(&s), vec![Stage::Validation], "a deleted output");
+
+    // --- an interrupted stage: dirty afterwards, then completes with the same tables
+    let before = std::fs::read(s.results.join("spectra/spectra.parquet")).expect("read");
+    let e = fdamp(&s, Stage::Spectra, &[("FDAMP_TEST_ABORT_BEFORE_COMMIT", "spectra")]);
+    assert!(e.is_err(), "the hook aborts the stage");
+    assert!(pipeline::Manifest::read(&s.results, Stage::Spectra).expect("readable").is_none());
+    assert!(s.results.join("spectra/spectra.parquet").is_file(), "the old table is still whole");
+    assert_eq!(reproduce(&s), vec![Stage::Spectra], "only the interrupted stage re-runs");
+    assert_eq!(std::fs::read(s.results.join("spectra/spectra.parquet")).expect("read"), before);
+
+    // --- thread count does not change the tables
+    let one = Command::new(env!("CARGO_BIN_EXE_fdamp"))
+        .args(["stage", "frequency_response", "--config"])
+        .arg(&s.config)
+        .arg("--results")
+        .arg(s.base.join("results_1thread"))
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .expect("runs");
+    assert!(one.status.success(), "{}", String::from_utf8_lossy(&one.stderr));
+    let a = tables::read_parquet(&s.base.join("results_1thread/frequency_response/response.parquet"), None);
+    assert_eq!(a.expect("table"), table(&s, "frequency_response", "response.parquet"));
+
+    // --- archive: verifies, and a flipped byte is caught with the file named
+    let manifest = pipeline::archive::ArchiveManifest {
+        created_utc: pipeline::time::now_utc(),
+        git_revision: "test".into(),
+        git_dirty: false,
+        config: Plan::load(&s.config).expect("config").all_params(),
+        tools: serde_json::json!({}),
+        synthetic: false,
+        files: vec![],
+    };
+    let path =
+        pipeline::archive::create(&s.results, &s.base.join("archive"), "test", manifest).expect("archive");
+    let m = pipeline::archive::verify(&path).expect("verifies");
+    assert!(m.files.iter().any(|f| f.path == "spectra/spectra.parquet"));
+    let mut bytes = std::fs::read(&path).expect("read");
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x40;
+    std::fs::write(&path, &bytes).expect("write");
+    let e = pipeline::archive::verify(&path).expect_err("a flipped byte");
+    let msg = e.to_string();
+    let names_a_file =
+        m.files.iter().any(|f| msg.contains(&f.path)) || msg.contains(pipeline::archive::MANIFEST_NAME);
+    assert!(names_a_file, "the error names the file: {msg}");
+}

@@ -1,0 +1,306 @@
+//! Small synthetic tables, built in memory, in the stages' column layout; and SVG inspection
+//! helpers shared by the tests.
+
+#![allow(dead_code, clippy::unwrap_used)]
+
+use report::data::{FailedCase, FrequencyResponse, Motions, Spectra, Validation};
+use tables::{Column, Table};
+
+fn f(v: Vec<f64>) -> Column {
+    Column::F64(v)
+}
+fn s(v: Vec<&str>) -> Column {
+    Column::Str(v.into_iter().map(String::from).collect())
+}
+
+pub const VALIDATION_MODELS: [&str; 4] = ["friction_only", "damper_assembly", "elasto_plastic", "coulomb"];
+/// Samples per validation history (more than the 2000 drawn, to exercise the thinning).
+pub const HISTORY_POINTS: usize = 5000;
+
+pub fn validation(models: &[&str], failed: &[&str]) -> Validation {
+    let n = models.len();
+    let summary = Table::new()
+        .with("model", s(models.to_vec()))
+        .and_then(|t| t.with("integrator", s(vec!["rodas4"; n])))
+        .and_then(|t| t.with("peak_disp_m", f((0..n).map(|i| 1.0 + 0.01 * i as f64).collect())))
+        .and_then(|t| t.with("peak_time_s", f(vec![20.0; n])))
+        .and_then(|t| t.with("max_damper_force_n", f(vec![0.4; n])))
+        .and_then(|t| t.with("accumulated_slip_m", f(vec![12.0; n])))
+        .and_then(|t| t.with("dissipated_energy_j", f(vec![4.8; n])))
+        .and_then(|t| t.with("input_energy_j", f(vec![5.0; n])))
+        .and_then(|t| t.with("energy_residual", f(vec![1e-7; n])))
+        .and_then(|t| t.with("steps", Column::I64(vec![1000; n])))
+        .and_then(|t| t.with("rhs_evals", Column::I64(vec![6000; n])))
+        .unwrap();
+    let mut cols: [Vec<f64>; 6] = Default::default();
+    let mut model = Vec::new();
+    for (k, m) in models.iter().enumerate() {
+        for i in 0..HISTORY_POINTS {
+            let t = 100.0 * i as f64 / (HISTORY_POINTS - 1) as f64;
+            let u = (0.4 * t).sin() * (1.0 + 0.01 * k as f64);
+            let v = 0.4 * (0.4 * t).cos();
+            let force = 0.4 * (20.0 * v).atan() * 2.0 / std::f64::consts::PI;
+            model.push(*m);
+            for (c, x) in cols.iter_mut().zip([t, u, v, force, u - force / 100.0, 0.01 * t]) {
+                c.push(x);
+            }
+        }
+    }
+    let [t, u, v, fo, sl, e] = cols;
+    let hist = Table::new()
+        .with("model", s(model))
+        .and_then(|x| x.with("t_s", f(t)))
+        .and_then(|x| x.with("disp_m", f(u)))
+        .and_then(|x| x.with("vel_mps", f(v)))
+        .and_then(|x| x.with("damper_force_n", f(fo)))
+        .and_then(|x| x.with("slip_disp_m", f(sl)))
+        .and_then(|x| x.with("dissipated_energy_j", f(e)))
+        .unwrap();
+    let failures = failed
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            FailedCase::new(i as i64, &format!("model {m}, integrator rk4"), "step size underflow at t = 3")
+        })
+        .collect();
+    Validation::from_tables(&summary, &hist, failures).unwrap()
+}
+
+pub const FR_MODELS: [&str; 3] = ["friction_only", "damper_assembly", "elasto_plastic"];
+pub const FR_GAMMA2: [f64; 3] = [0.5, 1.0, 2.0];
+pub const FR_TAU: [f64; 3] = [0.04, 0.1, 0.14];
+pub const FR_BETA: usize = 12;
+
+pub fn beta(i: usize) -> f64 {
+    0.05 * (200f64).powf(i as f64 / (FR_BETA - 1) as f64)
+}
+
+/// A frequency response with: one unconverged row (damper_assembly, γ² = 1, τ = 0.1, β index 3),
+/// one failed elasto_plastic case (γ² = 1, τ = 0.04, β index 7, no row), one failed
+/// friction_only case recorded for the first γ² only (τ = 0.1, β index 9, no rows for any γ²).
+pub fn frequency() -> FrequencyResponse {
+    let (mut m, mut i, mut g, mut t, mut b, mut n, mut sl, mut c) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for model in FR_MODELS {
+        for &gamma2 in &FR_GAMMA2 {
+            for &tau in &FR_TAU {
+                for k in 0..FR_BETA {
+                    if model == "elasto_plastic" && gamma2 == 1.0 && tau == 0.04 && k == 7 {
+                        continue;
+                    }
+                    if model == "friction_only" && tau == 0.1 && k == 9 {
+                        continue;
+                    }
+                    let be = beta(k);
+                    let peak = (1.0 + gamma2).sqrt();
+                    let v = 1.0 - 0.8 * (-((be.ln()).powi(2)) * 8.0).exp() * tau / 0.14
+                        + 0.9 * (-((be / peak).ln().powi(2)) * 10.0).exp();
+                    m.push(model);
+                    i.push(if model == "elasto_plastic" { "exact" } else { "rodas4" });
+                    g.push(gamma2);
+                    t.push(tau);
+                    b.push(be);
+                    n.push(v);
+                    sl.push(true);
+                    c.push(!(model == "damper_assembly" && gamma2 == 1.0 && tau == 0.1 && k == 3));
+                }
+            }
+        }
+    }
+    let table = Table::new()
+        .with("model", s(m))
+        .and_then(|x| x.with("integrator", s(i)))
+        .and_then(|x| x.with("gamma2", f(g)))
+        .and_then(|x| x.with("tau", f(t)))
+        .and_then(|x| x.with("beta", f(b)))
+        .and_then(|x| x.with("normalized", f(n)))
+        .and_then(|x| x.with("slipped", Column::Bool(sl)))
+        .and_then(|x| x.with("converged", Column::Bool(c)))
+        .unwrap();
+    let failures = vec![
+        FailedCase::new(
+            40,
+            &format!("model elasto_plastic, gamma2 1, tau 0.04, beta {}", beta(7)),
+            "step size underflow",
+        ),
+        FailedCase::new(
+            9,
+            &format!("model friction_only, gamma2 0.5, tau 0.1, beta {}", beta(9)),
+            "diverged",
+        ),
+    ];
+    FrequencyResponse::from_tables(&table, failures).unwrap()
+}
+
+pub const SP_RECORDS: [(&str, bool); 2] = [("RSN77_SFERN_PUL164", false), ("SYNTH2_NORTHR_ROCK", true)];
+pub const SP_GAMMA2: [f64; 2] = [0.25, 1.0];
+pub const SP_TAU: [f64; 2] = [0.02, 0.1];
+pub const SP_PERIODS: [f64; 6] = [0.05, 0.1, 0.25, 0.5, 1.0, 5.0];
+
+/// Spectra with one failed case: SYNTH2_NORTHR_ROCK, elasto_plastic, γ² = 1, τ = 0.1, T = 0.5 s.
+pub fn spectra() -> Spectra {
+    let (mut r, mut sy, mut m, mut i, mut g, mut t, mut p, mut n, mut sc) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (rec, syn) in SP_RECORDS {
+        for model in ["damper_assembly", "elasto_plastic"] {
+            for &gamma2 in &SP_GAMMA2 {
+                for &tau in &SP_TAU {
+                    for &period in &SP_PERIODS {
+                        if syn && model == "elasto_plastic" && gamma2 == 1.0 && tau == 0.1 && period == 0.5 {
+                            continue;
+                        }
+                        r.push(rec);
+                        sy.push(syn);
+                        m.push(model);
+                        i.push("exact");
+                        g.push(gamma2);
+                        t.push(tau);
+                        p.push(period);
+                        n.push(0.6 + 0.3 * (period * 3.0).sin() + tau);
+                        sc.push(3);
+                    }
+                }
+            }
+        }
+    }
+    let table = Table::new()
+        .with("record", s(r))
+        .and_then(|x| x.with("synthetic", Column::Bool(sy)))
+        .and_then(|x| x.with("model", s(m)))
+        .and_then(|x| x.with("integrator", s(i)))
+        .and_then(|x| x.with("gamma2", f(g)))
+        .and_then(|x| x.with("tau", f(t)))
+        .and_then(|x| x.with("period_s", f(p)))
+        .and_then(|x| x.with("normalized", f(n)))
+        .and_then(|x| x.with("slip_count", Column::I64(sc)))
+        .unwrap();
+    let failures = vec![FailedCase::new(
+        77,
+        "record SYNTH2_NORTHR_ROCK, model elasto_plastic, gamma2 1, tau 0.1, period 0.5 s",
+        "diverged",
+    )];
+    Spectra::from_tables(&table, failures).unwrap()
+}
+
+/// Two records: a real one of 3000 samples and a synthetic one of 8000 (thinned when drawn).
+pub fn motions() -> Motions {
+    let recs = [("RSN77_SFERN_PUL164", 3000usize, 0.01, false), ("SYNTH2_NORTHR_ROCK", 8000, 0.005, true)];
+    let summary = Table::new()
+        .with("record", s(recs.iter().map(|r| r.0).collect()))
+        .and_then(|x| {
+            x.with("source_file", s(vec!["ground_motions/RSN77_SFERN_PUL164.AT2", "synthetic:SYNTH2.AT2"]))
+        })
+        .and_then(|x| x.with("sha256", s(vec!["ab12", "cd34"])))
+        .and_then(|x| {
+            x.with(
+                "event",
+                s(vec![
+                    "San Fernando, 2/9/1971, Pacoima Dam (upper left abut), 164",
+                    "SYNTH2_NORTHR_ROCK, seed 1",
+                ]),
+            )
+        })
+        .and_then(|x| x.with("npts", Column::I64(recs.iter().map(|r| r.1 as i64).collect())))
+        .and_then(|x| x.with("dt_s", f(recs.iter().map(|r| r.2).collect())))
+        .and_then(|x| x.with("duration_s", f(recs.iter().map(|r| r.1 as f64 * r.2).collect())))
+        .and_then(|x| x.with("pga_g", f(vec![1.22, 0.43])))
+        .and_then(|x| x.with("peak_time_s", f(vec![7.7, 3.0])))
+        .and_then(|x| x.with("scale_factor", f(vec![0.295, 0.837])))
+        .and_then(|x| x.with("synthetic", Column::Bool(recs.iter().map(|r| r.3).collect())))
+        .unwrap();
+    let (mut r, mut t, mut a) = (vec![], vec![], vec![]);
+    for (name, n, dt, _) in recs {
+        for i in 0..n {
+            r.push(name);
+            t.push(i as f64 * dt);
+            a.push(3.5 * (i as f64 * 0.37).sin() * (-(i as f64 * dt - 5.0).powi(2) / 20.0).exp());
+        }
+    }
+    let series = Table::new()
+        .with("record", s(r))
+        .and_then(|x| x.with("t_s", f(t)))
+        .and_then(|x| x.with("accel_mps2", f(a)))
+        .unwrap();
+    Motions::from_tables(&summary, &series).unwrap()
+}
+
+// ---------------------------------------------------------------------------------- SVG
+
+/// A figure's panels (`<g class="panel">`).
+pub fn panels<'a>(doc: &'a roxmltree::Document<'a>) -> Vec<roxmltree::Node<'a, 'a>> {
+    doc.descendants().filter(|n| n.has_tag_name("g") && n.attribute("class") == Some("panel")).collect()
+}
+
+fn in_legend(n: roxmltree::Node<'_, '_>) -> bool {
+    n.ancestors().any(|a| a.attribute("class") == Some("legend"))
+}
+
+/// Axis, tick and frame lines are this colour; data curves never are.
+pub const AXIS: &str = "#3C3C3C";
+
+/// Data curves (polylines not in the legend and not axis lines) of a panel.
+pub fn curves<'a>(panel: roxmltree::Node<'a, 'a>) -> Vec<roxmltree::Node<'a, 'a>> {
+    panel
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("stroke") != Some(AXIS) && !in_legend(*n))
+        .collect()
+}
+
+/// Points of a polyline.
+pub fn point_count(polyline: roxmltree::Node<'_, '_>) -> usize {
+    polyline.attribute("points").unwrap_or("").split_whitespace().count()
+}
+
+/// Legend labels of a panel.
+pub fn legend_labels(panel: roxmltree::Node<'_, '_>) -> Vec<String> {
+    panel
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("legend"))
+        .flat_map(|l| l.descendants().filter(|n| n.has_tag_name("text")))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect()
+}
+
+/// Unconverged markers (hollow circles) of a panel, outside its legend.
+pub fn rings(panel: roxmltree::Node<'_, '_>) -> usize {
+    panel
+        .descendants()
+        .filter(|n| n.has_tag_name("circle") && n.attribute("fill") == Some("none") && !in_legend(*n))
+        .count()
+}
+
+/// Failed-case markers (filled triangles) of a panel, outside its legend.
+pub fn triangles(panel: roxmltree::Node<'_, '_>) -> usize {
+    panel.descendants().filter(|n| n.has_tag_name("polygon") && !in_legend(*n)).count()
+}
+
+/// Dashed reference lines of a panel.
+pub fn references<'a>(panel: roxmltree::Node<'a, 'a>) -> Vec<roxmltree::Node<'a, 'a>> {
+    panel.descendants().filter(|n| n.attribute("class") == Some("reference")).collect()
+}
+
+/// Every text of a node, trimmed.
+pub fn texts(node: roxmltree::Node<'_, '_>) -> Vec<String> {
+    node.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect()
+}
+
+/// The title of a panel (its `panel-title` lines joined).
+pub fn panel_title(panel: roxmltree::Node<'_, '_>) -> String {
+    panel
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("panel-title"))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The smallest font size of any text in the document, px.
+pub fn smallest_font(doc: &roxmltree::Document<'_>) -> f64 {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.attribute("font-size").and_then(|s| s.parse::<f64>().ok()))
+        .fold(f64::INFINITY, f64::min)
+}

@@ -1,0 +1,281 @@
+//! Every figure drawn from small in-memory tables and read back as XML: panel and curve
+//! counts, legends, axis titles, the reference line at normalised = 1, the markers of
+//! unconverged and failed points, synthetic labels, text sizes and file sizes.
+
+#![allow(clippy::unwrap_used)]
+
+mod common;
+
+use common::*;
+use report::figures::{self, Figure};
+
+fn parse(fig: &Figure) -> roxmltree::Document<'_> {
+    roxmltree::Document::parse(&fig.svg).unwrap_or_else(|e| panic!("{}: not XML: {e}", fig.file))
+}
+
+/// Checks every figure shares: written to disk as returned, readable text, bounded size.
+/// With `FDAMP_REPORT_KEEP_SVG=<dir>` the figures are also copied there, to look at.
+fn common_checks(fig: &Figure, dir: &std::path::Path) {
+    if let Ok(keep) = std::env::var("FDAMP_REPORT_KEEP_SVG") {
+        std::fs::create_dir_all(&keep).unwrap();
+        std::fs::write(std::path::Path::new(&keep).join(&fig.file), &fig.svg).unwrap();
+    }
+    let on_disk = std::fs::read_to_string(dir.join(&fig.file)).unwrap();
+    assert_eq!(on_disk, fig.svg, "{}: file differs from the returned SVG", fig.file);
+    let doc = parse(fig);
+    assert!(smallest_font(&doc) >= 12.0, "{}: text smaller than 12 px ({})", fig.file, smallest_font(&doc));
+    assert!(fig.svg.len() < 400_000, "{}: {} bytes", fig.file, fig.svg.len());
+    for p in panels(&doc) {
+        for c in curves(p) {
+            assert!(point_count(c) <= 2100, "{}: a curve of {} points", fig.file, point_count(c));
+        }
+        let declared: usize = p.attribute("data-curves").unwrap().parse().unwrap();
+        assert!(legend_labels(p).len() >= declared, "{}: legend shorter than the curves", fig.file);
+    }
+    assert!(!fig.caption.is_empty() && !fig.title.is_empty());
+}
+
+fn attr(p: roxmltree::Node<'_, '_>, name: &str) -> usize {
+    p.attribute(name).unwrap().parse().unwrap()
+}
+
+#[test]
+fn fig03_has_displacement_and_velocity_panels_per_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = validation(&VALIDATION_MODELS, &[]);
+    let fig = figures::validation_histories(&v, "ω = 1 rad/s", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig03_validation_histories.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2 * VALIDATION_MODELS.len());
+    for (i, p) in ps.iter().enumerate() {
+        let model = VALIDATION_MODELS[i / 2];
+        assert!(panel_title(*p).starts_with(model), "{}", panel_title(*p));
+        // the first model alone; the others with the first repeated for comparison
+        let n = if i < 2 { 1 } else { 2 };
+        assert_eq!(curves(*p).len(), n, "panel {i}");
+        assert_eq!(legend_labels(*p).len(), n);
+        let t = texts(*p);
+        assert!(t.iter().any(|s| s == "time t (s)"));
+        let y = if i % 2 == 0 { "displacement u (m)" } else { "velocity u̇ (m/s)" };
+        assert!(t.iter().any(|s| s == y), "{t:?}");
+        assert!(references(*p).is_empty());
+        // 5000 samples thinned to at most 2000 points
+        assert!(curves(*p).iter().all(|c| point_count(*c) <= 2002 && point_count(*c) > 1000));
+    }
+    assert!(texts(doc.root_element()).iter().any(|s| s == "ω = 1 rad/s"), "setup line under the title");
+}
+
+#[test]
+fn fig03_and_fig04_show_a_failed_model_as_a_message() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = validation(&["friction_only", "elasto_plastic"], &["damper_assembly"]);
+    let fig = figures::validation_histories(&v, "", dir.path()).unwrap();
+    let doc = parse(&fig);
+    assert_eq!(panels(&doc).len(), 6);
+    let msgs: Vec<_> = doc.descendants().filter(|n| n.attribute("class") == Some("message")).collect();
+    assert_eq!(msgs.len(), 2);
+    assert!(msgs[0].text().unwrap().contains("step size underflow"));
+    assert!(fig.notes.iter().any(|n| n.contains("damper_assembly failed")));
+    let fig = figures::hysteresis(&v, "", dir.path()).unwrap();
+    assert_eq!(panels(&parse(&fig)).len(), 6);
+}
+
+#[test]
+fn fig04_has_a_hysteresis_and_a_force_velocity_panel_per_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = validation(&VALIDATION_MODELS, &[]);
+    let fig = figures::hysteresis(&v, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig04_hysteresis.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2 * VALIDATION_MODELS.len());
+    for (i, p) in ps.iter().enumerate() {
+        let (row, col) = (i / VALIDATION_MODELS.len(), i % VALIDATION_MODELS.len());
+        assert!(panel_title(*p).starts_with(VALIDATION_MODELS[col]));
+        assert_eq!(curves(*p).len(), 1);
+        assert_eq!(legend_labels(*p).len(), 1);
+        assert!(legend_labels(*p)[0].contains("5000 samples"));
+        let t = texts(*p);
+        assert!(t.iter().any(|s| s == "damper force (N)"));
+        let x = if row == 0 { "displacement u (m)" } else { "velocity u̇ (m/s)" };
+        assert!(t.iter().any(|s| s == x), "{t:?}");
+    }
+}
+
+#[test]
+fn fig05_has_one_curve_per_tau_a_reference_line_and_the_markers() {
+    let dir = tempfile::tempdir().unwrap();
+    let fr = frequency();
+    let fig = figures::freq_response_tau(&fr, 1.0, "A = 1 N", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig05_freq_response_tau.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2);
+    assert!(panel_title(ps[0]).starts_with("damper_assembly"));
+    assert!(panel_title(ps[1]).starts_with("elasto_plastic"));
+    for p in &ps {
+        // a failed case inside a curve splits it in two
+        assert_eq!(curves(*p).len(), FR_TAU.len() + triangles(*p));
+        assert_eq!(attr(*p, "data-curves"), FR_TAU.len());
+        let labels = legend_labels(*p);
+        for t in FR_TAU {
+            assert!(labels.contains(&format!("τ = {t}")), "{labels:?}");
+        }
+        assert!(labels.contains(&"bare frame (= 1)".to_string()));
+        let t = texts(*p);
+        assert!(t.iter().any(|s| s == "frequency ratio β = λ/ω (−)"));
+        assert!(t.iter().any(|s| s == "normalised amplitude (−)"));
+        // log axis: 1-2-5 ticks
+        for tick in ["0.05", "0.1", "0.2", "0.5", "1", "2", "5", "10"] {
+            assert!(t.iter().any(|s| s == tick), "tick {tick} missing: {t:?}");
+        }
+        let r = references(*p);
+        assert_eq!(r.len(), 1);
+        assert!(r[0].attribute("stroke-dasharray").is_some());
+        assert_eq!(r[0].attribute("y1"), r[0].attribute("y2"));
+    }
+    // damper_assembly: one unconverged row (τ = 0.1, β index 3), drawn as a ring and explained
+    assert_eq!(rings(ps[0]), 1);
+    assert_eq!(attr(ps[0], "data-unconverged"), 1);
+    assert!(legend_labels(ps[0]).contains(&"not converged".to_string()));
+    assert_eq!(triangles(ps[0]), 0);
+    // elasto_plastic: one failed case, a triangle on the axis, and the curve has one point less
+    assert_eq!(rings(ps[1]), 0);
+    assert_eq!(triangles(ps[1]), 1);
+    assert!(legend_labels(ps[1]).contains(&"failed (no value)".to_string()));
+    // the τ = 0.04 line is broken at the failed β (two pieces, one point missing), not joined across
+    let counts: Vec<_> = curves(ps[1]).iter().map(|c| point_count(*c)).collect();
+    assert_eq!(counts.len(), FR_TAU.len() + 1, "{counts:?}");
+    assert_eq!(counts.iter().sum::<usize>(), FR_TAU.len() * FR_BETA - 1, "{counts:?}");
+    assert!(fig.caption.contains("converged = false") && fig.caption.contains("failures.parquet"));
+}
+
+#[test]
+fn fig05_reference_line_sits_at_normalised_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig = figures::freq_response_tau(&frequency(), 0.5, "", dir.path()).unwrap();
+    let doc = parse(&fig);
+    let p = panels(&doc)[0];
+    let y_ref: f64 = references(p)[0].attribute("y1").unwrap().parse().unwrap();
+    // the y tick labelled "1" is drawn at the reference line's height (within a pixel)
+    let tick = p
+        .descendants()
+        .find(|n| {
+            n.has_tag_name("text")
+                && n.text().map(str::trim) == Some("1")
+                && n.attribute("text-anchor") == Some("end")
+        })
+        .expect("a y tick labelled 1");
+    let y_tick: f64 = tick.attribute("y").unwrap().parse().unwrap();
+    assert!((y_ref - y_tick).abs() <= 1.5, "reference at {y_ref}, tick 1 at {y_tick}");
+}
+
+#[test]
+fn fig05_for_a_gamma2_outside_the_grid_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig = figures::freq_response_tau(&frequency(), 3.0, "", dir.path()).unwrap();
+    let doc = parse(&fig);
+    assert!(panels(&doc).iter().all(|p| curves(*p).is_empty()));
+    assert_eq!(doc.descendants().filter(|n| n.attribute("class") == Some("message")).count(), 2);
+    assert!(fig.notes.iter().any(|n| n.contains("γ² = 3") && n.contains("table γ²: 0.5, 1, 2")));
+}
+
+#[test]
+fn fig06_compares_the_models_on_a_gamma2_by_tau_grid() {
+    let dir = tempfile::tempdir().unwrap();
+    let fr = frequency();
+    let (g2, tau) = ([0.5, 1.0, 2.0], [0.04, 0.1]);
+    let fig = figures::freq_response_models(&fr, &g2, &tau, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig06_freq_response_models.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 6);
+    for (i, p) in ps.iter().enumerate() {
+        let (g, t) = (g2[i / 2], tau[i % 2]);
+        assert_eq!(panel_title(*p), format!("γ² = {g}, τ = {t}"));
+        let labels = legend_labels(*p);
+        for m in FR_MODELS {
+            assert!(labels.contains(&m.to_string()));
+        }
+        assert_eq!(references(*p).len(), 1);
+        // friction_only failed once (recorded for the first γ²): it is missing from every γ²
+        let expect_tri = usize::from(t == 0.1) + usize::from(g == 1.0 && t == 0.04);
+        assert_eq!(triangles(*p), expect_tri, "panel {i}");
+        assert_eq!(
+            curves(*p).len(),
+            FR_MODELS.len() + expect_tri,
+            "panel {i}: failed cases split their line"
+        );
+        assert_eq!(rings(*p), usize::from(g == 1.0 && t == 0.1), "panel {i}");
+    }
+}
+
+#[test]
+fn fig07_has_a_panel_per_record_and_labels_synthetic_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = motions();
+    let fig = figures::ground_motions(&m, "PGA = 0.36 g", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig07_ground_motions.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2);
+    let t0 = panel_title(ps[0]);
+    assert!(t0.contains("San Fernando") && t0.contains("Pacoima Dam") && t0.contains("164"), "{t0}");
+    assert!(t0.contains("×0.295") && !t0.contains("SYNTHETIC"), "{t0}");
+    let t1 = panel_title(ps[1]);
+    assert!(t1.starts_with("SYNTHETIC SYNTH2_NORTHR_ROCK: seed 1"), "{t1}");
+    let title = doc.descendants().find(|n| n.attribute("class") == Some("figure-title")).unwrap();
+    assert!(title.text().unwrap().contains("SYNTHETIC"));
+    for p in &ps {
+        assert_eq!(curves(*p).len(), 1);
+        let t = texts(*p);
+        assert!(t.iter().any(|s| s == "time t (s)") && t.iter().any(|s| s == "ground accel. (m/s²)"));
+    }
+    // 8000 samples thinned
+    assert!(point_count(curves(ps[1])[0]) <= 2002);
+    let n0 = point_count(curves(ps[0])[0]);
+    assert!(n0 > 1000 && n0 <= 2002, "{n0}");
+}
+
+#[test]
+fn spectra_figures_have_a_row_per_record_and_a_column_per_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let sp = spectra();
+    let fig = figures::spectra(&sp, 2, 1.0, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig10_spectra_gamma2_1.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), SP_RECORDS.len() * 2);
+    for (i, p) in ps.iter().enumerate() {
+        let (rec, syn) = SP_RECORDS[i / 2];
+        let model = ["damper_assembly", "elasto_plastic"][i % 2];
+        let title = panel_title(*p);
+        assert!(title.contains(rec) && title.ends_with(model), "{title}");
+        assert_eq!(title.starts_with("SYNTHETIC"), syn);
+        let split = usize::from(syn && model == "elasto_plastic");
+        assert_eq!(curves(*p).len(), SP_TAU.len() + split, "panel {i}");
+        assert_eq!(references(*p).len(), 1);
+        let t = texts(*p);
+        assert!(t.iter().any(|s| s == "period T (s)") && t.iter().any(|s| s == "normalised peak |u| (−)"));
+        assert_eq!(triangles(*p), usize::from(syn && model == "elasto_plastic"), "panel {i}");
+        assert_eq!(rings(*p), 0);
+    }
+    let title = doc.descendants().find(|n| n.attribute("class") == Some("figure-title")).unwrap();
+    assert!(title.text().unwrap().contains("γ² = 1") && title.text().unwrap().contains("SYNTHETIC"));
+}
+
+#[test]
+fn spectra_file_names_number_from_eight_and_print_gamma2_shortest() {
+    assert_eq!(figures::spectra_file_name(0, 0.25), "fig08_spectra_gamma2_0.25.svg");
+    assert_eq!(figures::spectra_file_name(1, 0.5), "fig09_spectra_gamma2_0.5.svg");
+    assert_eq!(figures::spectra_file_name(2, 1.0), "fig10_spectra_gamma2_1.svg");
+    assert_eq!(figures::spectra_file_name(3, 2.0), "fig11_spectra_gamma2_2.svg");
+    assert_eq!(figures::spectra_file_name(4, 0.75), "fig12_spectra_gamma2_0.75.svg");
+}
