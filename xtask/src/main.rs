@@ -56,8 +56,16 @@ enum Command {
         #[arg(long)]
         verify: Option<PathBuf>,
     },
-    /// Run the benchmarks and print the performance figures.
-    Bench,
+    /// Run the benchmarks and print the performance figures: the kernels (divan), then every
+    /// stage on the full grids of the config, timed, into a scratch results directory.
+    Bench {
+        /// Only the kernel benchmarks.
+        #[arg(long, conflicts_with = "grids_only")]
+        kernels_only: bool,
+        /// Only the full-grid stage timings.
+        #[arg(long)]
+        grids_only: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -69,7 +77,7 @@ fn main() -> ExitCode {
         Command::Status => ctx.status(),
         Command::Archive { verify: None } => archive::create_archive(&ctx),
         Command::Archive { verify: Some(f) } => archive::verify(&f),
-        Command::Bench => orchestrate::bench(&ctx),
+        Command::Bench { kernels_only, grids_only } => orchestrate::bench(&ctx, !grids_only, !kernels_only),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -44,7 +44,7 @@ impl Context {
         Ok(target.join("release").join(format!("fdamp{}", std::env::consts::EXE_SUFFIX)))
     }
 
-    fn run(&self, stages: &[Stage], force: &[Stage]) -> anyhow::Result<()> {
+    pub fn run(&self, stages: &[Stage], force: &[Stage]) -> anyhow::Result<()> {
         let plan = self.plan()?;
         let t0 = Instant::now();
         let mut bin: Option<PathBuf> = None;
@@ -106,16 +106,40 @@ impl Context {
     }
 }
 
-/// `cargo xtask bench`: the kernels' benchmarks, then the full paper grids stage by stage.
-pub fn bench(ctx: &Context) -> anyhow::Result<()> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(&cargo)
-        .current_dir(&ctx.root)
-        .args(["bench", "--workspace", "--bench", "kernels"])
-        .status()
-        .context("running cargo bench")?;
-    if !status.success() {
-        bail!("benchmarks failed");
+/// `cargo xtask bench`: the kernels' benchmarks, then the full grids stage by stage.
+pub fn bench(ctx: &Context, kernels: bool, grids: bool) -> anyhow::Result<()> {
+    if kernels {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let status = Command::new(&cargo)
+            .current_dir(&ctx.root)
+            .args(["bench", "--workspace", "--bench", "kernels"])
+            .status()
+            .context("running cargo bench")?;
+        if !status.success() {
+            bail!("benchmarks failed");
+        }
+    }
+    if grids {
+        let scratch = ctx.results.join("bench");
+        let b = Context { config: ctx.config.clone(), results: scratch.clone(), root: ctx.root.clone() };
+        b.run(&Stage::ALL, &Stage::ALL)?;
+        println!();
+        println!("full grids of {} (results in {})", ctx.config.display(), scratch.display());
+        println!("{:<20} {:>8} {:>9} {:>10} {:>11}", "stage", "cases", "failures", "wall_s", "cases/s");
+        let mut total = 0.0;
+        for stage in Stage::ALL {
+            let m = pipeline::Manifest::read(&scratch, stage)?.context("a stage left no manifest")?;
+            let cases = m.summary.get("cases").and_then(|v| v.as_u64());
+            let failures = m.summary.get("failures").and_then(|v| v.as_u64());
+            let show = |x: Option<u64>| x.map_or("-".to_string(), |v| v.to_string());
+            let rate = cases.map_or("-".to_string(), |c| format!("{:.0}", c as f64 / m.wall_s.max(1e-9)));
+            println!("{:<20} {:>8} {:>9} {:>10.2} {:>11}", stage.name(), show(cases), show(failures), m.wall_s, rate);
+            total += m.wall_s;
+        }
+        println!("{:<20} {:>8} {:>9} {:>10.2}", "all stages", "", "", total);
+        if pipeline::Manifest::read(&scratch, Stage::Motions)?.is_some_and(|m| m.synthetic) {
+            println!("(spectra on the SYNTHETIC stand-in records: no listed record was found)");
+        }
     }
     Ok(())
 }
