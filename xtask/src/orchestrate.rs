@@ -133,7 +133,14 @@ pub fn bench(ctx: &Context, kernels: bool, grids: bool) -> anyhow::Result<()> {
             let failures = m.summary.get("failures").and_then(|v| v.as_u64());
             let show = |x: Option<u64>| x.map_or("-".to_string(), |v| v.to_string());
             let rate = cases.map_or("-".to_string(), |c| format!("{:.0}", c as f64 / m.wall_s.max(1e-9)));
-            println!("{:<20} {:>8} {:>9} {:>10.2} {:>11}", stage.name(), show(cases), show(failures), m.wall_s, rate);
+            println!(
+                "{:<20} {:>8} {:>9} {:>10.2} {:>11}",
+                stage.name(),
+                show(cases),
+                show(failures),
+                m.wall_s,
+                rate
+            );
             total += m.wall_s;
         }
         println!("{:<20} {:>8} {:>9} {:>10.2}", "all stages", "", "", total);

@@ -55,52 +55,34 @@ impl Stage {
         }
     }
 
-    /// Workspace paths whose source computes this stage (hashed into its fingerprint).
-    pub fn code_paths(self) -> &'static [&'static str] {
+    /// Workspace paths whose source computes this stage (hashed into its fingerprint): what
+    /// every stage shares, then its own crates and stage module.
+    pub fn code_paths(self) -> Vec<&'static str> {
+        let mut paths = vec![
+            "Cargo.lock",
+            "crates/pipeline/src",
+            "crates/tables/src",
+            "crates/fdamp/src/stages/mod.rs",
+            "crates/fdamp/src/stages/tables_out.rs",
+        ];
+        const NUMERICS: [&str; 3] = ["crates/models/src", "crates/solvers/src", "crates/sweep/src"];
         match self {
-            Stage::Motions => &[
-                "Cargo.lock",
-                "crates/pipeline/src",
-                "crates/tables/src",
-                "crates/motion/src",
-                "crates/fdamp/src/stages/motions.rs",
-            ],
-            Stage::Validation => &[
-                "Cargo.lock",
-                "crates/pipeline/src",
-                "crates/tables/src",
-                "crates/models/src",
-                "crates/solvers/src",
-                "crates/sweep/src",
-                "crates/fdamp/src/stages/validation.rs",
-            ],
-            Stage::FrequencyResponse => &[
-                "Cargo.lock",
-                "crates/pipeline/src",
-                "crates/tables/src",
-                "crates/models/src",
-                "crates/solvers/src",
-                "crates/sweep/src",
-                "crates/fdamp/src/stages/frequency_response.rs",
-            ],
-            Stage::Spectra => &[
-                "Cargo.lock",
-                "crates/pipeline/src",
-                "crates/tables/src",
-                "crates/models/src",
-                "crates/solvers/src",
-                "crates/sweep/src",
-                "crates/motion/src",
-                "crates/fdamp/src/stages/spectra.rs",
-            ],
-            Stage::Report => &[
-                "Cargo.lock",
-                "crates/pipeline/src",
-                "crates/tables/src",
-                "crates/report/src",
-                "crates/fdamp/src/stages/report.rs",
-            ],
+            Stage::Motions => paths.extend(["crates/motion/src", "crates/fdamp/src/stages/motions.rs"]),
+            Stage::Validation => {
+                paths.extend(NUMERICS);
+                paths.push("crates/fdamp/src/stages/validation.rs");
+            }
+            Stage::FrequencyResponse => {
+                paths.extend(NUMERICS);
+                paths.push("crates/fdamp/src/stages/frequency_response.rs");
+            }
+            Stage::Spectra => {
+                paths.extend(NUMERICS);
+                paths.extend(["crates/motion/src", "crates/fdamp/src/stages/spectra.rs"]);
+            }
+            Stage::Report => paths.extend(["crates/report/src", "crates/fdamp/src/stages/report.rs"]),
         }
+        paths
     }
 }
 
