@@ -17,6 +17,7 @@ use std::process::ExitCode;
 ///   fdamp simulate --model elasto_plastic --omega 1 --gamma2 100 --slip-force 0.4
 ///   --harmonic 1,0.4 --t-end 100
 #[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
 pub struct SimulateArgs {
     /// Damper model: elastic, friction_only, coulomb, damper_assembly, elasto_plastic.
     #[arg(long, value_parser = parse_kind)]
@@ -49,7 +50,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 100.0)]
     alpha: f64,
     /// Harmonic force A sin(λt): "A,λ" in N and rad/s.
-    #[arg(long, value_parser = parse_pair, conflicts_with = "ground_motion")]
+    #[arg(long, value_parser = parse_pair, conflicts_with = "ground_motion", allow_hyphen_values = true)]
     harmonic: Option<(f64, f64)>,
     /// Base excitation by a PEER AT2 record.
     #[arg(long)]
