@@ -4,7 +4,7 @@
 
 use crate::ReportError;
 use crate::data::{FrequencyResponse, Motions, Spectra, Validation, distinct, same};
-use crate::figures::Figure;
+use crate::figures::{Figure, esc};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -176,21 +176,6 @@ pub fn spectra_headlines(sp: &Spectra) -> Vec<Headline> {
             ) {
                 out.push(Headline { gamma2: g, model: m, min, max, rows: rows.len(), left_out: 0 });
             }
-        }
-    }
-    out
-}
-
-/// Text for HTML.
-fn esc(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '&' => out.push_str("&amp;"),
-            '"' => out.push_str("&quot;"),
-            c => out.push(c),
         }
     }
     out

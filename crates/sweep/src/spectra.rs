@@ -8,8 +8,8 @@
 //! Hermite interpolant by RODAS4 and RK4.
 
 use crate::par::{SweepReport, par_map};
-use crate::studies::slip_tolerance;
-use models::{DamperKind, DamperSpec, Frame, GroundMotion};
+use crate::studies::{damper_at, slip_tolerance};
+use models::{DamperKind, Frame, GroundMotion};
 use pipeline::{Physics, SpectraPlan};
 use solvers::spectrum::{SpectrumOptions, elastic_peaks};
 use solvers::{Case, Excitation, Integrator, PeakSink};
@@ -108,13 +108,8 @@ pub fn spectra(
             let rec = &records[c.record];
             let period = plan.periods_s[c.period];
             let frame = Frame::with_period(physics.mass_kg, period, physics.xi).map_err(|e| e.to_string())?;
-            let f_s = c.tau * physics.mass_kg * physics.g_mps2;
-            let damper = DamperSpec {
-                kind: c.model,
-                gamma2: c.gamma2,
-                slip_force_n: f_s,
-                alpha_s_per_m: physics.alpha_s_per_m,
-            };
+            let damper = damper_at(physics, c.model, c.gamma2, c.tau);
+            let f_s = damper.slip_force_n;
             let g =
                 GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
             let shortest = if c.model.has_staging() { period / (1.0 + c.gamma2).sqrt() } else { period };

@@ -13,6 +13,16 @@ pub fn slip_tolerance(kind: DamperKind) -> f64 {
     if kind.is_regularised() { 0.05 } else { 1e-9 }
 }
 
+/// The damper of a grid point: slip load τ (f_s = τ m g) and γ², α from `[physics]`.
+pub fn damper_at(physics: &Physics, kind: DamperKind, gamma2: f64, tau: f64) -> DamperSpec {
+    DamperSpec {
+        kind,
+        gamma2,
+        slip_force_n: tau * physics.mass_kg * physics.g_mps2,
+        alpha_s_per_m: physics.alpha_s_per_m,
+    }
+}
+
 /// One model's run of the validation case.
 #[derive(Clone, Debug)]
 pub struct ValidationRun {
@@ -140,13 +150,8 @@ pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepRepor
         |c| {
             let frame =
                 Frame::new(physics.mass_kg, lambda / c.beta, physics.xi).map_err(|e| e.to_string())?;
-            let f_s = c.tau * physics.mass_kg * physics.g_mps2;
-            let damper = DamperSpec {
-                kind: c.model,
-                gamma2: c.gamma2,
-                slip_force_n: f_s,
-                alpha_s_per_m: physics.alpha_s_per_m,
-            };
+            let damper = damper_at(physics, c.model, c.gamma2, c.tau);
+            let f_s = damper.slip_force_n;
             let h = Harmonic::new(amp, lambda).map_err(|e| e.to_string())?;
             let case = Case {
                 frame,

@@ -17,6 +17,7 @@ use std::path::Path;
 
 pub use frequency::{freq_response_models, freq_response_tau};
 pub use motions::ground_motions;
+pub(crate) use panel::esc;
 pub use spectra::spectra;
 pub use validation::{hysteresis, validation_histories};
 
