@@ -215,6 +215,19 @@ impl Staging {
     fn strain(&self, fr: &FrameConsts, u: f64, fd: f64) -> f64 {
         0.5 * fr.k * u * u + 0.5 * fd * fd / self.kb
     }
+    /// Spring force k_b (u − u_p) of a state (u, u̇, u_p).
+    #[inline]
+    fn spring(&self, y: &[f64; 3]) -> f64 {
+        self.kb * (y[0] - y[2])
+    }
+    /// Observation of a state (u, u̇, u_p).
+    fn observe_up(&self, t: f64, y: &[f64; 3]) -> Observation {
+        Observation { t, disp: y[0], vel: y[1], damper_force: self.spring(y), slip: y[2], dissipated: 0.0 }
+    }
+    /// (kinetic, strain) of a state (u, u̇, u_p).
+    fn stored_up(&self, fr: &FrameConsts, y: &[f64; 3]) -> (f64, f64) {
+        (fr.kinetic(y[1]), self.strain(fr, y[0], self.spring(y)))
+    }
 }
 
 /// The paper's Eq. 6, literally: state (u, u̇, u_p) with
@@ -263,8 +276,7 @@ impl OdeModel<3> for AssemblyOde {
         [0.0, self.fr.inv_m, 0.0]
     }
     fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
-        let fd = self.st.kb * (y[0] - y[2]);
-        Observation { t, disp: y[0], vel: y[1], damper_force: fd, slip: y[2], dissipated: 0.0 }
+        self.st.observe_up(t, y)
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
@@ -272,7 +284,7 @@ impl OdeModel<3> for AssemblyOde {
         self.fr.frame_powers(y[1], f, fd * self.slip_rate(fd))
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
-        (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.st.kb * (y[0] - y[2])))
+        self.st.stored_up(&self.fr, y)
     }
     fn abs_floor(&self, i: usize) -> f64 {
         self.fr.floor(self.st.f_s, if i == 2 { 0 } else { i })
@@ -397,8 +409,7 @@ impl OdeModel<3> for ElastoPlasticOde {
         [0.0, self.fr.inv_m, 0.0]
     }
     fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
-        let fd = self.st.kb * (y[0] - y[2]);
-        Observation { t, disp: y[0], vel: y[1], damper_force: fd, slip: y[2], dissipated: 0.0 }
+        self.st.observe_up(t, y)
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
@@ -407,7 +418,7 @@ impl OdeModel<3> for ElastoPlasticOde {
         self.fr.frame_powers(y[1], f, fd * vp)
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
-        (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.st.kb * (y[0] - y[2])))
+        self.st.stored_up(&self.fr, y)
     }
     fn abs_floor(&self, i: usize) -> f64 {
         self.fr.floor(self.st.f_s, if i == 2 { 0 } else { i })

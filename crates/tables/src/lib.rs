@@ -218,35 +218,21 @@ pub fn read_parquet(path: &Path, columns: Option<&[&str]>) -> Result<Table, Tabl
             name: name.into(),
             problem: "has missing values".into(),
         };
+        // every value present, or the column's name in the error
+        fn all<T>(
+            it: impl Iterator<Item = Option<T>>,
+            missing: impl Fn() -> TableError,
+        ) -> Result<Vec<T>, TableError> {
+            it.map(|x| x.ok_or_else(&missing)).collect()
+        }
+        let missing = || nulls(&name);
         let col = match c.dtype() {
-            DataType::Float64 => Column::F64(
-                c.f64()
-                    .map_err(col_err)?
-                    .iter()
-                    .map(|x| x.ok_or_else(|| nulls(&name)))
-                    .collect::<Result<_, _>>()?,
-            ),
-            DataType::Int64 => Column::I64(
-                c.i64()
-                    .map_err(col_err)?
-                    .iter()
-                    .map(|x| x.ok_or_else(|| nulls(&name)))
-                    .collect::<Result<_, _>>()?,
-            ),
-            DataType::Boolean => Column::Bool(
-                c.bool()
-                    .map_err(col_err)?
-                    .iter()
-                    .map(|x| x.ok_or_else(|| nulls(&name)))
-                    .collect::<Result<_, _>>()?,
-            ),
-            DataType::String => Column::Str(
-                c.str()
-                    .map_err(col_err)?
-                    .iter()
-                    .map(|x| x.map(str::to_string).ok_or_else(|| nulls(&name)))
-                    .collect::<Result<_, _>>()?,
-            ),
+            DataType::Float64 => Column::F64(all(c.f64().map_err(col_err)?.iter(), missing)?),
+            DataType::Int64 => Column::I64(all(c.i64().map_err(col_err)?.iter(), missing)?),
+            DataType::Boolean => Column::Bool(all(c.bool().map_err(col_err)?.iter(), missing)?),
+            DataType::String => {
+                Column::Str(all(c.str().map_err(col_err)?.iter().map(|x| x.map(str::to_string)), missing)?)
+            }
             other => {
                 return Err(TableError::Column {
                     path: origin,
