@@ -61,7 +61,7 @@ pub struct SimulateArgs {
     /// Duration, s (default: the record's length, or 20 forcing periods).
     #[arg(long)]
     t_end: Option<f64>,
-    /// Integrator: rk4, dopri5, rodas3, rodas4, exact, newmark (default: exact where it applies,
+    /// Integrator: rk4, dopri5, ros3, rodas3, rodas4, auto, exact, newmark (default: exact where it applies,
     /// rodas4 otherwise).
     #[arg(long)]
     integrator: Option<String>,
@@ -130,6 +130,8 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
             Integrator::Exact { .. } => Integrator::Exact { max_step_s: a.max_step },
             Integrator::Rodas4 { rtol } => Integrator::Rodas4 { rtol: a.rtol.unwrap_or(rtol) },
             Integrator::Rodas3 { rtol } => Integrator::Rodas3 { rtol: a.rtol.unwrap_or(rtol) },
+            Integrator::Ros3 { rtol } => Integrator::Ros3 { rtol: a.rtol.unwrap_or(rtol) },
+            Integrator::Auto { rtol } => Integrator::Auto { rtol: a.rtol.unwrap_or(rtol) },
             other => other,
         },
     };

@@ -636,7 +636,9 @@ fn integ_json(models: &[(DamperKind, Integrator)]) -> Json {
                     Integrator::Rk4 { dt_s } | Integrator::Newmark { dt_s } => json!({ "dt_s": dt_s }),
                     Integrator::Dopri5 { rtol }
                     | Integrator::Rodas4 { rtol }
-                    | Integrator::Rodas3 { rtol } => {
+                    | Integrator::Rodas3 { rtol }
+                    | Integrator::Ros3 { rtol }
+                    | Integrator::Auto { rtol } => {
                         json!({ "rtol": rtol })
                     }
                     Integrator::Exact { max_step_s } => json!({ "max_step_s": max_step_s }),

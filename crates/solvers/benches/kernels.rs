@@ -6,7 +6,7 @@
 //!   asks for ≤ 1 ms on one core).
 //! - `ground_motion`: one run of the case of `tests/efficiency.rs` (T = 0.5 s, ξ = 0.05, γ² = 1,
 //!   τ = 0.06, PGA 0.36 g), each integrator at the setting that test found for a peak |u| within
-//!   1e-4: elasto_plastic exact vs RK4, damper_assembly (α = 100) RODAS4 vs RK4.
+//!   1e-4: elasto_plastic exact vs RK4, damper_assembly (α = 100) RODAS4 and ROS3 vs RK4.
 //!
 //! Run with `cargo bench --workspace --bench kernels`.
 
@@ -113,6 +113,12 @@ mod ground_motion {
     fn damper_assembly_rodas4(bencher: Bencher) {
         let rtol = common::RODAS4_RTOL_ASSEMBLY;
         bench_run(bencher, DamperKind::DamperAssembly, Integrator::Rodas4 { rtol });
+    }
+
+    #[divan::bench(sample_count = 50)]
+    fn damper_assembly_ros3(bencher: Bencher) {
+        let rtol = common::ROS3_RTOL_ASSEMBLY;
+        bench_run(bencher, DamperKind::DamperAssembly, Integrator::Ros3 { rtol });
     }
 
     #[divan::bench(sample_count = 50)]

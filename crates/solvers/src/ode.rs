@@ -316,9 +316,74 @@ impl<const N: usize> DenseStep<N> {
     }
 }
 
+/// One Dormand–Prince attempt of step `hh` from `(t, y)` with `k1 = F(y)`, ending at `t1`.
+struct DpAttempt<const N: usize> {
+    y1: [f64; N],
+    /// F at y1 (first same as last: the next step's k1)
+    k7: [f64; N],
+    err: [f64; N],
+    /// k3, k4, k5, k6 (for the dense output) and the stage y6 (for the stiffness estimate)
+    k: [[f64; N]; 4],
+    y6: [f64; N],
+}
+
+impl<const N: usize> DpAttempt<N> {
+    /// Hairer's stiffness estimate h·‖k7 − k6‖/‖y1 − y6‖ (y6 and y1 are both at t + h): near or
+    /// above 3.3 the step is limited by stability, not accuracy.
+    fn h_lambda(&self, hh: f64) -> f64 {
+        let (mut num, mut den) = (0.0, 0.0);
+        for i in 0..N {
+            num += (self.k7[i] - self.k[3][i]) * (self.k7[i] - self.k[3][i]);
+            den += (self.y1[i] - self.y6[i]) * (self.y1[i] - self.y6[i]);
+        }
+        if den > 0.0 { hh * (num / den).sqrt() } else { 0.0 }
+    }
+
+    /// The continuous extension of the (accepted) step.
+    fn dense(&self, t0: f64, hh: f64, y: &[f64; N], k1: &[f64; N]) -> DenseStep<N> {
+        let [k3, k4, k5, k6] = &self.k;
+        let mut r = [[0.0; N]; 5];
+        for i in 0..N {
+            let ydiff = self.y1[i] - y[i];
+            let bspl = hh * k1[i] - ydiff;
+            r[0][i] = y[i];
+            r[1][i] = ydiff;
+            r[2][i] = bspl;
+            r[3][i] = ydiff - hh * self.k7[i] - bspl;
+            r[4][i] = hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * self.k7[i]);
+        }
+        DenseStep { t0, h: hh, r }
+    }
+}
+
+#[inline(always)]
+fn dopri5_attempt<const N: usize, M: OdeModel<N>, L: Load>(
+    model: &M,
+    load: &L,
+    (t, y, k1): (f64, &[f64; N], &[f64; N]),
+    hh: f64,
+    t1: f64,
+) -> DpAttempt<N> {
+    let f = |dt: f64| load.force(t + dt);
+    let k2 = model.rhs(&axpy(y, &[(hh * A21, k1)]), f(C2 * hh));
+    let k3 = model.rhs(&axpy(y, &[(hh * A31, k1), (hh * A32, &k2)]), f(C3 * hh));
+    let k4 = model.rhs(&axpy(y, &[(hh * A41, k1), (hh * A42, &k2), (hh * A43, &k3)]), f(C4 * hh));
+    let y5 = axpy(y, &[(hh * A51, k1), (hh * A52, &k2), (hh * A53, &k3), (hh * A54, &k4)]);
+    let k5 = model.rhs(&y5, f(C5 * hh));
+    let y6 = axpy(y, &[(hh * A61, k1), (hh * A62, &k2), (hh * A63, &k3), (hh * A64, &k4), (hh * A65, &k5)]);
+    let p1 = load.force(t1);
+    let k6 = model.rhs(&y6, p1);
+    let y1 = axpy(y, &[(hh * A71, k1), (hh * A73, &k3), (hh * A74, &k4), (hh * A75, &k5), (hh * A76, &k6)]);
+    let k7 = model.rhs(&y1, p1);
+    let mut err = [0.0; N];
+    for i in 0..N {
+        err[i] = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+    }
+    DpAttempt { y1, k7, err, k: [k3, k4, k5, k6], y6 }
+}
+
 /// Adaptive Dormand–Prince 5(4) over `[0, t_end]` from rest. Steps end on the load's kinks.
-/// Interior extrema of u are located on the dense output; `on_step` sees each step's dense
-/// output (for output at fixed times).
+/// Interior extrema of u are located on the dense output.
 pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     model: &M,
     load: &L,
@@ -346,44 +411,19 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         if hh <= 1e-14 * t.abs().max(1.0) {
             return Err(SolveError::StepUnderflow { t, h: hh });
         }
-        let f = |dt: f64| load.force(t + dt);
-        let k2 = model.rhs(&axpy(&y, &[(hh * A21, &k1)]), f(C2 * hh));
-        let k3 = model.rhs(&axpy(&y, &[(hh * A31, &k1), (hh * A32, &k2)]), f(C3 * hh));
-        let k4 = model.rhs(&axpy(&y, &[(hh * A41, &k1), (hh * A42, &k2), (hh * A43, &k3)]), f(C4 * hh));
-        let y5 = axpy(&y, &[(hh * A51, &k1), (hh * A52, &k2), (hh * A53, &k3), (hh * A54, &k4)]);
-        let k5 = model.rhs(&y5, f(C5 * hh));
-        let y6 =
-            axpy(&y, &[(hh * A61, &k1), (hh * A62, &k2), (hh * A63, &k3), (hh * A64, &k4), (hh * A65, &k5)]);
         let t1 = if lands { stop } else { t + hh };
-        let p1 = load.force(t1);
-        let k6 = model.rhs(&y6, p1);
-        let y1 =
-            axpy(&y, &[(hh * A71, &k1), (hh * A73, &k3), (hh * A74, &k4), (hh * A75, &k5), (hh * A76, &k6)]);
-        // first same as last: k7 is the next step's k1 (the force is continuous at kinks)
-        let k7 = model.rhs(&y1, p1);
+        let a = dopri5_attempt(model, load, (t, &y, &k1), hh, t1);
         work.rhs_evals += 6;
-        let mut err = [0.0; N];
-        for i in 0..N {
-            err[i] = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        }
-        let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
+        let (y1, k7) = (a.y1, a.k7);
+        let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &a.err) } else { f64::INFINITY };
         let h_next = ctl.propose(hh, en);
         if en <= 1.0 {
-            let mut r = [[0.0; N]; 5];
-            for i in 0..N {
-                let ydiff = y1[i] - y[i];
-                let bspl = hh * k1[i] - ydiff;
-                r[0][i] = y[i];
-                r[1][i] = ydiff;
-                r[2][i] = bspl;
-                r[3][i] = ydiff - hh * k7[i] - bspl;
-                r[4][i] = hh * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
-            }
-            let dense = DenseStep { t0: t, h: hh, r };
             if y[1] * y1[1] < 0.0 {
+                let dense = a.dense(t, hh, &y, &k1);
                 let tz = crate::phase::find_root(|s| dense.at(s)[1], t, t1, y[1], y1[1]);
                 sink.extremum(tz, dense.at(tz)[0]);
             }
+            let p1 = load.force(t1);
             e.add(model, t1 - t, (&y, &k1, p), (&y1, &k7, p1), load.force(0.5 * (t + t1)));
             ctl.accept(&y1);
             work.steps += 1;
@@ -428,6 +468,22 @@ const RODAS3: Tableau<4> = Tableau {
     m: [2.0, 0.0, 1.0, 1.0],
     e: [0.0, 0.0, 0.0, 1.0],
     new_f: [true, false, true, true],
+    error_order: 3.0,
+};
+
+// ROS3: 3 stages, 2 function evaluations (stage 3 reuses stage 2's), order 3 with an embedded
+// 2nd-order estimate, L-stable but not stiffly accurate (Sandu, Verwer, Blom, Spee, Carmichael
+// & Potra 1997, "Benchmarking stiff ODE solvers for atmospheric chemistry problems II:
+// Rosenbrock solvers"; coefficients as in KPP). `tests/verification.rs` checks its order.
+const ROS3: Tableau<3> = Tableau {
+    gamma: 0.435_866_521_508_459,
+    alpha: [0.0, 0.435_866_521_508_459, 0.435_866_521_508_459],
+    gamma_i: [0.435_866_521_508_459, 0.242_919_964_548_168_04, 2.185_138_002_766_405_8],
+    a: [[0.0; 3], [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
+    c: [[0.0; 3], [-1.015_617_108_387_770_2, 0.0, 0.0], [4.075_995_645_253_77, 9.207_679_429_833_079, 0.0]],
+    m: [1.0, 6.169_794_704_382_824_5, -0.427_722_565_432_185_73],
+    e: [0.5, -2.907_955_871_680_547, 0.223_540_698_978_115_7],
+    new_f: [true, true, false],
     error_order: 3.0,
 };
 
@@ -518,6 +574,130 @@ pub fn rodas3<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     rosenbrock(&RODAS3, model, load, t_end, cfg, sink)
 }
 
+/// Adaptive ROS3 (order 3, two force evaluations a step, three solves with one LU): the
+/// cheapest step of the three Rosenbrock methods, for loads whose kinks set the steps.
+pub fn ros3<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    t_end: f64,
+    cfg: AdaptiveConfig,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
+    rosenbrock(&ROS3, model, load, t_end, cfg, sink)
+}
+
+/// One Rosenbrock attempt of step `hh` from `(t, y)` with `fy0 = F(y)`, the factorised
+/// iteration matrix `lu` of `I/(hγ) − J` and `∂F/∂t`; returns `(y1, error estimate)`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rosenbrock_attempt<const N: usize, const ST: usize, M: OdeModel<N>, L: Load>(
+    tab: &Tableau<ST>,
+    model: &M,
+    load: &L,
+    (t, y, fy0): (f64, &[f64; N], &[f64; N]),
+    lu: &Lu<N>,
+    dfdt: &[f64; N],
+    (hh, t1): (f64, f64),
+    work: &mut Work,
+) -> ([f64; N], [f64; N]) {
+    let inv_h = 1.0 / hh;
+    let mut k = [[0.0; N]; ST];
+    let mut fs = *fy0;
+    for s in 0..ST {
+        if s > 0 && tab.new_f[s] {
+            let mut ys = *y;
+            for (j, kj) in k.iter().enumerate().take(s) {
+                let a = tab.a[s][j];
+                if a != 0.0 {
+                    for i in 0..N {
+                        ys[i] += a * kj[i];
+                    }
+                }
+            }
+            let ts = if tab.alpha[s] == 1.0 { t1 } else { t + tab.alpha[s] * hh };
+            work.rhs_evals += 1;
+            fs = model.rhs(&ys, load.force(ts));
+        }
+        let mut b = fs;
+        for (j, kj) in k.iter().enumerate().take(s) {
+            let c = tab.c[s][j] * inv_h;
+            if c != 0.0 {
+                for i in 0..N {
+                    b[i] += c * kj[i];
+                }
+            }
+        }
+        let gh = tab.gamma_i[s] * hh;
+        if gh != 0.0 {
+            for i in 0..N {
+                b[i] += gh * dfdt[i];
+            }
+        }
+        k[s] = lu.solve(&b);
+    }
+    let mut y1 = *y;
+    let mut err = [0.0; N];
+    for (s, ks) in k.iter().enumerate() {
+        for i in 0..N {
+            y1[i] += tab.m[s] * ks[i];
+            err[i] += tab.e[s] * ks[i];
+        }
+    }
+    (y1, err)
+}
+
+/// `J` and `∂F/∂t = ∂F/∂f · f'(t)` at the start of a Rosenbrock step.
+#[inline(always)]
+fn linearise<const N: usize, M: OdeModel<N>, L: Load>(
+    model: &M,
+    load: &L,
+    t: f64,
+    y: &[f64; N],
+    p0: f64,
+) -> ([[f64; N]; N], [f64; N]) {
+    let jac = model.jacobian(y, p0);
+    let sens = model.force_sensitivity(y);
+    let rate = load.rate(t);
+    let mut dfdt = [0.0; N];
+    for i in 0..N {
+        dfdt[i] = sens[i] * rate;
+    }
+    (jac, dfdt)
+}
+
+/// Factorise `I/(hγ) − J`.
+#[inline(always)]
+fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], hh: f64, gamma: f64) -> Option<Lu<N>> {
+    let mut g = [[0.0; N]; N];
+    let d = 1.0 / (hh * gamma);
+    for i in 0..N {
+        for j in 0..N {
+            g[i][j] = -jac[i][j];
+        }
+        g[i][i] += d;
+    }
+    Lu::factor(g)
+}
+
+/// Bookkeeping of an accepted step shared by the Rosenbrock and switching drivers: energy,
+/// interior extremum, running scales, sink.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn finish_step<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    (t, y, fy0, p0): (f64, &[f64; N], &[f64; N], f64),
+    (t1, y1, fy1, p1): (f64, &[f64; N], &[f64; N], f64),
+    e: &mut EnergySum,
+    sink: &mut S,
+) {
+    e.add(model, t1 - t, (y, fy0, p0), (y1, fy1, p1), load.force(0.5 * (t + t1)));
+    if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
+        sink.extremum(te, ue);
+    }
+    sink.record(&observe(model, t1, y1, e));
+}
+
 fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>(
     tab: &Tableau<ST>,
     model: &M,
@@ -542,13 +722,7 @@ fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>
             return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
         }
         let stop = load.next_breakpoint(t).min(t_end);
-        let jac = model.jacobian(&y, p0);
-        let sens = model.force_sensitivity(&y);
-        let rate = load.rate(t);
-        let mut dfdt = [0.0; N];
-        for i in 0..N {
-            dfdt[i] = sens[i] * rate;
-        }
+        let (jac, dfdt) = linearise(model, load, t, &y, p0);
         work.jacobian_evals += 1;
         // retry loop with this Jacobian
         loop {
@@ -556,82 +730,186 @@ fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>
             if hh <= 1e-14 * t.abs().max(1.0) {
                 return Err(SolveError::StepUnderflow { t, h: hh });
             }
-            let inv_h = 1.0 / hh;
-            let mut g = [[0.0; N]; N];
-            for i in 0..N {
-                for j in 0..N {
-                    g[i][j] = -jac[i][j];
-                }
-                g[i][i] += inv_h / tab.gamma;
-            }
             work.lu_decompositions += 1;
-            let Some(lu) = Lu::factor(g) else {
+            let Some(lu) = iteration_matrix(&jac, hh, tab.gamma) else {
                 work.rejected += 1;
                 h *= 0.5;
                 continue;
             };
-            let mut k = [[0.0; N]; ST];
-            let mut fs = fy0;
-            for s in 0..ST {
-                if s > 0 && tab.new_f[s] {
-                    let mut ys = y;
-                    for (j, kj) in k.iter().enumerate().take(s) {
-                        let a = tab.a[s][j];
-                        if a != 0.0 {
-                            for i in 0..N {
-                                ys[i] += a * kj[i];
-                            }
-                        }
-                    }
-                    let ts = if tab.alpha[s] == 1.0 && lands { stop } else { t + tab.alpha[s] * hh };
-                    work.rhs_evals += 1;
-                    fs = model.rhs(&ys, load.force(ts));
-                }
-                let mut b = fs;
-                for (j, kj) in k.iter().enumerate().take(s) {
-                    let c = tab.c[s][j] * inv_h;
-                    if c != 0.0 {
-                        for i in 0..N {
-                            b[i] += c * kj[i];
-                        }
-                    }
-                }
-                let gh = tab.gamma_i[s] * hh;
-                if gh != 0.0 {
-                    for i in 0..N {
-                        b[i] += gh * dfdt[i];
-                    }
-                }
-                k[s] = lu.solve(&b);
-            }
-            let mut y1 = y;
-            let mut err = [0.0; N];
-            for (s, ks) in k.iter().enumerate() {
-                for i in 0..N {
-                    y1[i] += tab.m[s] * ks[i];
-                    err[i] += tab.e[s] * ks[i];
-                }
-            }
+            let t1 = if lands { stop } else { t + hh };
+            let (y1, err) =
+                rosenbrock_attempt(tab, model, load, (t, &y, &fy0), &lu, &dfdt, (hh, t1), &mut work);
             let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
             h = ctl.propose(hh, en);
             if en <= 1.0 {
-                let t1 = if lands { stop } else { t + hh };
                 let p1 = load.force(t1);
                 let fy1 = model.rhs(&y1, p1);
                 work.rhs_evals += 1;
-                e.add(model, t1 - t, (&y, &fy0, p0), (&y1, &fy1, p1), load.force(0.5 * (t + t1)));
-                if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
-                    sink.extremum(te, ue);
-                }
+                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1, p1), &mut e, sink);
                 ctl.accept(&y1);
                 work.steps += 1;
                 (t, y, p0, fy0) = (t1, y1, p1, fy1);
-                sink.record(&observe(model, t, &y, &e));
                 break;
             }
             work.rejected += 1;
             if work.steps + work.rejected >= cfg.max_steps {
                 return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+            }
+        }
+    }
+    Ok(OdeRun { t, state: y, energy: e.account(model, &y), work })
+}
+
+/// Spectral radius of `J`, estimated by power iteration on `D⁻¹ J D` (D: the running scales
+/// of the state, which balance the units; eigenvalues do not change under the scaling): the
+/// growth of ‖B^k x‖ from k = 2 to 6. A complex dominant pair makes the growth wobble, so this
+/// is an estimate within a small factor, which is all the switch needs.
+fn spectral_radius<const N: usize>(jac: &[[f64; N]; N], scale: &[f64; N]) -> f64 {
+    let mut b = [[0.0; N]; N];
+    for i in 0..N {
+        for j in 0..N {
+            b[i][j] = jac[i][j] * scale[j] / scale[i];
+        }
+    }
+    let mut x = [1.0; N];
+    let mut norms = [0.0; 7];
+    for n in norms.iter_mut().skip(1) {
+        let mut z = [0.0; N];
+        for i in 0..N {
+            for j in 0..N {
+                z[i] += b[i][j] * x[j];
+            }
+        }
+        let nz = z.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !(nz > 0.0 && nz.is_finite()) {
+            return if nz == 0.0 { 0.0 } else { f64::INFINITY };
+        }
+        for i in 0..N {
+            x[i] = z[i] / nz;
+        }
+        *n = nz;
+    }
+    // ‖B^6 x‖ / ‖B^2 x‖ = n3 n4 n5 n6 (each n_k is the growth of one normalised iterate)
+    (norms[3] * norms[4] * norms[5] * norms[6]).sqrt().sqrt()
+}
+
+/// Adaptive with automatic stiffness switching, as LSODA does between Adams and BDF:
+/// Dormand–Prince 5(4) steps while the problem is not stiff, RODAS4 steps while it is.
+///
+/// Non-stiff → stiff when Hairer's estimate of h·|λ| from the DOPRI5 stages exceeds 3.25 (the
+/// step is then limited by stability, not accuracy). Stiff → non-stiff when the spectral
+/// radius of the Jacobian times the step RODAS4 proposes is below 1.5, on three consecutive
+/// steps. Both methods control the same error to the same `rtol`, so the switch moves cost,
+/// not accuracy. Interior extrema of u are located on the cubic Hermite interpolant.
+///
+/// Made for the regularised damper models, stiff only while the slider slips (and, for short
+/// periods, when its creep relaxes faster than the step): the harmonic studies spend most
+/// cycles in smooth non-stiff motion, where DOPRI5 takes a fifth of RODAS4's steps.
+pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    model: &M,
+    load: &L,
+    t_end: f64,
+    cfg: AdaptiveConfig,
+    sink: &mut S,
+) -> Result<OdeRun<N>, SolveError> {
+    const TO_STIFF: f64 = 3.25;
+    const TO_NONSTIFF: f64 = 1.5;
+    const CALM_STEPS: u32 = 3;
+    cfg.validate()?;
+    let mut ctl_dp = Controller::new(model, cfg, 5.0);
+    let mut ctl_ro = Controller::new(model, cfg, RODAS4.error_order);
+    let mut stiff = false;
+    let mut calm = 0;
+    let mut y = model.at_rest();
+    let mut t = 0.0;
+    let mut work = Work::default();
+    let mut e = EnergySum::default();
+    sink.record(&observe(model, t, &y, &e));
+    let mut p0 = load.force(t);
+    let mut fy0 = model.rhs(&y, p0);
+    work.rhs_evals += 1;
+    let mut h = initial_step(t_end, cfg.h_max);
+    while t < t_end && !sink.done() {
+        if work.steps + work.rejected >= cfg.max_steps {
+            return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+        }
+        let stop = load.next_breakpoint(t).min(t_end);
+        let jac_dfdt = if stiff {
+            work.jacobian_evals += 1;
+            Some(linearise(model, load, t, &y, p0))
+        } else {
+            None
+        };
+        // retry loop (with this Jacobian when stiff)
+        loop {
+            let ctl = if stiff { &mut ctl_ro } else { &mut ctl_dp };
+            let (hh, lands) = ctl.clip(t, h, stop);
+            if hh <= 1e-14 * t.abs().max(1.0) {
+                return Err(SolveError::StepUnderflow { t, h: hh });
+            }
+            let t1 = if lands { stop } else { t + hh };
+            let (y1, fy1, en) = if let Some((jac, dfdt)) = &jac_dfdt {
+                work.lu_decompositions += 1;
+                let Some(lu) = iteration_matrix(jac, hh, RODAS4.gamma) else {
+                    work.rejected += 1;
+                    h *= 0.5;
+                    continue;
+                };
+                let (y1, err) =
+                    rosenbrock_attempt(&RODAS4, model, load, (t, &y, &fy0), &lu, dfdt, (hh, t1), &mut work);
+                let en =
+                    if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
+                let fy1 = if en <= 1.0 {
+                    work.rhs_evals += 1;
+                    model.rhs(&y1, load.force(t1))
+                } else {
+                    fy0
+                };
+                (y1, fy1, en)
+            } else {
+                let a = dopri5_attempt(model, load, (t, &y, &fy0), hh, t1);
+                work.rhs_evals += 6;
+                let en = if a.y1.iter().all(|x| x.is_finite()) {
+                    ctl.norm(&y, &a.y1, &a.err)
+                } else {
+                    f64::INFINITY
+                };
+                if a.h_lambda(hh) > TO_STIFF {
+                    // limited by stability: the next attempt is a Rosenbrock one
+                    stiff = true;
+                    calm = 0;
+                }
+                (a.y1, a.k7, en)
+            };
+            h = ctl.propose(hh, en);
+            if !h.is_finite() {
+                return Err(SolveError::Diverged { t, what: "step size" });
+            }
+            if en <= 1.0 {
+                let p1 = load.force(t1);
+                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1, p1), &mut e, sink);
+                ctl_dp.accept(&y1);
+                ctl_ro.accept(&y1);
+                work.steps += 1;
+                if let Some((jac, _)) = &jac_dfdt {
+                    // would DOPRI5 be stable at the step RODAS4 wants next?
+                    let rho = spectral_radius(jac, &ctl_ro.reference);
+                    calm = if h * rho < TO_NONSTIFF { calm + 1 } else { 0 };
+                    if calm >= CALM_STEPS {
+                        stiff = false;
+                        calm = 0;
+                    }
+                }
+                (t, y, p0, fy0) = (t1, y1, p1, fy1);
+                break;
+            }
+            work.rejected += 1;
+            if work.steps + work.rejected >= cfg.max_steps {
+                return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+            }
+            if stiff && jac_dfdt.is_none() {
+                // switched on a rejected DOPRI5 attempt: linearise before the retry
+                break;
             }
         }
     }

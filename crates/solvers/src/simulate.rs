@@ -3,7 +3,7 @@
 //! [`Case`]; everything below is generic code with no `dyn` in the loop.
 
 use crate::exact::{self, ExactLoad};
-use crate::ode::{AdaptiveConfig, dopri5, rk4, rodas3, rodas4};
+use crate::ode::{AdaptiveConfig, auto_switching, dopri5, rk4, rodas3, rodas4, ros3};
 use crate::sink::Sink;
 use crate::{SolveError, Work, newmark};
 use models::ode::{
@@ -38,6 +38,18 @@ pub enum Integrator {
         /// Relative tolerance.
         rtol: f64,
     },
+    /// Adaptive L-stable Rosenbrock ROS3 (order 3, two force evaluations a step);
+    /// damper_assembly in the slip-rate form.
+    Ros3 {
+        /// Relative tolerance.
+        rtol: f64,
+    },
+    /// Adaptive with automatic stiffness switching: Dormand–Prince 5(4) where the problem is
+    /// not stiff, RODAS4 where it is; damper_assembly in the slip-rate form.
+    Auto {
+        /// Relative tolerance.
+        rtol: f64,
+    },
     /// Piecewise-exact event-driven (elastic, elasto_plastic, coulomb).
     Exact {
         /// Longest grid step, s (`None`: a tenth of the shortest period in play).
@@ -52,7 +64,8 @@ pub enum Integrator {
 
 impl Integrator {
     /// Every integrator name.
-    pub const NAMES: [&'static str; 6] = ["rk4", "dopri5", "rodas3", "rodas4", "exact", "newmark"];
+    pub const NAMES: [&'static str; 8] =
+        ["rk4", "dopri5", "ros3", "rodas3", "rodas4", "auto", "exact", "newmark"];
 
     /// The name used in files and on the command line.
     pub fn name(&self) -> &'static str {
@@ -61,6 +74,8 @@ impl Integrator {
             Integrator::Dopri5 { .. } => "dopri5",
             Integrator::Rodas4 { .. } => "rodas4",
             Integrator::Rodas3 { .. } => "rodas3",
+            Integrator::Ros3 { .. } => "ros3",
+            Integrator::Auto { .. } => "auto",
             Integrator::Exact { .. } => "exact",
             Integrator::Newmark { .. } => "newmark",
         }
@@ -94,6 +109,8 @@ impl Integrator {
             "dopri5" => Integrator::Dopri5 { rtol: rtol.unwrap_or(1e-6) },
             "rodas4" => Integrator::Rodas4 { rtol: rtol.unwrap_or(1e-6) },
             "rodas3" => Integrator::Rodas3 { rtol: rtol.unwrap_or(1e-6) },
+            "ros3" => Integrator::Ros3 { rtol: rtol.unwrap_or(1e-6) },
+            "auto" => Integrator::Auto { rtol: rtol.unwrap_or(1e-6) },
             "exact" => Integrator::Exact { max_step_s },
             "newmark" => Integrator::Newmark { dt_s: dt_s.unwrap_or(1e-3) },
             other => {
@@ -185,11 +202,15 @@ fn ode<const N: usize, M: OdeModel<N>, L: ExactLoad, S: Sink>(
         Integrator::Rodas3 { rtol } => {
             rodas3(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
         }
+        Integrator::Ros3 { rtol } => ros3(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?,
+        Integrator::Auto { rtol } => {
+            auto_switching(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+        }
         other => {
             return Err(SolveError::Unsupported {
                 integrator: other.name(),
                 model: model.kind().as_str(),
-                why: "not a Runge-Kutta method; use rk4, dopri5, rodas3 or rodas4",
+                why: "not a Runge-Kutta method; use rk4, dopri5, ros3, rodas3, rodas4 or auto",
             });
         }
     };

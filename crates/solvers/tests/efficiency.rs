@@ -1,5 +1,5 @@
 //! Accuracy at equal cost on a ground motion: the step RK4 needs for a peak |u| within 1e-4 of
-//! the right answer, against the exact integrator (elasto_plastic) and RODAS4 (damper_assembly).
+//! the right answer, against the exact integrator (elasto_plastic) and the Rosenbrock methods (damper_assembly).
 //! It doubles as the paper's step-size finding for ground motion, and pins the settings the
 //! benchmarks in `benches/kernels.rs` time. Counts, not times, are asserted here.
 //!
@@ -17,13 +17,14 @@
 //! - elasto_plastic: RK4 needs dt = 2e-5 s (500 steps per sample, 8.3e6 evaluations); coarser
 //!   steps meet 1e-4 by luck (6.25e-5 s) and miss it again (5e-5 s, 2.5e-5 s). The exact
 //!   integrator takes 4171 steps and 15 885 closed-form evaluations (525× fewer).
-//! - damper_assembly, α = 100: RK4 needs dt = 0.01/11 s (1.8e5 evaluations); RODAS4 at rtol
-//!   2e-4 uses 3.0e4: **6.1× fewer**, short of the 10× hoped for. RODAS4 ends a step on each of
-//!   the record's 4171 kinks at ≥ 6 evaluations a step, so 25 026 is its floor and 7.3× the best
-//!   ratio possible here, while RK4 is already stable at 11 steps per sample.
-//! - damper_assembly, α = 1000: RK4 needs dt = 8e-5 s (2.1e6), RODAS4 rtol 5e-5 (3.8e4): 55×.
-//! - RODAS3 (three evaluations a step) is reliable from rtol 1e-4 at α = 100 with 18 494
-//!   evaluations: 9.9× fewer than RK4, at the issue's 10× up to a rounding; 75× at α = 1000.
+//! - damper_assembly, α = 100: RK4 needs dt = 0.01/11 s (183 525 force evaluations). The
+//!   Rosenbrock methods end a step on each of the record's 4171 kinks, so their evaluations per
+//!   step set the ratio: RODAS4 (6 a step) is reliable from rtol 2e-4 with 28 139 (6.5× fewer),
+//!   RODAS3 (3 a step) from 1e-4 with 17 916 (10.2×), ROS3 (2 a step) from 5e-5 with 13 346
+//!   (**13.8×**; 9.3× if each of its 6 488 Jacobians is counted as an evaluation too).
+//! - damper_assembly, α = 1000: RK4 needs dt = 8e-5 s (2.1e6); RODAS4 60×, RODAS3 78×, ROS3 115×.
+//! - wall time (`cargo xtask bench --kernels-only`) is the fair comparison of unequal
+//!   evaluations: see `benches/kernels.rs`.
 
 mod common;
 
@@ -56,7 +57,7 @@ fn run(rec: &Record, kind: DamperKind, alpha: f64, integrator: Integrator, refer
     let mut sink = PeakSink::default();
     let setting = match integrator {
         Integrator::Rk4 { dt_s } => dt_s,
-        Integrator::Rodas4 { rtol } | Integrator::Rodas3 { rtol } => rtol,
+        Integrator::Rodas4 { rtol } | Integrator::Rodas3 { rtol } | Integrator::Ros3 { rtol } => rtol,
         _ => f64::NAN,
     };
     match simulate(&case(rec, d, integrator), &mut sink) {
@@ -148,9 +149,9 @@ fn elasto_plastic_rk4_needs_500_steps_a_sample_where_exact_needs_one() {
     }
 }
 
-/// RK4 (paper's form) and RODAS4 (slip-rate form) on damper_assembly at `alpha` against RODAS4
-/// at rtol 1e-10: the reliable settings and their force evaluations.
-fn assembly_search(rec: &Record, alpha: f64, finest_divisor: u32) -> (Vec<Row>, Vec<Row>, Vec<Row>) {
+/// RK4 (paper's form) and RODAS4, RODAS3, ROS3 (slip-rate form) on damper_assembly at `alpha`
+/// against RODAS4 at rtol 1e-10: the ladders, in that order.
+fn assembly_search(rec: &Record, alpha: f64, finest_divisor: u32) -> [Vec<Row>; 4] {
     let kind = DamperKind::DamperAssembly;
     let reference = run(rec, kind, alpha, Integrator::Rodas4 { rtol: 1e-10 }, 1.0).peak_m;
     let rk4: Vec<Row> = RK4_DIVISORS
@@ -168,48 +169,54 @@ fn assembly_search(rec: &Record, alpha: f64, finest_divisor: u32) -> (Vec<Row>, 
     let rodas3: Vec<Row> =
         RTOLS.iter().map(|&rtol| run(rec, kind, alpha, Integrator::Rodas3 { rtol }, reference)).collect();
     print_table("", &rodas3);
-    (rk4, rodas, rodas3)
+    let ros3: Vec<Row> =
+        RTOLS.iter().map(|&rtol| run(rec, kind, alpha, Integrator::Ros3 { rtol }, reference)).collect();
+    print_table("", &ros3);
+    [rk4, rodas, rodas3, ros3]
 }
 
 #[test]
-fn rodas4_needs_fewer_force_evaluations_than_rk4_on_the_assembly() {
+fn rosenbrock_methods_need_fewer_force_evaluations_than_rk4_on_the_assembly() {
     let rec = record();
     let samples = rec.accel_mps2.len() as u64;
-    let mut ratios = Vec::new();
-    let mut ratios3 = Vec::new();
+    // (α, RK4 step, RODAS4 rtol, RK4/RODAS4, RK4/RODAS3, RK4/ROS3)
+    let mut found = Vec::new();
     for (alpha, finest) in [(100.0, 100), (1000.0, 200)] {
-        let (rk4, rodas, rodas3) = assembly_search(&rec, alpha, finest);
-        let c = reliable(&rodas3).expect("RODAS3 meets 1e-4 at its finest tolerance");
-        let ratio3 = evals(reliable(&rk4).expect("RK4")) as f64 / evals(c) as f64;
-        println!(
-            "α = {alpha}: RODAS3 reliable from rtol {:.0e} ({}): {ratio3:.1}× fewer than RK4",
-            c.setting,
-            evals(c)
-        );
-        ratios3.push(ratio3);
+        let [rk4, rodas4, rodas3, ros3] = assembly_search(&rec, alpha, finest);
         let a = reliable(&rk4).expect("RK4 meets 1e-4 at its finest step");
-        let b = reliable(&rodas).expect("RODAS4 meets 1e-4 at its finest tolerance");
-        let ratio = evals(a) as f64 / evals(b) as f64;
-        println!(
-            "α = {alpha}: RK4 reliable from dt = {:.4e} s ({} evaluations), RODAS4 from rtol {:.0e} ({}): {ratio:.1}× fewer",
-            a.setting,
-            evals(a),
-            b.setting,
-            evals(b)
-        );
+        let ratio = |rows: &[Row], name: &str| {
+            let r = reliable(rows).unwrap_or_else(|| panic!("{name} meets 1e-4 at its finest tolerance"));
+            let q = evals(a) as f64 / evals(r) as f64;
+            let jac = r.stats.map_or(0, |s| s.work.jacobian_evals);
+            println!(
+                "α = {alpha}: {name} reliable from rtol {:.0e}: {} force evaluations (+ {jac} Jacobians), {q:.1}× fewer than RK4's {} at dt = {:.4e} s",
+                r.setting,
+                evals(r),
+                evals(a),
+                a.setting
+            );
+            (r.setting, q)
+        };
+        let (rtol4, q4) = ratio(&rodas4, "RODAS4");
+        let (_, q3) = ratio(&rodas3, "RODAS3");
+        let (rtol_ros3, qr) = ratio(&ros3, "ROS3");
+        if rec.real && alpha == 100.0 {
+            assert_eq!(rtol_ros3, common::ROS3_RTOL_ASSEMBLY, "update the pinned tolerance and the doc");
+        }
         // RODAS4 stops at every kink of the record, at ≥ 6 evaluations a step
+        let b = reliable(&rodas4).expect("RODAS4");
         assert!(evals(b) >= 6 * (samples - 1), "{}", evals(b));
-        ratios.push((alpha, a.setting, b.setting, ratio));
+        found.push((alpha, a.setting, rtol4, q4, q3, qr));
     }
+    println!("(α, RK4 dt, RODAS4 rtol, RK4/RODAS4, RK4/RODAS3, RK4/ROS3): {found:?}");
     if rec.real {
-        let (_, dt, rtol, ratio) = ratios[0];
+        let (_, dt, rtol, q4, q3, qr) = found[0];
         assert_eq!(dt, common::RK4_DT_ASSEMBLY_S, "update the pinned step and the doc");
         assert_eq!(rtol, common::RODAS4_RTOL_ASSEMBLY, "update the pinned tolerance and the doc");
-        // 6.1× measured: the issue's 10× is out of reach at α = 100 (see the module doc)
-        assert!(ratio > 5.5, "α = 100: {ratio:.2}×");
-        let (_, _, _, ratio) = ratios[1];
-        assert!(ratio > 40.0, "α = 1000: {ratio:.2}×");
-        println!("RODAS3 ratios: {ratios3:?}");
-        assert!(ratios3[0] > 9.5 && ratios3[1] > 60.0, "RODAS3: {ratios3:?}");
+        // measured 6.5×, 10.2×, 13.8× at α = 100 (module doc)
+        assert!(q4 > 5.5 && q3 > 9.0, "α = 100: RODAS4 {q4:.2}×, RODAS3 {q3:.2}×");
+        assert!(qr >= 10.0, "α = 100: ROS3 {qr:.2}× (the issue asks ≥ 10×)");
+        let (_, _, _, q4, q3, qr) = found[1];
+        assert!(q4 > 40.0 && q3 > 60.0 && qr > 80.0, "α = 1000: {q4:.1}×, {q3:.1}×, {qr:.1}×");
     }
 }

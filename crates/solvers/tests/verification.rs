@@ -73,6 +73,8 @@ fn every_integrator_reproduces_the_linear_closed_form() {
         (Integrator::Dopri5 { rtol: 1e-9 }, 1e-7),
         (Integrator::Rodas4 { rtol: 1e-9 }, 1e-7),
         (Integrator::Rodas3 { rtol: 1e-9 }, 1e-7),
+        (Integrator::Ros3 { rtol: 1e-9 }, 1e-7),
+        (Integrator::Auto { rtol: 1e-9 }, 1e-7),
         (Integrator::Newmark { dt_s: 1e-3 }, 1e-5),
     ];
     for (integ, tol) in cases {
@@ -271,6 +273,61 @@ fn rk4_is_fourth_order_on_the_smooth_friction_model_too() {
 }
 
 #[test]
+fn rosenbrock_methods_converge_at_their_order_at_fixed_steps() {
+    // rtol so loose that every step is accepted at h_max: a fixed-step run of each tableau,
+    // so the observed order checks the coefficients (ROS3 3, RODAS3 3, RODAS4 4)
+    let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
+    let (a, l, t_end) = (1.0, 1.7, 10.0);
+    let model = models::ode::ElasticOde::new(&frame);
+    let load = Harmonic::new(a, l).expect("valid");
+    type Method = fn(
+        &models::ode::ElasticOde,
+        &Harmonic,
+        f64,
+        solvers::AdaptiveConfig,
+        &mut HistorySink,
+    ) -> Result<solvers::OdeRun<2>, solvers::SolveError>;
+    let methods: [(&str, Method, f64); 3] =
+        [("ros3", solvers::ros3, 3.0), ("rodas3", solvers::rodas3, 3.0), ("rodas4", solvers::rodas4, 4.0)];
+    for (name, method, order) in methods {
+        let errors: Vec<f64> = [0.04, 0.02, 0.01]
+            .iter()
+            .map(|&h| {
+                let cfg = solvers::AdaptiveConfig { rtol: 0.9, h_max: h, max_steps: 1_000_000 };
+                let mut sink = HistorySink::new(0.0);
+                method(&model, &load, t_end, cfg, &mut sink).expect("runs");
+                error_vs(&sink.finish(), |t| harmonic_from_rest(&frame, a, l, t))
+            })
+            .collect();
+        for p in observed_order(&errors) {
+            assert!((p - order).abs() < 0.35, "{name}: order {p}, expected {order} ({errors:?})");
+        }
+    }
+}
+
+#[test]
+fn the_switching_integrator_uses_both_methods_where_each_belongs() {
+    // the validation case slips (stiff) and sticks (not stiff): both methods take steps,
+    // and the answer matches RODAS4 alone
+    let (p_auto, s_auto) = peak(&validation(DamperKind::DamperAssembly, Integrator::Auto { rtol: 1e-8 }));
+    let (p_ro, s_ro) = peak(&validation(DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-8 }));
+    let w = s_auto.work;
+    assert!(w.jacobian_evals > 0 && w.jacobian_evals < w.steps, "{w:?}");
+    assert!((p_auto.peak_disp - p_ro.peak_disp).abs() < 1e-6 * p_ro.peak_disp);
+    assert!(w.rhs_evals < s_ro.work.rhs_evals, "auto {w:?} vs rodas4 {:?}", s_ro.work);
+    // the bare frame is never stiff: Dormand–Prince throughout
+    let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
+    let (_, s) =
+        peak(&harmonic(frame, DamperSpec::elastic(), 1.0, 1.7, 30.0, Integrator::Auto { rtol: 1e-8 }));
+    assert_eq!(s.work.jacobian_evals, 0, "{:?}", s.work);
+    // a stiff creeping slider (short period, small slip load): Rosenbrock throughout the stiff part
+    let frame = Frame::with_period(1.0, 0.05, 0.05).expect("valid");
+    let d = damper(DamperKind::DamperAssembly, 5.0, 0.02 * 9.81, 100.0);
+    let (_, s) = peak(&harmonic(frame, d, 1.0, 100.0, 2.0, Integrator::Auto { rtol: 1e-6 }));
+    assert!(s.work.jacobian_evals > s.work.steps / 2, "{:?}", s.work);
+}
+
+#[test]
 fn adaptive_error_is_proportional_to_the_tolerance() {
     let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
     let (a, l) = (1.0, 1.7);
@@ -278,6 +335,8 @@ fn adaptive_error_is_proportional_to_the_tolerance() {
         |rtol| Integrator::Dopri5 { rtol },
         |rtol| Integrator::Rodas4 { rtol },
         |rtol| Integrator::Rodas3 { rtol },
+        |rtol| Integrator::Ros3 { rtol },
+        |rtol| Integrator::Auto { rtol },
     ] {
         let errs: Vec<f64> = [1e-5, 1e-7, 1e-9]
             .iter()
@@ -375,6 +434,8 @@ fn energy_balance_closes_and_dissipation_never_decreases() {
         (DamperKind::FrictionOnly, Integrator::Dopri5 { rtol: 1e-8 }, 1e-6),
         (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-8 }, 1e-7),
         (DamperKind::DamperAssembly, Integrator::Rodas3 { rtol: 1e-8 }, 1e-7),
+        (DamperKind::DamperAssembly, Integrator::Ros3 { rtol: 1e-8 }, 1e-7),
+        (DamperKind::DamperAssembly, Integrator::Auto { rtol: 1e-8 }, 1e-7),
         (DamperKind::DamperAssembly, Integrator::Rk4 { dt_s: 1e-4 }, 1e-10),
     ];
     for (kind, integ, bound) in cases {
@@ -450,6 +511,9 @@ fn validation_case_is_converged_by_two_independent_integrators_per_model() {
         (DamperKind::FrictionOnly, Integrator::Rodas4 { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-4 }),
         (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-5 }),
         (DamperKind::DamperAssembly, Integrator::Rodas3 { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-5 }),
+        (DamperKind::DamperAssembly, Integrator::Ros3 { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-5 }),
+        (DamperKind::DamperAssembly, Integrator::Auto { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-5 }),
+        (DamperKind::FrictionOnly, Integrator::Auto { rtol: 1e-9 }, Integrator::Rk4 { dt_s: 5e-4 }),
         (DamperKind::ElastoPlastic, EXACT, Integrator::Newmark { dt_s: 2e-4 }),
     ];
     for (kind, a, b) in pairs {

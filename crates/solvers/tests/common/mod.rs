@@ -29,6 +29,9 @@ pub const RK4_DT_ASSEMBLY_S: f64 = 0.01 / 11.0;
 /// RODAS4 tolerance at which damper_assembly (α = 100) is within 1e-4 of the reference, on RSN77
 /// (pinned by `tests/efficiency.rs`).
 pub const RODAS4_RTOL_ASSEMBLY: f64 = 2e-4;
+/// ROS3 tolerance from which on damper_assembly (α = 100) is within 1e-4 of the reference, on
+/// RSN77 (pinned by `tests/efficiency.rs`).
+pub const ROS3_RTOL_ASSEMBLY: f64 = 5e-5;
 
 /// A ground acceleration record in m/s².
 pub struct Record {
