@@ -83,9 +83,13 @@ impl Integrator {
 
     /// The accurate default for a model: exact where the model is piecewise linear, RODAS4 for
     /// the regularised ones. Its rtol 1e-4 is relative to each state's running maximum, which
-    /// puts peak errors near 1e-5 (measured 1.9e-5 on RSN77 at T = 0.5 s, 7e-7 on the
-    /// validation case; `tests/efficiency.rs`), at little more cost than the record's kinks
-    /// impose anyway.
+    /// puts peak errors between 1e-5 and 1e-4 (measured 1.9e-5 on RSN77 at T = 0.5 s, 7e-7 on
+    /// the validation case, `tests/efficiency.rs`; at most 1.3e-4 over 360 spectrum cases:
+    /// the four synthetic records × 10 periods 0.05–5 s × γ² 0.25, 1, 5 × τ 0.02, 0.08, 0.14,
+    /// against rtol 1e-9), at little more cost than the record's kinks impose anyway. Neither
+    /// ROS3 nor `auto` pays over a spectrum (measured 2026-12 on that sample): ROS3 takes
+    /// 1.44 ms a case against RODAS4's 1.49 ms (cheaper steps, but more of them at short
+    /// periods); `auto` takes 5–15 % fewer steps with 2–5× larger peak errors.
     pub fn default_for(kind: DamperKind) -> Integrator {
         match kind {
             DamperKind::Elastic | DamperKind::ElastoPlastic | DamperKind::Coulomb => {

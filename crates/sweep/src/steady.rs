@@ -6,6 +6,16 @@
 //! cycles agrees with that of the `window` cycles before, to `rel_tol` — comparing windows
 //! rather than single cycles also settles sub-harmonic responses — or after `max_cycles`
 //! cycles, when the result is marked unconverged.
+//!
+//! **Known limitation** (measured 2026-12, not fixed): the test bounds the change per window,
+//! not the distance to the limit. Where the transient decays slowly — high β (ω = λ/β small,
+//! viscous decay rate ξω) with the regularised slider's creep relaxing over tens of forcing
+//! cycles — the change per window falls below `rel_tol` long before the amplitude has settled:
+//! damper_assembly at β = 10, γ² = 0.25 stops after 413–1443 cycles with amplitudes 2e-4 to
+//! 2.5e-3 (relative) off the value a 1e-9 test reaches after 1295–6111 cycles; rows with
+//! β ≤ 1.5 agree to 1e-5. A geometric tail estimate (change × r/(1 − r), r the ratio of
+//! successive window changes) would bound the distance, but needs integrator noise well below
+//! `rel_tol` to estimate r, and several times more cycles at high β.
 
 use models::Observation;
 use pipeline::SteadyPlan;
