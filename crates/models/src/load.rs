@@ -8,8 +8,9 @@ pub trait Load: Sync {
     fn force(&self, t: f64) -> f64;
     /// The right derivative df/dt at t, N/s (Rosenbrock methods use it).
     fn rate(&self, t: f64) -> f64;
-    /// The first instant strictly after `t` at which df/dt jumps (`f64::INFINITY` if none).
-    /// Adaptive integrators end a step there rather than step across a kink.
+    /// The first instant strictly after `t` at which df/dt jumps, or at which the load asks
+    /// steps to end ([`Harmonic::with_step_grid`]); `f64::INFINITY` if none. Adaptive
+    /// integrators end a step there rather than step across it.
     fn next_breakpoint(&self, t: f64) -> f64;
 }
 
@@ -20,6 +21,9 @@ pub struct Harmonic {
     pub amplitude_n: f64,
     /// Forcing circular frequency λ, rad/s.
     pub freq_rad_s: f64,
+    /// Spacing of the step grid adaptive integrators must land on, s (0: none). See
+    /// [`Harmonic::with_step_grid`].
+    grid_s: f64,
 }
 
 impl Harmonic {
@@ -27,7 +31,17 @@ impl Harmonic {
     pub fn new(amplitude_n: f64, freq_rad_s: f64) -> Result<Self, ModelError> {
         check("force_amplitude_n", amplitude_n, true, "a finite amplitude in N")?;
         check("forcing_rad_s", freq_rad_s, freq_rad_s > 0.0, "a forcing frequency > 0 rad/s")?;
-        Ok(Self { amplitude_n, freq_rad_s })
+        Ok(Self { amplitude_n, freq_rad_s, grid_s: 0.0 })
+    }
+
+    /// The same force with `per_cycle` breakpoints a forcing period: adaptive integrators then
+    /// end a step on each, so in a periodic steady state every cycle is sampled at the same
+    /// instants and the numerical solution is periodic too. Without the grid, step sequences
+    /// that drift against the cycle make the envelope jitter from cycle to cycle at the level of
+    /// the integrator's tolerance, which the steady-state test would have to wait out.
+    pub fn with_step_grid(self, per_cycle: u32) -> Self {
+        let grid_s = if per_cycle == 0 { 0.0 } else { self.period() / f64::from(per_cycle) };
+        Self { grid_s, ..self }
     }
     /// Forcing period 2π/λ, s.
     pub fn period(&self) -> f64 {
@@ -45,8 +59,14 @@ impl Load for Harmonic {
         self.amplitude_n * self.freq_rad_s * (self.freq_rad_s * t).cos()
     }
     #[inline]
-    fn next_breakpoint(&self, _t: f64) -> f64 {
-        f64::INFINITY
+    fn next_breakpoint(&self, t: f64) -> f64 {
+        if self.grid_s == 0.0 {
+            return f64::INFINITY;
+        }
+        // the force is smooth: these are not kinks, only the instants steps must land on
+        let g = self.grid_s;
+        let b = ((t / g).floor() + 1.0) * g;
+        if b - t <= 1e-9 * g { b + g } else { b }
     }
 }
 
@@ -144,6 +164,22 @@ impl Load for GroundMotion<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_step_grid_puts_breakpoints_on_fractions_of_the_period() {
+        let h = Harmonic::new(1.0, 10.0).expect("valid");
+        assert_eq!(h.next_breakpoint(3.0), f64::INFINITY);
+        let g = h.with_step_grid(32);
+        let cell = h.period() / 32.0;
+        assert_eq!(g.next_breakpoint(0.0), cell);
+        // from a grid point (or a hair before it) the next one
+        assert!((g.next_breakpoint(5.0 * cell) - 6.0 * cell).abs() < 1e-15);
+        assert!((g.next_breakpoint(5.0 * cell - 1e-12 * cell) - 6.0 * cell).abs() < 1e-15);
+        assert!((g.next_breakpoint(5.5 * cell) - 6.0 * cell).abs() < 1e-15);
+        // every 32nd is a cycle boundary
+        assert!((g.next_breakpoint(31.5 * cell) - h.period()).abs() < 1e-15);
+        assert_eq!(g.force(0.3), h.force(0.3));
+    }
 
     #[test]
     fn ground_motion_is_linear_between_samples_and_zero_after() {

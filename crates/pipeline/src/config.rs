@@ -150,7 +150,8 @@ impl Default for RawValidation {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct RawSteady {
-    /// Converged when the cycle peak changes by less than this, relative, over `window_cycles`.
+    /// Converged when the estimated distance of the envelope to its limit is below this,
+    /// relative (the change per window, extrapolated over the windows still to come).
     pub rel_tol: f64,
     /// Consecutive cycles that must agree.
     pub window_cycles: u32,
@@ -162,7 +163,7 @@ pub struct RawSteady {
 
 impl Default for RawSteady {
     fn default() -> Self {
-        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 2000 }
+        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 10_000 }
     }
 }
 
@@ -518,37 +519,40 @@ impl RawConfig {
             }
             Ok(g)
         };
-        let models =
-            |key: &str, names: &[String], settings: &BTreeMap<String, RawIntegrator>, rtol: Option<f64>| {
-                let mut out = Vec::new();
-                if names.is_empty() {
-                    return Err(bad(key, "no models: name at least one".into()));
-                }
-                for (i, n) in names.iter().enumerate() {
-                    let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
-                    let integ = match (Integrator::default_for(kind), rtol) {
-                        (Integrator::Rodas4 { rtol: r }, Some(t)) => Integrator::Rodas4 { rtol: r.min(t) },
-                        (i, _) => i,
-                    };
-                    out.push((kind, integ));
-                }
-                let ikey = key.replace("models", "integrators");
-                for (name, raw) in settings {
-                    let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
-                    let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
-                        .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
-                    for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)]
-                    {
-                        if let Some(v) = v {
-                            positive(&format!("{ikey}.{name}.{key_s}"), v)?;
-                        }
+        let models = |key: &str,
+                      names: &[String],
+                      settings: &BTreeMap<String, RawIntegrator>,
+                      steady_rtol: Option<f64>| {
+            let mut out = Vec::new();
+            if names.is_empty() {
+                return Err(bad(key, "no models: name at least one".into()));
+            }
+            for (i, n) in names.iter().enumerate() {
+                let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
+                // steady-state runs of the regularised models: DOPRI5/RODAS4 switching (they are
+                // stiff only while slipping; most cycles are smooth) at the tolerance given
+                let integ = match steady_rtol {
+                    Some(t) if kind.is_regularised() => Integrator::Auto { rtol: t },
+                    _ => Integrator::default_for(kind),
+                };
+                out.push((kind, integ));
+            }
+            let ikey = key.replace("models", "integrators");
+            for (name, raw) in settings {
+                let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
+                let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
+                    .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
+                for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)] {
+                    if let Some(v) = v {
+                        positive(&format!("{ikey}.{name}.{key_s}"), v)?;
                     }
-                    for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
-                        slot.1 = integ;
-                    }
                 }
-                Ok(out)
-            };
+                for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
+                    slot.1 = integ;
+                }
+            }
+            Ok(out)
+        };
         let v = &self.validation;
         let validation = ValidationPlan {
             omega_rad_s: positive("validation.omega_rad_s", v.omega_rad_s)?,
@@ -578,8 +582,9 @@ impl RawConfig {
             beta: grid("frequency_response.beta", &f.beta)?,
             gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
             tau: grid("frequency_response.tau", &f.tau)?,
-            // the integrator's noise must sit well below the steady-state test's tolerance
-            models: models("frequency_response.models", &f.models, &f.integrators, Some(st.rel_tol))?,
+            // the integrator's noise must sit well below the steady-state test's tolerance: the
+            // test extrapolates from the changes per window, which noise would swamp
+            models: models("frequency_response.models", &f.models, &f.integrators, Some(0.1 * st.rel_tol))?,
             steady: SteadyPlan {
                 rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
                 window_cycles: st.window_cycles,
@@ -733,7 +738,7 @@ mod tests {
         assert_eq!(p.validation.models.len(), 4);
         assert_eq!(
             p.frequency_response.models[0].1,
-            Integrator::Rodas4 { rtol: 1e-6 },
+            Integrator::Auto { rtol: 0.1 * 1e-6 },
             "tied to steady.rel_tol"
         );
         assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-4 }));

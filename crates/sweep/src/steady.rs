@@ -2,24 +2,32 @@
 //!
 //! The run starts at rest with the damper unslipped and the force applied from t = 0 (the
 //! start is part of the definition: a slider that slips only in the start-up transient keeps a
-//! frozen offset). It stops as soon as the displacement envelope of the last `window` forcing
-//! cycles agrees with that of the `window` cycles before, to `rel_tol` — comparing windows
-//! rather than single cycles also settles sub-harmonic responses — or after `max_cycles`
-//! cycles, when the result is marked unconverged.
+//! frozen offset). After every forcing cycle the displacement envelope (max and min u) of the
+//! last `window` cycles is compared with that of the `window` cycles before — comparing windows
+//! rather than single cycles also settles sub-harmonic responses. The run stops when the
+//! *distance to the limit* is below `rel_tol`, estimated as the change c times r/(1 − r), r the
+//! change's ratio per window measured over the last 10 windows (the geometric tail of the
+//! changes still to come), on three tests in a row; changes that no longer shrink count as
+//! integration noise and pass when below `rel_tol`/10. After `max_cycles` cycles the result
+//! is marked unconverged.
 //!
-//! **Known limitation** (measured 2026-12, not fixed): the test bounds the change per window,
-//! not the distance to the limit. Where the transient decays slowly — high β (ω = λ/β small,
-//! viscous decay rate ξω) with the regularised slider's creep relaxing over tens of forcing
-//! cycles — the change per window falls below `rel_tol` long before the amplitude has settled:
-//! damper_assembly at β = 10, γ² = 0.25 stops after 413–1443 cycles with amplitudes 2e-4 to
-//! 2.5e-3 (relative) off the value a 1e-9 test reaches after 1295–6111 cycles; rows with
-//! β ≤ 1.5 agree to 1e-5. A geometric tail estimate (change × r/(1 − r), r the ratio of
-//! successive window changes) would bound the distance, but needs integrator noise well below
-//! `rel_tol` to estimate r, and several times more cycles at high β.
+//! Why the tail and not the change alone: a start-up offset of the regularised slider creeps
+//! away with the Maxwell time constant (2αf_s/π)(1/k_b + 1/k), hundreds of forcing cycles at
+//! high β, and a change per window below `rel_tol` then leaves the amplitude far from its
+//! limit. Measured 2026-12 (damper_assembly, β ∈ {0.5 … 10}, γ² ∈ {0.25, 1, 5}, τ ∈ {0.02, 0.08,
+//! 0.14}, against RODAS4 rtol 1e-9 with rel_tol 1e-8): the change-only test stopped β = 10,
+//! γ² = 0.25, τ = 0.14 after 413 cycles 2.5e-3 off (the limit needs ~6 000); the tail test
+//! keeps every row within 2.2e-5 and needs up to ~6 000 cycles there.
 
 use models::Observation;
 use pipeline::SteadyPlan;
 use solvers::{Case, Excitation, PeakSink, RunStats, Sink, SolveError};
+
+/// Instants a forcing cycle on which adaptive steps must end: every cycle is then sampled the
+/// same way, so the numerical steady state is periodic and the envelope does not jitter at the
+/// integrator's tolerance (measured: without the grid, rows at β ≈ 2–3 never passed the test at
+/// rtol 1e-7; with it none fails). 32 is finer than the steps the smooth phases take anyway.
+const GRID_PER_CYCLE: u32 = 32;
 
 /// Per-cycle envelope and the stopping rule.
 struct CycleSink {
@@ -27,6 +35,11 @@ struct CycleSink {
     plan: SteadyPlan,
     /// (max u, min u) of each completed cycle
     cycles: Vec<(f64, f64)>,
+    /// change between the last window and the one before, relative, at each completed cycle
+    /// from the first test on
+    changes: Vec<f64>,
+    /// consecutive tests passed
+    passes: u32,
     current: usize,
     cur_max: f64,
     cur_min: f64,
@@ -40,6 +53,8 @@ impl CycleSink {
             period,
             plan,
             cycles: Vec::new(),
+            changes: Vec::new(),
+            passes: 0,
             current: 0,
             cur_max: f64::MIN,
             cur_min: f64::MAX,
@@ -62,8 +77,31 @@ impl CycleSink {
             let (a_max, a_min) = self.envelope(n - w, n);
             let (b_max, b_min) = self.envelope(n - 2 * w, n - w);
             let scale = a_max.abs().max(a_min.abs()).max(f64::MIN_POSITIVE);
-            let tol = self.plan.rel_tol * scale;
-            self.converged = (a_max - b_max).abs() <= tol && (a_min - b_min).abs() <= tol;
+            let change = (a_max - b_max).abs().max((a_min - b_min).abs()) / scale;
+            self.changes.push(change);
+            let tol = self.plan.rel_tol;
+            // distance to the limit if the changes keep shrinking by r per window:
+            // change · (r + r² + …) = change · r/(1 − r); r from this window's change and the
+            // change one window earlier
+            let j = self.changes.len();
+            let m = (10 * w).min(j - 1);
+            let pass = change <= tol
+                && (change == 0.0
+                    || m >= w && {
+                        // the ratio per window, measured over m cycles (a short baseline makes it
+                        // noisy, and the tail estimate divides by 1 − r)
+                        let r = (change / self.changes[j - 1 - m]).powf(w as f64 / m as f64);
+                        if r < 1.0 {
+                            change * r / (1.0 - r) <= tol
+                        } else {
+                            // not shrinking: integration noise, which is fine well below tol
+                            change <= 0.1 * tol
+                        }
+                    });
+            self.passes = if pass { self.passes + 1 } else { 0 };
+            // three consecutive tests: a change passing through zero (the max and min envelopes
+            // drifting in opposite phases) passes one test, not three
+            self.converged = self.passes >= 3;
         }
     }
 
@@ -124,7 +162,11 @@ pub fn steady_state(case: &Case<'_>, plan: &SteadyPlan, slip_tol: f64) -> Result
     };
     let period = h.period();
     let mut sink = CycleSink::new(period, *plan, case.damper.slip_force_n, slip_tol);
-    let run = Case { t_end_s: plan.max_cycles as f64 * period, ..*case };
+    let run = Case {
+        t_end_s: plan.max_cycles as f64 * period,
+        excitation: Excitation::Harmonic(h.with_step_grid(GRID_PER_CYCLE)),
+        ..*case
+    };
     let stats = solvers::simulate(&run, &mut sink)?;
     if !sink.converged {
         // the run ended on the cap: close the last cycle if it is complete
@@ -175,6 +217,51 @@ mod tests {
             assert!((s.amplitude_m - x).abs() < 1e-6 * x, "beta {beta}: {} vs {x}", s.amplitude_m);
             assert!((s.half_peak_to_peak_m - x).abs() < 1e-6 * x);
         }
+    }
+
+    /// Feed the sink one cycle with envelope (a, −b).
+    fn feed(sink: &mut CycleSink, n: usize, a: f64, b: f64) {
+        let t = sink.period;
+        sink.point((n as f64 + 0.25) * t, a);
+        sink.point((n as f64 + 0.75) * t, -b);
+    }
+
+    #[test]
+    fn a_slowly_settling_envelope_is_followed_to_its_limit() {
+        // envelope 1 + 0.01 r^n, r = 0.999 a cycle (a creep of 1000 cycles' time constant): the
+        // change over a 3-cycle window falls below 1e-6 when the distance is still 3.3e-4; the
+        // tail test must wait until the distance itself is below the tolerance
+        let plan = SteadyPlan { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 100_000 };
+        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+        let r: f64 = 0.999;
+        let mut n = 0;
+        while !sink.converged && n < 100_000 {
+            let a = 1.0 + 0.01 * r.powi(n as i32);
+            feed(&mut sink, n, a, a);
+            n += 1;
+        }
+        feed(&mut sink, n, 1.0, 1.0); // closes the last cycle
+        let distance = 0.01 * r.powi(n as i32 - 1);
+        assert!(sink.converged, "never converged");
+        assert!(distance <= 2e-6, "stopped after {n} cycles, {distance:e} from the limit");
+        // and not absurdly late: the distance reaches 1e-6 at n = ln(1e-4)/ln(r) ≈ 9200
+        assert!(n < 11_000, "{n} cycles");
+    }
+
+    #[test]
+    fn an_envelope_that_only_jitters_below_the_tolerance_passes() {
+        // integration noise of 2e-8 (relative) on a settled envelope: no trend to extrapolate
+        let plan = SteadyPlan { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 100_000 };
+        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+        let mut x: u64 = 12345;
+        let mut n = 0;
+        while !sink.converged && n < 10_000 {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let jitter = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 4e-8;
+            feed(&mut sink, n, 1.0 + jitter, 1.0 - jitter);
+            n += 1;
+        }
+        assert!(sink.converged && n < 200, "{n} cycles");
     }
 
     #[test]
