@@ -159,11 +159,13 @@ pub struct RawSteady {
     pub min_cycles: u32,
     /// Give up (row marked unconverged) after this many forcing cycles.
     pub max_cycles: u32,
+    /// Jump ahead along a slowly decaying mode once the cycle-end states converge along it.
+    pub extrapolate: bool,
 }
 
 impl Default for RawSteady {
     fn default() -> Self {
-        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 10_000 }
+        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 10_000, extrapolate: true }
     }
 }
 
@@ -359,6 +361,8 @@ pub struct SteadyPlan {
     pub min_cycles: u32,
     /// Cap on cycles.
     pub max_cycles: u32,
+    /// Jump ahead along a slowly decaying mode (Poincaré extrapolation)?
+    pub extrapolate: bool,
 }
 
 /// Resolved `[frequency_response]`.
@@ -590,6 +594,7 @@ impl RawConfig {
                 window_cycles: st.window_cycles,
                 min_cycles: st.min_cycles,
                 max_cycles: st.max_cycles,
+                extrapolate: st.extrapolate,
             },
         };
         let s = &self.spectra;
@@ -691,7 +696,8 @@ impl Plan {
                 json!({ "force_amplitude_n": f.force_amplitude_n, "forcing_rad_s": f.forcing_rad_s,
                         "beta": f.beta, "gamma2": f.gamma2, "tau": f.tau, "models": integ_json(&f.models),
                         "steady": { "rel_tol": f.steady.rel_tol, "window_cycles": f.steady.window_cycles,
-                                    "min_cycles": f.steady.min_cycles, "max_cycles": f.steady.max_cycles } })
+                                    "min_cycles": f.steady.min_cycles, "max_cycles": f.steady.max_cycles,
+                                    "extrapolate": f.steady.extrapolate } })
             }
             "spectra" => {
                 let s = &self.spectra;

@@ -64,6 +64,15 @@ impl EnergySum {
         self.damper += w * (a.damper + 4.0 * b.damper + c.damper);
     }
 
+    /// The state jumped from `old` to `new` (a sink's [`Sink::adjust`]): book the change of
+    /// stored energy as input, and restart the quadrature at the new state.
+    fn jumped<const N: usize, M: OdeModel<N>>(&mut self, model: &M, old: &[f64; N], new: &[f64; N]) {
+        let (k0, s0) = model.stored(old);
+        let (k1, s1) = model.stored(new);
+        self.input += (k1 + s1) - (k0 + s0);
+        self.last = None;
+    }
+
     fn account<const N: usize, M: OdeModel<N>>(&self, model: &M, y: &[f64; N]) -> EnergyAccount {
         let (kinetic, strain) = model.stored(y);
         EnergyAccount { input: self.input, kinetic, strain, viscous: self.viscous, damper: self.damper }
@@ -125,6 +134,28 @@ fn axpy<const N: usize>(y: &[f64; N], terms: &[(f64, &[f64; N])]) -> [f64; N] {
     out
 }
 
+/// Offer the state to the sink ([`Sink::adjust`]); after a jump, re-evaluate F and book the
+/// jump's energy.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn offer_jump<const N: usize, M: OdeModel<N>, S: Sink>(
+    model: &M,
+    sink: &mut S,
+    t: f64,
+    y: &mut [f64; N],
+    p: f64,
+    f: &mut [f64; N],
+    e: &mut EnergySum,
+    work: &mut Work,
+) {
+    let old = *y;
+    if sink.adjust(t, y) {
+        *f = model.rhs(y, p);
+        work.rhs_evals += 1;
+        e.jumped(model, &old, y);
+    }
+}
+
 #[inline]
 fn check_finite<const N: usize>(t: f64, y: &[f64; N]) -> Result<(), SolveError> {
     if y.iter().all(|x| x.is_finite()) { Ok(()) } else { Err(SolveError::Diverged { t, what: "state" }) }
@@ -170,6 +201,7 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         }
         (y, t, p, k1) = (y1, t1, p1, f1);
         sink.record(&observe(model, t, &y, &e));
+        offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
         if sink.done() {
             break;
         }
@@ -429,6 +461,7 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             work.steps += 1;
             (t, y, p, k1) = (t1, y1, p1, k7);
             sink.record(&observe(model, t, &y, &e));
+            offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
         } else {
             work.rejected += 1;
         }
@@ -749,6 +782,7 @@ fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>
                 ctl.accept(&y1);
                 work.steps += 1;
                 (t, y, p0, fy0) = (t1, y1, p1, fy1);
+                offer_jump(model, sink, t, &mut y, p0, &mut fy0, &mut e, &mut work);
                 break;
             }
             work.rejected += 1;
@@ -901,6 +935,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                     }
                 }
                 (t, y, p0, fy0) = (t1, y1, p1, fy1);
+                offer_jump(model, sink, t, &mut y, p0, &mut fy0, &mut e, &mut work);
                 break;
             }
             work.rejected += 1;

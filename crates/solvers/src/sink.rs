@@ -14,6 +14,14 @@ pub trait Sink {
     fn done(&self) -> bool {
         false
     }
+    /// Offered the full state `y` after every accepted step of the ODE integrators (after
+    /// [`Sink::record`]); return true after changing it to continue the run from the new state
+    /// (the integrator re-evaluates the right-hand side and books the change of stored energy
+    /// as input, so the energy account still closes). The steady-state search uses it to jump
+    /// ahead along a slowly decaying mode. Default: never.
+    fn adjust(&mut self, _t: f64, _y: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// Discards everything.

@@ -7,7 +7,7 @@
 //! rather than single cycles also settles sub-harmonic responses. The run stops when the
 //! *distance to the limit* is below `rel_tol`, estimated as the change c times r/(1 − r), r the
 //! change's ratio per window measured over the last 10 windows (the geometric tail of the
-//! changes still to come), on three tests in a row; changes that no longer shrink count as
+//! changes still to come), on six tests in a row; changes that no longer shrink count as
 //! integration noise and pass when below `rel_tol`/10. After `max_cycles` cycles the result
 //! is marked unconverged.
 //!
@@ -16,8 +16,18 @@
 //! high β, and a change per window below `rel_tol` then leaves the amplitude far from its
 //! limit. Measured 2026-12 (damper_assembly, β ∈ {0.5 … 10}, γ² ∈ {0.25, 1, 5}, τ ∈ {0.02, 0.08,
 //! 0.14}, against RODAS4 rtol 1e-9 with rel_tol 1e-8): the change-only test stopped β = 10,
-//! γ² = 0.25, τ = 0.14 after 413 cycles 2.5e-3 off (the limit needs ~6 000); the tail test
-//! keeps every row within 2.2e-5 and needs up to ~6 000 cycles there.
+//! γ² = 0.25, τ = 0.14 after 413 cycles 2.5e-3 off (the limit needs ~6 000).
+//!
+//! **Poincaré extrapolation** (`extrapolate = true`, the default): where the cycle-end states
+//! converge along one slow mode, x_n ≈ x* + r^n v, the run jumps to the estimated limit
+//! x* = x_n + (x_n − x_{n−15}) r/(1 − r), r the ratio per 15 cycles, and goes on from there;
+//! only the cycles after the last jump count for the steady-state test, so the reported
+//! envelope is always simulated, never extrapolated. A jump needs 60 cycles of samples whose
+//! ratio from the earlier and the later half agree to 1e-3 (1 − r) (no faster mode left), the
+//! slider below half its slip force over them (the near-linear creep regime), and a drift still
+//! to come above 10 `rel_tol`; at most 4 a run. The ODE integrators offer their state through
+//! [`solvers::Sink::adjust`]; the exact ones do not (elasto_plastic has no creep). Measured on
+//! the sample above: every row within 3e-6 of the reference, 31 226 cycles instead of 51 922.
 
 use models::Observation;
 use pipeline::SteadyPlan;
@@ -28,13 +38,27 @@ use solvers::{Case, Excitation, PeakSink, RunStats, Sink, SolveError};
 /// integrator's tolerance (measured: without the grid, rows at β ≈ 2–3 never passed the test at
 /// rtol 1e-7; with it none fails). 32 is finer than the steps the smooth phases take anyway.
 const GRID_PER_CYCLE: u32 = 32;
+/// Cycles between the three cycle-end states a Poincaré extrapolation compares.
+const JUMP_SPAN: usize = 30;
+/// Extrapolations allowed in one run.
+const MAX_JUMPS: u32 = 4;
 
 /// Per-cycle envelope and the stopping rule.
 struct CycleSink {
     period: f64,
     plan: SteadyPlan,
-    /// (max u, min u) of each completed cycle
+    /// (max u, min u) of each completed cycle since the last jump
     cycles: Vec<(f64, f64)>,
+    /// max |f_d| over each completed cycle since the last jump, N
+    cycle_force: Vec<f64>,
+    cur_force: f64,
+    /// cycles completed before the last jump
+    closed_before: usize,
+    /// the state at each cycle end since the last jump (the last 2·JUMP_SPAN + 1)
+    samples: Vec<[f64; 3]>,
+    last_sample: usize,
+    slip_force: f64,
+    jumps: u32,
     /// change between the last window and the one before, relative, at each completed cycle
     /// from the first test on
     changes: Vec<f64>,
@@ -53,6 +77,13 @@ impl CycleSink {
             period,
             plan,
             cycles: Vec::new(),
+            cycle_force: Vec::new(),
+            cur_force: 0.0,
+            closed_before: 0,
+            samples: Vec::new(),
+            last_sample: 0,
+            slip_force,
+            jumps: 0,
             changes: Vec::new(),
             passes: 0,
             current: 0,
@@ -67,10 +98,17 @@ impl CycleSink {
         self.cycles[from..to].iter().fold((f64::MIN, f64::MAX), |(a, b), &(mx, mn)| (a.max(mx), b.min(mn)))
     }
 
+    /// Cycles completed over the run.
+    fn cycles_run(&self) -> usize {
+        self.closed_before + self.cycles.len()
+    }
+
     fn close_cycle(&mut self) {
         self.cycles.push((self.cur_max, self.cur_min));
+        self.cycle_force.push(self.cur_force);
         self.cur_max = f64::MIN;
         self.cur_min = f64::MAX;
+        self.cur_force = 0.0;
         let n = self.cycles.len();
         let w = self.plan.window_cycles as usize;
         if n >= (self.plan.min_cycles as usize).max(2 * w) {
@@ -99,9 +137,10 @@ impl CycleSink {
                         }
                     });
             self.passes = if pass { self.passes + 1 } else { 0 };
-            // three consecutive tests: a change passing through zero (the max and min envelopes
-            // drifting in opposite phases) passes one test, not three
-            self.converged = self.passes >= 3;
+            // six consecutive tests: a change passing through zero, or the beat of a decaying
+            // free vibration, passes a test or three, not six (measured: with three, a row
+            // stopped 2e-5 short of its limit after an extrapolation)
+            self.converged = self.passes >= 6;
         }
     }
 
@@ -119,12 +158,93 @@ impl CycleSink {
         self.cur_max = self.cur_max.max(u);
         self.cur_min = self.cur_min.min(u);
     }
+
+    /// The Poincaré extrapolation (see the module doc): given the state `y` at a step end,
+    /// replace it by the estimated limit of the cycle-end states when they converge along one
+    /// slow mode. Returns true if it jumped.
+    fn extrapolate(&mut self, t: f64, y: &mut [f64]) -> bool {
+        let k = (t / self.period).round();
+        if (t - k * self.period).abs() > 1e-9 * self.period || k as usize <= self.last_sample {
+            return false;
+        }
+        self.last_sample = k as usize;
+        let dims = y.len().min(3);
+        let mut x = [0.0; 3];
+        x[..dims].copy_from_slice(&y[..dims]);
+        self.samples.push(x);
+        let span = JUMP_SPAN;
+        if self.samples.len() > 2 * span + 1 {
+            self.samples.remove(0);
+        }
+        if !self.plan.extrapolate
+            || self.converged
+            || self.jumps >= MAX_JUMPS
+            || self.samples.len() < 2 * span + 1
+            || self.cycles.len() < 3 * span
+        {
+            return false;
+        }
+        // only in the near-linear regime: the slider well below its slip force throughout
+        let nf = self.cycle_force.len();
+        if self.cycle_force[nf - 2 * span..].iter().any(|&f| !(f < 0.5 * self.slip_force)) {
+            return false;
+        }
+        // the ratio per half span, from the earlier and the later half of the samples: a faster
+        // mode still present makes them differ; it must be gone to well below 1 − r, since the
+        // extrapolation multiplies errors in r by 1/(1 − r)²
+        let half = span / 2;
+        let ratio = |a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]| {
+            let (mut d11, mut d21) = (0.0, 0.0);
+            for i in 0..dims {
+                let sc = a[i].abs().max(b[i].abs()).max(c[i].abs()).max(f64::MIN_POSITIVE);
+                let (p, q) = ((b[i] - a[i]) / sc, (c[i] - b[i]) / sc);
+                d11 += p * p;
+                d21 += p * q;
+            }
+            if d11 > 0.0 { d21 / d11 } else { f64::NAN }
+        };
+        let sm = &self.samples;
+        let r_early = ratio(&sm[0], &sm[half], &sm[2 * half]);
+        let (x1, x2) = (sm[2 * span - half], sm[2 * span]);
+        let r = ratio(&sm[2 * span - 2 * half], &x1, &x2);
+        let settled = r > 0.0 && r < 1.0 && (r_early - r).abs() <= 1e-3 * (1.0 - r);
+        if !settled {
+            return false;
+        }
+        let gain = r / (1.0 - r);
+        // worth it only while the drift still to come is well above the tolerance
+        let drift = (0..dims)
+            .map(|i| gain * (x2[i] - x1[i]).abs() / x2[i].abs().max(x1[i].abs()).max(f64::MIN_POSITIVE))
+            .fold(0.0, f64::max);
+        if drift < 10.0 * self.plan.rel_tol {
+            return false;
+        }
+        for i in 0..dims {
+            y[i] = x2[i] + gain * (x2[i] - x1[i]);
+        }
+        self.jumps += 1;
+        // the envelope so far belongs to the trajectory before the jump
+        self.samples.clear();
+        self.closed_before += self.cycles.len();
+        self.cycles.clear();
+        self.cycle_force.clear();
+        self.changes.clear();
+        self.passes = 0;
+        self.cur_max = y[0];
+        self.cur_min = y[0];
+        self.cur_force = 0.0;
+        true
+    }
 }
 
 impl Sink for CycleSink {
     fn record(&mut self, o: &Observation) {
         self.peaks.record(o);
+        self.cur_force = self.cur_force.max(o.damper_force.abs());
         self.point(o.t, o.disp);
+    }
+    fn adjust(&mut self, t: f64, y: &mut [f64]) -> bool {
+        self.extrapolate(t, y)
     }
     fn extremum(&mut self, t: f64, u: f64) {
         self.peaks.extremum(t, u);
@@ -142,8 +262,10 @@ pub struct Steady {
     pub amplitude_m: f64,
     /// Half the peak-to-peak u over the last `window` cycles, m.
     pub half_peak_to_peak_m: f64,
-    /// Forcing cycles run.
+    /// Forcing cycles integrated (cycles skipped by extrapolations not counted).
     pub cycles: u32,
+    /// Poincaré extrapolations made.
+    pub jumps: u32,
     /// Did the envelope settle before the cap?
     pub converged: bool,
     /// Largest |damper force| over the run, N.
@@ -170,7 +292,7 @@ pub fn steady_state(case: &Case<'_>, plan: &SteadyPlan, slip_tol: f64) -> Result
     let stats = solvers::simulate(&run, &mut sink)?;
     if !sink.converged {
         // the run ended on the cap: close the last cycle if it is complete
-        if sink.cycles.len() < plan.max_cycles as usize && sink.cur_max > f64::MIN {
+        if sink.cycles_run() < plan.max_cycles as usize && sink.cur_max > f64::MIN {
             sink.close_cycle();
         }
     }
@@ -183,7 +305,8 @@ pub fn steady_state(case: &Case<'_>, plan: &SteadyPlan, slip_tol: f64) -> Result
     Ok(Steady {
         amplitude_m: mx.abs().max(mn.abs()),
         half_peak_to_peak_m: 0.5 * (mx - mn),
-        cycles: n as u32,
+        cycles: sink.cycles_run() as u32,
+        jumps: sink.jumps,
         converged: sink.converged,
         max_damper_force_n: sink.peaks.max_damper_force,
         slip_count: sink.peaks.slip_count,
@@ -200,7 +323,13 @@ mod tests {
 
     #[test]
     fn the_bare_frame_settles_on_the_closed_form_and_stops_early() {
-        let plan = SteadyPlan { rel_tol: 1e-8, window_cycles: 3, min_cycles: 10, max_cycles: 5000 };
+        let plan = SteadyPlan {
+            rel_tol: 1e-8,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 5000,
+            extrapolate: true,
+        };
         for beta in [0.3, 1.0, 3.0] {
             let frame = Frame::new(1.0, 10.0 / beta, 0.05).expect("valid");
             let h = Harmonic::new(1.0, 10.0).expect("valid");
@@ -231,7 +360,13 @@ mod tests {
         // envelope 1 + 0.01 r^n, r = 0.999 a cycle (a creep of 1000 cycles' time constant): the
         // change over a 3-cycle window falls below 1e-6 when the distance is still 3.3e-4; the
         // tail test must wait until the distance itself is below the tolerance
-        let plan = SteadyPlan { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 100_000 };
+        let plan = SteadyPlan {
+            rel_tol: 1e-6,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 100_000,
+            extrapolate: true,
+        };
         let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
         let r: f64 = 0.999;
         let mut n = 0;
@@ -251,7 +386,13 @@ mod tests {
     #[test]
     fn an_envelope_that_only_jitters_below_the_tolerance_passes() {
         // integration noise of 2e-8 (relative) on a settled envelope: no trend to extrapolate
-        let plan = SteadyPlan { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 100_000 };
+        let plan = SteadyPlan {
+            rel_tol: 1e-6,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 100_000,
+            extrapolate: true,
+        };
         let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
         let mut x: u64 = 12345;
         let mut n = 0;
@@ -265,8 +406,59 @@ mod tests {
     }
 
     #[test]
+    fn extrapolation_lands_on_the_fixed_point_of_a_linear_cycle_map() {
+        // cycle-end states of a linear map with a slow mode (0.995 a cycle) and a fast one
+        // (0.7): x_{n+1} − x* = M (x_n − x*). The envelope follows u = x[0].
+        let plan = SteadyPlan {
+            rel_tol: 1e-8,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 100_000,
+            extrapolate: true,
+        };
+        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+        let fixed = [0.8, -0.1, 0.02];
+        let (slow, fast) = ([1.0, 0.3, -0.2], [0.2, -1.0, 0.5]);
+        let (mut a, mut b) = (0.05, 0.05); // offsets along the two modes
+        let mut n = 0;
+        let mut jumped_at = None;
+        while !sink.converged && n < 20_000 {
+            let x: Vec<f64> = (0..3).map(|i| fixed[i] + a * slow[i] + b * fast[i]).collect();
+            let obs = |t: f64, u: f64| Observation {
+                t,
+                disp: u,
+                vel: 0.0,
+                damper_force: 0.0,
+                slip: 0.0,
+                dissipated: 0.0,
+            };
+            sink.record(&obs(n as f64 + 0.5, x[0]));
+            sink.record(&obs(n as f64 + 0.75, -x[0]));
+            let mut y = [0.0; 3];
+            for i in 0..3 {
+                y[i] = fixed[i] + 0.995 * a * slow[i] + 0.7 * b * fast[i];
+            }
+            sink.record(&obs(n as f64 + 1.0, y[0]));
+            (a, b) = (0.995 * a, 0.7 * b);
+            if sink.adjust(n as f64 + 1.0, &mut y) {
+                // the map continues from the new state: decompose it on the modes again (the
+                // fast one is gone by now, so the residual offset is along the slow mode)
+                a = (y[0] - fixed[0] - b * fast[0]) / slow[0];
+                jumped_at.get_or_insert(n);
+                let miss: f64 = (0..3).map(|i| (y[i] - fixed[i]).abs()).fold(0.0, f64::max);
+                assert!(miss < 1e-6, "jump {} lands {miss:e} from the fixed point", sink.jumps);
+            }
+            n += 1;
+        }
+        let first = jumped_at.expect("extrapolated");
+        // without the jump the slow mode needs ln(1e-8/0.05)/ln(0.995) ≈ 3 100 cycles
+        assert!(sink.converged && n < 400 && first < 100, "{n} cycles, first jump after {first}");
+    }
+
+    #[test]
     fn the_cap_marks_the_row_unconverged() {
-        let plan = SteadyPlan { rel_tol: 1e-12, window_cycles: 3, min_cycles: 6, max_cycles: 8 };
+        let plan =
+            SteadyPlan { rel_tol: 1e-12, window_cycles: 3, min_cycles: 6, max_cycles: 8, extrapolate: true };
         let frame = Frame::new(1.0, 1.0, 0.01).expect("valid");
         let case = Case {
             frame,

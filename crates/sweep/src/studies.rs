@@ -108,8 +108,10 @@ pub struct FrequencyRow {
     pub normalized: f64,
     /// Did the slider reach its slip force?
     pub slipped: bool,
-    /// Forcing cycles run.
+    /// Forcing cycles integrated (those skipped by extrapolations not counted).
     pub cycles: u32,
+    /// Poincaré extrapolations made (jumps ahead along a slowly decaying mode).
+    pub extrapolations: u32,
     /// Did the steady-state test pass before the cap?
     pub converged: bool,
     /// Π_α = α A λ / k: the regularisation's dimensionless group (large: Coulomb-like).
@@ -176,6 +178,7 @@ pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepRepor
                 normalized: s.amplitude_m / bare,
                 slipped: s.max_damper_force_n >= f_s * (1.0 - slip_tolerance(c.model)),
                 cycles: s.cycles,
+                extrapolations: s.jumps,
                 converged: s.converged,
                 pi_alpha: physics.alpha_s_per_m * amp * lambda / frame.stiffness(),
                 energy_residual: s.stats.energy.relative_residual(),

@@ -22,7 +22,13 @@ fn freq_plan(beta: Vec<f64>, gamma2: Vec<f64>, tau: Vec<f64>, models: &[DamperKi
         gamma2,
         tau,
         models: models.iter().map(|&k| (k, Integrator::default_for(k))).collect(),
-        steady: SteadyPlan { rel_tol: 1e-7, window_cycles: 3, min_cycles: 10, max_cycles: 3000 },
+        steady: SteadyPlan {
+            rel_tol: 1e-7,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 3000,
+            extrapolate: true,
+        },
     }
 }
 
@@ -127,4 +133,43 @@ fn spectra_rows_that_never_slipped_are_the_stiffened_frame_and_tau_to_zero_is_ba
         }
     }
     assert!(no_slip >= 4, "τ = 2 never slips: {no_slip}");
+}
+
+#[test]
+fn the_steady_state_of_a_slowly_creeping_slider_is_its_limit_with_or_without_extrapolation() {
+    // β = 10, γ² = 0.25, τ = 0.14: the start-up offset of the regularised slider creeps away
+    // with a time constant of ~700 forcing cycles. The change-only test used to stop this row
+    // after 413 cycles 2.5e-3 off; the tail test must reach the limit, and the Poincaré
+    // extrapolation must reach the same limit in far fewer cycles.
+    use models::{DamperSpec, Harmonic};
+    use solvers::{Case, Excitation};
+    use sweep::steady::steady_state;
+    let frame = Frame::new(1.0, 10.0 / 10.0, 0.05).expect("valid");
+    let damper = DamperSpec {
+        kind: DamperKind::DamperAssembly,
+        gamma2: 0.25,
+        slip_force_n: 0.14 * 9.81,
+        alpha_s_per_m: 100.0,
+    };
+    let case = Case {
+        frame,
+        damper,
+        excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
+        t_end_s: 0.0,
+        integrator: Integrator::Auto { rtol: 1e-8 },
+    };
+    let run = |extrapolate, rel_tol| {
+        let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 10, max_cycles: 20_000, extrapolate };
+        steady_state(&case, &plan, 0.05).expect("runs")
+    };
+    let reference = run(false, 1e-8);
+    let plain = run(false, 1e-6);
+    let jumped = run(true, 1e-6);
+    for s in [&reference, &plain, &jumped] {
+        assert!(s.converged, "{s:?}");
+    }
+    let err = |s: &sweep::steady::Steady| (s.amplitude_m / reference.amplitude_m - 1.0).abs();
+    assert!(err(&plain) < 1e-5 && err(&jumped) < 1e-5, "{:e} {:e}", err(&plain), err(&jumped));
+    assert!(reference.cycles > 4000 && plain.cycles > 2000, "{} {}", reference.cycles, plain.cycles);
+    assert!(jumped.jumps >= 1 && jumped.cycles * 3 < plain.cycles, "{} vs {}", jumped.cycles, plain.cycles);
 }

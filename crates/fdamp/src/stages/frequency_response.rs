@@ -27,6 +27,7 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
         .with("slipped", bools(rows, |r| r.slipped))?
         .with("cycles", i64s(rows, |r| i64::from(r.cycles)))?
         .with("converged", bools(rows, |r| r.converged))?
+        .with("extrapolations", i64s(rows, |r| i64::from(r.extrapolations)))?
         .with("pi_alpha", f64s(rows, |r| r.pi_alpha))?
         .with("energy_residual", f64s(rows, |r| r.energy_residual))?;
     write_parquet(&t, &out.join("response.parquet"))?;
