@@ -122,8 +122,10 @@ impl<'a> GroundMotion<'a> {
     #[inline]
     fn segment(&self, t: f64) -> (usize, f64) {
         let x = (t * self.inv_dt).max(0.0);
-        let i = x.floor();
-        (i as usize, x - i)
+        // x ≥ 0: truncation is floor, and a single instruction where `floor` is a libm call on
+        // the baseline x86-64 target (integrators call this several times a step)
+        let i = x as usize;
+        (i, x - i as f64)
     }
 }
 

@@ -583,6 +583,25 @@ const RODAS4: Tableau<6> = Tableau {
     error_order: 4.0,
 };
 
+/// A tableau as a type: each method's driver is then compiled with its coefficients known,
+/// so the stage loops unroll and zero coefficients drop out (a `&Tableau` argument kept them
+/// as loads and branches).
+trait Method<const ST: usize> {
+    const TAB: Tableau<ST>;
+}
+struct Rodas4;
+impl Method<6> for Rodas4 {
+    const TAB: Tableau<6> = RODAS4;
+}
+struct Rodas3;
+impl Method<4> for Rodas3 {
+    const TAB: Tableau<4> = RODAS3;
+}
+struct Ros3;
+impl Method<3> for Ros3 {
+    const TAB: Tableau<3> = ROS3;
+}
+
 /// Adaptive RODAS4 over `[0, t_end]` from rest, with the model's analytic Jacobian and the
 /// load's analytic time derivative. Steps end on the load's kinks.
 pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
@@ -592,7 +611,7 @@ pub fn rodas4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
-    rosenbrock(&RODAS4, model, load, t_end, cfg, sink)
+    rosenbrock::<N, 6, Rodas4, M, L, S>(model, load, t_end, cfg, sink)
 }
 
 /// Adaptive RODAS3 (order 3, three force evaluations a step): cheaper per step than RODAS4,
@@ -604,7 +623,7 @@ pub fn rodas3<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
-    rosenbrock(&RODAS3, model, load, t_end, cfg, sink)
+    rosenbrock::<N, 4, Rodas3, M, L, S>(model, load, t_end, cfg, sink)
 }
 
 /// Adaptive ROS3 (order 3, two force evaluations a step, three solves with one LU): the
@@ -616,15 +635,14 @@ pub fn ros3<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
-    rosenbrock(&ROS3, model, load, t_end, cfg, sink)
+    rosenbrock::<N, 3, Ros3, M, L, S>(model, load, t_end, cfg, sink)
 }
 
 /// One Rosenbrock attempt of step `hh` from `(t, y)` with `fy0 = F(y)`, the factorised
 /// iteration matrix `lu` of `I/(hγ) − J` and `∂F/∂t`; returns `(y1, error estimate)`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn rosenbrock_attempt<const N: usize, const ST: usize, M: OdeModel<N>, L: Load>(
-    tab: &Tableau<ST>,
+fn rosenbrock_attempt<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L: Load>(
     model: &M,
     load: &L,
     (t, y, fy0): (f64, &[f64; N], &[f64; N]),
@@ -633,6 +651,7 @@ fn rosenbrock_attempt<const N: usize, const ST: usize, M: OdeModel<N>, L: Load>(
     (hh, t1): (f64, f64),
     work: &mut Work,
 ) -> ([f64; N], [f64; N]) {
+    let tab = &R::TAB;
     let inv_h = 1.0 / hh;
     let mut k = [[0.0; N]; ST];
     let mut fs = *fy0;
@@ -731,14 +750,14 @@ fn finish_step<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     sink.record(&observe(model, t1, y1, e));
 }
 
-fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>(
-    tab: &Tableau<ST>,
+fn rosenbrock<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L: Load, S: Sink>(
     model: &M,
     load: &L,
     t_end: f64,
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
+    let tab = &R::TAB;
     cfg.validate()?;
     let mut ctl = Controller::new(model, cfg, tab.error_order);
     let mut y = model.at_rest();
@@ -770,8 +789,15 @@ fn rosenbrock<const N: usize, const ST: usize, M: OdeModel<N>, L: Load, S: Sink>
                 continue;
             };
             let t1 = if lands { stop } else { t + hh };
-            let (y1, err) =
-                rosenbrock_attempt(tab, model, load, (t, &y, &fy0), &lu, &dfdt, (hh, t1), &mut work);
+            let (y1, err) = rosenbrock_attempt::<N, ST, R, M, L>(
+                model,
+                load,
+                (t, &y, &fy0),
+                &lu,
+                &dfdt,
+                (hh, t1),
+                &mut work,
+            );
             let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
             h = ctl.propose(hh, en);
             if en <= 1.0 {
@@ -889,8 +915,15 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                     h *= 0.5;
                     continue;
                 };
-                let (y1, err) =
-                    rosenbrock_attempt(&RODAS4, model, load, (t, &y, &fy0), &lu, dfdt, (hh, t1), &mut work);
+                let (y1, err) = rosenbrock_attempt::<N, 6, Rodas4, M, L>(
+                    model,
+                    load,
+                    (t, &y, &fy0),
+                    &lu,
+                    dfdt,
+                    (hh, t1),
+                    &mut work,
+                );
                 let en =
                     if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
                 let fy1 = if en <= 1.0 {
