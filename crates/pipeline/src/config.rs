@@ -574,6 +574,12 @@ impl RawConfig {
         };
         let f = &self.frequency_response;
         let st = &f.steady;
+        if !(st.rel_tol >= 1e-12 && st.rel_tol < 1.0) {
+            return Err(bad(
+                "frequency_response.steady.rel_tol",
+                format!("{} is outside [1e-12, 1): the integrators run at a tenth of it", st.rel_tol),
+            ));
+        }
         if st.max_cycles < st.min_cycles || st.window_cycles == 0 {
             return Err(bad(
                 "frequency_response.steady",

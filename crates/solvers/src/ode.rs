@@ -1,6 +1,7 @@
 //! Runge–Kutta-type integrators for the [`OdeModel`] forms: fixed-step RK4 (the paper's),
-//! adaptive Dormand–Prince 5(4) with dense output, and the L-stable Rosenbrock methods RODAS3
-//! and RODAS4 with an analytic Jacobian for the stiff damper-assembly model.
+//! adaptive Dormand–Prince 5(4) with dense output, the L-stable Rosenbrock methods ROS3, RODAS3
+//! and RODAS4 with an analytic Jacobian for the stiff damper-assembly model, and
+//! [`auto_switching`] between Dormand–Prince and RODAS4 by a stiffness estimate.
 //!
 //! All push every accepted step into the sink, and the interior extremum of u inside a step
 //! (velocity zero) as located by their interpolant: cubic Hermite for RK4 and the Rosenbrock
@@ -856,10 +857,11 @@ fn spectral_radius<const N: usize>(jac: &[[f64; N]; N], scale: &[f64; N]) -> f64
 /// Adaptive with automatic stiffness switching, as LSODA does between Adams and BDF:
 /// Dormand–Prince 5(4) steps while the problem is not stiff, RODAS4 steps while it is.
 ///
-/// Non-stiff → stiff when Hairer's estimate of h·|λ| from the DOPRI5 stages exceeds 3.25 (the
-/// step is then limited by stability, not accuracy). Stiff → non-stiff when the spectral
-/// radius of the Jacobian times the step RODAS4 proposes is below 1.5, on three consecutive
-/// steps. Both methods control the same error to the same `rtol`, so the switch moves cost,
+/// Non-stiff → stiff as soon as Hairer's estimate of h·|λ| from the DOPRI5 stages exceeds 3.25
+/// on an attempt (his code waits for 15 such steps; switching at once costs a few RODAS4 steps
+/// where DOPRI5 would have done, never accuracy). Stiff → non-stiff when the spectral radius of
+/// the Jacobian (at the start of the step just taken) times the step RODAS4 proposes is below
+/// 1.5, on three consecutive steps. Both methods control the same error to the same `rtol`, so the switch moves cost,
 /// not accuracy. Interior extrema of u are located on the cubic Hermite interpolant.
 ///
 /// Made for the regularised damper models, stiff only while the slider slips (and, for short

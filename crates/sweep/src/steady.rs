@@ -6,8 +6,8 @@
 //! last `window` cycles is compared with that of the `window` cycles before — comparing windows
 //! rather than single cycles also settles sub-harmonic responses. The run stops when the
 //! *distance to the limit* is below `rel_tol`, estimated as the change c times r/(1 − r), r the
-//! change's ratio per window measured over the last 10 windows (the geometric tail of the
-//! changes still to come), on six tests in a row; changes that no longer shrink count as
+//! change's ratio per window measured over the last 5 windows and over the 5 before, the slower
+//! of the two (the geometric tail of the changes still to come), on six tests in a row; changes that no longer shrink count as
 //! integration noise and pass when below `rel_tol`/10. After `max_cycles` cycles the result
 //! is marked unconverged.
 //!
@@ -20,14 +20,18 @@
 //!
 //! **Poincaré extrapolation** (`extrapolate = true`, the default): where the cycle-end states
 //! converge along one slow mode, x_n ≈ x* + r^n v, the run jumps to the estimated limit
-//! x* = x_n + (x_n − x_{n−15}) r/(1 − r), r the ratio per 15 cycles, and goes on from there;
+//! x* = x_n + (x_n − x_{n−15}) r/(1 − r), r the ratio per 15 cycles (r/(1 − r) ≤ 1000), and goes on from there;
 //! only the cycles after the last jump count for the steady-state test, so the reported
-//! envelope is always simulated, never extrapolated. A jump needs 60 cycles of samples whose
+//! envelope is always simulated, never extrapolated. A jump needs 90 cycles since the start or
+//! the last jump, the last 60 of them with cycle-end samples (one a cycle) whose
 //! ratio from the earlier and the later half agree to 1e-3 (1 − r) (no faster mode left), the
 //! slider below half its slip force over them (the near-linear creep regime), and a drift still
 //! to come above 10 `rel_tol`; at most 4 a run. The ODE integrators offer their state through
 //! [`solvers::Sink::adjust`]; the exact ones do not (elasto_plastic has no creep). Measured on
-//! the sample above: every row within 3e-6 of the reference, 31 226 cycles instead of 51 922.
+//! the sample above: every row within 5e-6 of the reference, 41 324 cycles instead of 61 189;
+//! on the full paper grid every converged row within 8e-6 of a run with rel_tol 1e-8, no
+//! extrapolation and rtol 1e-9 (the old change-only test: 1 669 damper_assembly rows off by
+//! more than 1e-5, up to 3.5e-3).
 
 use models::Observation;
 use pipeline::SteadyPlan;
@@ -38,8 +42,14 @@ use solvers::{Case, Excitation, PeakSink, RunStats, Sink, SolveError};
 /// integrator's tolerance (measured: without the grid, rows at β ≈ 2–3 never passed the test at
 /// rtol 1e-7; with it none fails). 32 is finer than the steps the smooth phases take anyway.
 const GRID_PER_CYCLE: u32 = 32;
-/// Cycles between the three cycle-end states a Poincaré extrapolation compares.
+/// A Poincaré extrapolation looks at the cycle-end states of the last 2·JUMP_SPAN cycles: the
+/// ratio per JUMP_SPAN/2 cycles from the earlier half and from the later half must agree, and
+/// the jump extrapolates the last JUMP_SPAN/2-cycle difference.
 const JUMP_SPAN: usize = 30;
+/// Largest r/(1 − r) an extrapolation may use (r ≤ 0.999 per JUMP_SPAN/2 cycles).
+const MAX_GAIN: f64 = 1000.0;
+/// Relative distance to a cycle boundary within which a record sits on it.
+const BOUNDARY: f64 = 1e-9;
 /// Extrapolations allowed in one run.
 const MAX_JUMPS: u32 = 4;
 
@@ -119,18 +129,25 @@ impl CycleSink {
             self.changes.push(change);
             let tol = self.plan.rel_tol;
             // distance to the limit if the changes keep shrinking by r per window:
-            // change · (r + r² + …) = change · r/(1 − r); r from this window's change and the
-            // change one window earlier
+            // change · (r + r² + …) = change · r/(1 − r)
             let j = self.changes.len();
-            let m = (10 * w).min(j - 1);
+            let half = (5 * w).min((j - 1) / 2);
             let pass = change <= tol
                 && (change == 0.0
-                    || m >= w && {
-                        // the ratio per window, measured over m cycles (a short baseline makes it
-                        // noisy, and the tail estimate divides by 1 − r)
-                        let r = (change / self.changes[j - 1 - m]).powf(w as f64 / m as f64);
+                    || half >= w && {
+                        // the ratio per window over the last `half` cycles and over the `half`
+                        // before, and the slower of the two: a faster mode dying out in the
+                        // earlier stretch must not pass for a fast decay of what is left (a long
+                        // baseline keeps r from being noisy; the tail divides by 1 − r)
+                        let c = &self.changes;
+                        let per_window = |a: f64, b: f64| (a / b).powf(w as f64 / half as f64);
+                        let r_late = per_window(change, c[j - 1 - half]);
+                        let r_early = per_window(c[j - 1 - half], c[j - 1 - 2 * half]);
+                        let r = r_late.max(r_early);
                         if r < 1.0 {
-                            change * r / (1.0 - r) <= tol
+                            // a clean geometric decay (the two ratios agree) with a small tail;
+                            // ratios that disagree mean a faster mode is still dying out
+                            (r_late - r_early).abs() <= 0.25 * (1.0 - r) && change * r / (1.0 - r) <= tol
                         } else {
                             // not shrinking: integration noise, which is fine well below tol
                             change <= 0.1 * tol
@@ -145,10 +162,11 @@ impl CycleSink {
     }
 
     fn point(&mut self, t: f64, u: f64) {
-        let k = (t / self.period).floor() as usize;
-        // a record exactly on a cycle boundary belongs to both cycles
+        // a record on a cycle boundary (to 1e-9 of a period: the step grid's k·T/32 rounds
+        // either way) belongs to both cycles
+        let k = (t / self.period + BOUNDARY).floor() as usize;
         while self.current < k {
-            if (t - k as f64 * self.period).abs() <= 1e-12 * self.period {
+            if (t - k as f64 * self.period).abs() <= BOUNDARY * self.period {
                 self.cur_max = self.cur_max.max(u);
                 self.cur_min = self.cur_min.min(u);
             }
@@ -164,8 +182,12 @@ impl CycleSink {
     /// slow mode. Returns true if it jumped.
     fn extrapolate(&mut self, t: f64, y: &mut [f64]) -> bool {
         let k = (t / self.period).round();
-        if (t - k * self.period).abs() > 1e-9 * self.period || k as usize <= self.last_sample {
+        if (t - k * self.period).abs() > BOUNDARY * self.period || k as usize <= self.last_sample {
             return false;
+        }
+        // samples one cycle apart only (an integrator that steps over a cycle end breaks the run)
+        if k as usize != self.last_sample + 1 {
+            self.samples.clear();
         }
         self.last_sample = k as usize;
         let dims = y.len().min(3);
@@ -186,7 +208,11 @@ impl CycleSink {
         }
         // only in the near-linear regime: the slider well below its slip force throughout
         let nf = self.cycle_force.len();
-        if self.cycle_force[nf - 2 * span..].iter().any(|&f| !(f < 0.5 * self.slip_force)) {
+        if self.cycle_force[nf - 2 * span..]
+            .iter()
+            .chain([&self.cur_force])
+            .any(|&f| !(f < 0.5 * self.slip_force))
+        {
             return false;
         }
         // the ratio per half span, from the earlier and the later half of the samples: a faster
@@ -212,6 +238,10 @@ impl CycleSink {
             return false;
         }
         let gain = r / (1.0 - r);
+        if gain > MAX_GAIN {
+            // too slow to extrapolate reliably: errors in r are multiplied by 1/(1 − r)²
+            return false;
+        }
         // worth it only while the drift still to come is well above the tolerance
         let drift = (0..dims)
             .map(|i| gain * (x2[i] - x1[i]).abs() / x2[i].abs().max(x1[i].abs()).max(f64::MIN_POSITIVE))
@@ -381,6 +411,33 @@ mod tests {
         assert!(distance <= 2e-6, "stopped after {n} cycles, {distance:e} from the limit");
         // and not absurdly late: the distance reaches 1e-6 at n = ln(1e-4)/ln(r) ≈ 9200
         assert!(n < 11_000, "{n} cycles");
+    }
+
+    #[test]
+    fn a_fast_transient_dying_out_does_not_hide_a_slow_creep() {
+        // 1 + 0.05·0.7^n + 2e-4·0.999^n: measured against the change 30 cycles back, the ratio
+        // would reflect the fast mode and the tail look tiny after ~40 cycles, 1.9e-4 short
+        let plan = SteadyPlan {
+            rel_tol: 1e-6,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 100_000,
+            extrapolate: false,
+        };
+        for (fast, rate) in [(0.05, 0.7), (0.01, 0.5)] {
+            let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+            let env = |n: i32| 1.0 + fast * f64::powi(rate, n) + 2e-4 * 0.999f64.powi(n);
+            let mut n = 0;
+            while !sink.converged && n < 100_000 {
+                feed(&mut sink, n as usize, env(n), env(n));
+                n += 1;
+            }
+            let distance = env(n - 1) - 1.0;
+            assert!(
+                sink.converged && distance <= 2e-6,
+                "stopped after {n} cycles, {distance:e} from the limit"
+            );
+        }
     }
 
     #[test]
