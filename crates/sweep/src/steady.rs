@@ -385,28 +385,35 @@ mod tests {
         sink.point((n as f64 + 0.75) * t, -b);
     }
 
-    #[test]
-    fn a_slowly_settling_envelope_is_followed_to_its_limit() {
-        // envelope 1 + 0.01 r^n, r = 0.999 a cycle (a creep of 1000 cycles' time constant): the
-        // change over a 3-cycle window falls below 1e-6 when the distance is still 3.3e-4; the
-        // tail test must wait until the distance itself is below the tolerance
+    /// Feed cycles with envelope (max, −min) = `env(n)` until the sink converges (or `cap`);
+    /// the number of cycles fed.
+    fn settle(env: impl FnMut(i32) -> (f64, f64), cap: i32) -> (CycleSink, i32) {
         let plan = SteadyPlan {
             rel_tol: 1e-6,
             window_cycles: 3,
             min_cycles: 10,
             max_cycles: 100_000,
-            extrapolate: true,
+            extrapolate: false,
         };
+        let mut env = env;
         let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
-        let r: f64 = 0.999;
         let mut n = 0;
-        while !sink.converged && n < 100_000 {
-            let a = 1.0 + 0.01 * r.powi(n as i32);
-            feed(&mut sink, n, a, a);
+        while !sink.converged && n < cap {
+            let (a, b) = env(n);
+            feed(&mut sink, n as usize, a, b);
             n += 1;
         }
-        feed(&mut sink, n, 1.0, 1.0); // closes the last cycle
-        let distance = 0.01 * r.powi(n as i32 - 1);
+        (sink, n)
+    }
+
+    #[test]
+    fn a_slowly_settling_envelope_is_followed_to_its_limit() {
+        // envelope 1 + 0.01 r^n, r = 0.999 a cycle (a creep of 1000 cycles' time constant): the
+        // change over a 3-cycle window falls below 1e-6 when the distance is still 3.3e-4; the
+        // tail test must wait until the distance itself is below the tolerance
+        let env = |n: i32| 1.0 + 0.01 * 0.999f64.powi(n);
+        let (sink, n) = settle(|n| (env(n), env(n)), 100_000);
+        let distance = env(n - 1) - 1.0;
         assert!(sink.converged, "never converged");
         assert!(distance <= 2e-6, "stopped after {n} cycles, {distance:e} from the limit");
         // and not absurdly late: the distance reaches 1e-6 at n = ln(1e-4)/ln(r) ≈ 9200
@@ -417,21 +424,9 @@ mod tests {
     fn a_fast_transient_dying_out_does_not_hide_a_slow_creep() {
         // 1 + 0.05·0.7^n + 2e-4·0.999^n: measured against the change 30 cycles back, the ratio
         // would reflect the fast mode and the tail look tiny after ~40 cycles, 1.9e-4 short
-        let plan = SteadyPlan {
-            rel_tol: 1e-6,
-            window_cycles: 3,
-            min_cycles: 10,
-            max_cycles: 100_000,
-            extrapolate: false,
-        };
         for (fast, rate) in [(0.05, 0.7), (0.01, 0.5)] {
-            let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
             let env = |n: i32| 1.0 + fast * f64::powi(rate, n) + 2e-4 * 0.999f64.powi(n);
-            let mut n = 0;
-            while !sink.converged && n < 100_000 {
-                feed(&mut sink, n as usize, env(n), env(n));
-                n += 1;
-            }
+            let (sink, n) = settle(|n| (env(n), env(n)), 100_000);
             let distance = env(n - 1) - 1.0;
             assert!(
                 sink.converged && distance <= 2e-6,
@@ -443,22 +438,15 @@ mod tests {
     #[test]
     fn an_envelope_that_only_jitters_below_the_tolerance_passes() {
         // integration noise of 2e-8 (relative) on a settled envelope: no trend to extrapolate
-        let plan = SteadyPlan {
-            rel_tol: 1e-6,
-            window_cycles: 3,
-            min_cycles: 10,
-            max_cycles: 100_000,
-            extrapolate: true,
-        };
-        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
         let mut x: u64 = 12345;
-        let mut n = 0;
-        while !sink.converged && n < 10_000 {
-            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            let jitter = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 4e-8;
-            feed(&mut sink, n, 1.0 + jitter, 1.0 - jitter);
-            n += 1;
-        }
+        let (sink, n) = settle(
+            |_| {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let jitter = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 4e-8;
+                (1.0 + jitter, 1.0 - jitter)
+            },
+            10_000,
+        );
         assert!(sink.converged && n < 200, "{n} cycles");
     }
 
