@@ -296,6 +296,14 @@ impl Driver<'_> {
         if fd1.abs() > f_s {
             end = Some((tb, fd1.signum()));
         } else if self.v * v1 < 0.0 {
+            // the cubic Hermite estimate of the extremum is good to ~1e-4 over a grid step
+            // (≤ a tenth of a period by default): when it is well inside the yield surface and
+            // the sink does not need it, skip locating it exactly
+            if let Some((_, ua)) = crate::sink::hermite_extremum(self.t, self.u, self.v, tb, u1, v1) {
+                if (kb * (ua - up)).abs() < 0.99 * f_s && !sink.needs_extremum(ua) {
+                    return None;
+                }
+            }
             let te = find_root(|t| tr.at(t).1, self.t, tb, self.v, v1);
             let ue = tr.at(te).0;
             self.work.rhs_evals += 40;

@@ -10,6 +10,12 @@ pub trait Sink {
     /// An extremum of the displacement strictly between two records, located by the
     /// integrator (velocity zero inside a step). Default: ignored.
     fn extremum(&mut self, _t: f64, _disp: f64) {}
+    /// Would an interior extremum of about `approx_disp` change what this sink keeps? An
+    /// integrator that locates extrema by root finding may skip one the sink does not need
+    /// (and that no event depends on). Default: every one is needed.
+    fn needs_extremum(&self, _approx_disp: f64) -> bool {
+        true
+    }
     /// Stop the run early (checked after every record; e.g. a steady state was reached).
     fn done(&self) -> bool {
         false
@@ -107,6 +113,12 @@ impl Sink for PeakSink {
     #[inline]
     fn extremum(&mut self, t: f64, disp: f64) {
         self.disp(t, disp);
+    }
+    /// Only extrema that may reach the peak so far (1 % margin, far above the error of the
+    /// estimates integrators pass).
+    #[inline]
+    fn needs_extremum(&self, approx_disp: f64) -> bool {
+        approx_disp.abs() >= 0.99 * self.peak_disp
     }
 }
 
