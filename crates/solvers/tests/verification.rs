@@ -641,3 +641,42 @@ fn steady_amplitude_sanity_for_the_harmonic_stage() {
     let x = steady_amplitude(&frame, 1.0, 10.0);
     assert!((got - x).abs() < 1e-9 * x, "{got} vs {x}");
 }
+
+/// Forwards to a PeakSink but asks for every interior extremum.
+struct EveryExtremum(PeakSink);
+impl Sink for EveryExtremum {
+    fn record(&mut self, o: &Observation) {
+        self.0.record(o);
+    }
+    fn extremum(&mut self, t: f64, u: f64) {
+        self.0.extremum(t, u);
+    }
+}
+
+#[test]
+fn skipping_the_extrema_a_peak_sink_does_not_need_leaves_the_peak_unchanged() {
+    // the exact integrators skip locating velocity zeros far below the peak so far; a sink that
+    // asks for all of them must see the same peak, time and slip
+    let frame = Frame::with_period(1.0, 0.3, 0.05).expect("valid");
+    let accel: Vec<f64> =
+        (0..3000).map(|i| 3.0 * (0.9 * i as f64 * 0.01).sin() * (-(i as f64) * 0.001).exp()).collect();
+    let g = GroundMotion::new(1.0, 0.01, &accel).expect("valid");
+    for kind in [DamperKind::Elastic, DamperKind::ElastoPlastic, DamperKind::Coulomb] {
+        let case = Case {
+            frame,
+            damper: damper(kind, 1.0, 0.3, 100.0),
+            excitation: Excitation::Ground(g),
+            t_end_s: g.duration(),
+            integrator: EXACT,
+        };
+        let mut lean = PeakSink::new(0.3, 1e-9);
+        let mut full = EveryExtremum(PeakSink::new(0.3, 1e-9));
+        simulate(&case, &mut lean).expect("runs");
+        simulate(&case, &mut full).expect("runs");
+        let f = full.0;
+        println!("{kind}: peak {} m at {} s, {} slips", f.peak_disp, f.peak_time, f.slip_count);
+        assert!(f.peak_disp > 0.0 && (kind == DamperKind::Elastic || f.slip_count > 3), "{kind}: {f:?}");
+        assert_eq!((lean.peak_disp, lean.peak_time), (f.peak_disp, f.peak_time), "{kind}");
+        assert_eq!((lean.slip_count, lean.accumulated_slip), (f.slip_count, f.accumulated_slip), "{kind}");
+    }
+}
