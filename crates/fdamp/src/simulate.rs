@@ -68,7 +68,7 @@ pub struct SimulateArgs {
     /// Step of rk4/newmark, s.
     #[arg(long)]
     dt: Option<f64>,
-    /// Relative tolerance of dopri5/rodas4.
+    /// Relative tolerance of the adaptive integrators (dopri5, ros3, rodas3, rodas4, auto).
     #[arg(long)]
     rtol: Option<f64>,
     /// Longest grid step of the exact integrator, s.
