@@ -299,10 +299,11 @@ impl Driver<'_> {
             // the cubic Hermite estimate of the extremum is good to ~1e-4 over a grid step
             // (≤ a tenth of a period by default): when it is well inside the yield surface and
             // the sink does not need it, skip locating it exactly
-            if let Some((_, ua)) = crate::sink::hermite_extremum(self.t, self.u, self.v, tb, u1, v1) {
-                if (kb * (ua - up)).abs() < 0.99 * f_s && !sink.needs_extremum(ua) {
-                    return None;
-                }
+            if let Some((_, ua)) = crate::sink::hermite_extremum(self.t, self.u, self.v, tb, u1, v1)
+                && (kb * (ua - up)).abs() < 0.99 * f_s
+                && !sink.needs_extremum(ua)
+            {
+                return None;
             }
             let te = find_root(|t| tr.at(t).1, self.t, tb, self.v, v1);
             let ue = tr.at(te).0;
