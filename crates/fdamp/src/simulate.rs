@@ -128,10 +128,8 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         Some(name) => Integrator::from_parts(name, a.dt, a.rtol, a.max_step).map_err(anyhow::Error::msg)?,
         None => match Integrator::default_for(a.model) {
             Integrator::Exact { .. } => Integrator::Exact { max_step_s: a.max_step },
+            // default_for gives exact or RODAS4 only
             Integrator::Rodas4 { rtol } => Integrator::Rodas4 { rtol: a.rtol.unwrap_or(rtol) },
-            Integrator::Rodas3 { rtol } => Integrator::Rodas3 { rtol: a.rtol.unwrap_or(rtol) },
-            Integrator::Ros3 { rtol } => Integrator::Ros3 { rtol: a.rtol.unwrap_or(rtol) },
-            Integrator::Auto { rtol } => Integrator::Auto { rtol: a.rtol.unwrap_or(rtol) },
             other => other,
         },
     };
