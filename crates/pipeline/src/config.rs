@@ -361,7 +361,7 @@ pub struct SteadyPlan {
     pub min_cycles: u32,
     /// Cap on cycles.
     pub max_cycles: u32,
-    /// Jump ahead along a slowly decaying mode (Poincaré extrapolation)?
+    /// Jump to the fixed point of the fitted cycle map (Poincaré extrapolation)?
     pub extrapolate: bool,
 }
 

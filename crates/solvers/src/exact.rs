@@ -207,6 +207,30 @@ impl Driver<'_> {
         }
     }
 
+    /// Offer the state (u, u̇, u_p) to [`Sink::adjust`] in the elastic phase (the only linear
+    /// one: a jump elsewhere would have to re-decide the phase). A new state outside the
+    /// elastic range is refused (the sink has then restarted its bookkeeping for nothing: it
+    /// only proposes jumps well inside the range); an accepted one books its change of stored
+    /// energy as input.
+    fn offer_jump<S: Sink>(&mut self, sink: &mut S) {
+        if self.phase != Phase::Elastic {
+            return;
+        }
+        let old = [self.u, self.v, self.up];
+        let mut y = old;
+        if !sink.adjust(self.t, &mut y) {
+            return;
+        }
+        if !y.iter().all(|x| x.is_finite()) || (self.kb * (y[0] - y[2])).abs() >= self.f_s {
+            return;
+        }
+        let stored = |u: f64, v: f64, up: f64| {
+            0.5 * self.soft.m * v * v + 0.5 * self.soft.k * u * u + 0.5 * self.kb * (u - up) * (u - up)
+        };
+        self.sums.input += stored(y[0], y[1], y[2]) - stored(old[0], old[1], old[2]);
+        (self.u, self.v, self.up) = (y[0], y[1], y[2]);
+    }
+
     /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy.
     fn advance(&mut self, tr: &Trajectory<'_>, t1: f64, u1: f64, v1: f64) {
         let (osc, f0) = (self.osc(), self.offset());
@@ -490,6 +514,7 @@ fn run<L: ExactLoad, S: Sink>(
         for j in 0..n_sub {
             let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
             dr.step(forcing, tb, sink)?;
+            dr.offer_jump(sink);
             if sink.done() {
                 break 'segments;
             }

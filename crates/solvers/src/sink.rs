@@ -20,11 +20,13 @@ pub trait Sink {
     fn done(&self) -> bool {
         false
     }
-    /// Offered the full state `y` after every accepted step of the ODE integrators (after
+    /// Offered the full state `y` after every accepted step of the ODE integrators, and after
+    /// every grid step of the exact ones while the damper is elastic, as (u, u̇, u_p) (after
     /// [`Sink::record`]); return true after changing it to continue the run from the new state
-    /// (the integrator re-evaluates the right-hand side and books the change of stored energy
-    /// as input, so the energy account still closes). The steady-state search uses it to jump
-    /// ahead along a slowly decaying mode. Default: never.
+    /// (the integrator re-evaluates what it needs and books the change of stored energy as
+    /// input, so the energy account still closes; the exact integrators refuse a state outside
+    /// the elastic range). The steady-state search uses it to jump to the fixed point of the
+    /// cycle map. Default: never.
     fn adjust(&mut self, _t: f64, _y: &mut [f64]) -> bool {
         false
     }

@@ -680,3 +680,58 @@ fn skipping_the_extrema_a_peak_sink_does_not_need_leaves_the_peak_unchanged() {
         assert_eq!((lean.slip_count, lean.accumulated_slip), (f.slip_count, f.accumulated_slip), "{kind}");
     }
 }
+
+/// Changes the state once, at the first step end after `at` (what the steady-state search does
+/// when it extrapolates), and records the displacement at every step.
+struct JumpOnce {
+    at: f64,
+    done: bool,
+    last: Observation,
+    jumped_to: Option<(f64, f64)>,
+}
+
+impl Sink for JumpOnce {
+    fn record(&mut self, o: &Observation) {
+        self.last = *o;
+    }
+    fn adjust(&mut self, t: f64, y: &mut [f64]) -> bool {
+        if self.done || t < self.at {
+            return false;
+        }
+        self.done = true;
+        y[0] = 0.5 * y[0] + 2e-3;
+        y[1] = -y[1];
+        self.jumped_to = Some((y[0], y[1]));
+        true
+    }
+}
+
+#[test]
+fn a_jump_offered_by_the_sink_is_taken_and_booked_in_the_energy_account() {
+    // elasto_plastic that never slips (f_s = 100 N under a 1 N force) is linear; the exact
+    // integrator and RODAS4 (independent) both jump to a new state at t = 5 s (a grid step end
+    // of each: exact steps of 0.05 s, RODAS4 landing on a 32-a-cycle grid of a 5 s forcing
+    // period). After the jump they must follow the same trajectory, and their energy accounts
+    // close with the jump's change of stored energy booked as input.
+    let frame = Frame::new(1.0, 2.0, 0.05).expect("valid");
+    let d = damper(DamperKind::ElastoPlastic, 1.0, 100.0, 100.0);
+    let lambda = 2.0 * std::f64::consts::PI / 5.0;
+    let mut ends = Vec::new();
+    for integ in [Integrator::Exact { max_step_s: Some(0.05) }, Integrator::Rodas4 { rtol: 1e-11 }] {
+        let mut case = harmonic(frame, d, 1.0, lambda, 20.0, integ);
+        case.excitation = Excitation::Harmonic(Harmonic::new(1.0, lambda).expect("valid").with_step_grid(32));
+        let blank =
+            Observation { t: 0.0, disp: 0.0, vel: 0.0, damper_force: 0.0, slip: 0.0, dissipated: 0.0 };
+        let mut sink = JumpOnce { at: 5.0 - 1e-9, done: false, last: blank, jumped_to: None };
+        let stats = simulate(&case, &mut sink).unwrap_or_else(|e| panic!("{integ:?}: {e}"));
+        assert!(sink.jumped_to.is_some(), "{integ:?} never offered the state");
+        let res = stats.energy.relative_residual().abs();
+        assert!(res < 1e-7, "{integ:?}: energy residual {res:e} after the jump ({:?})", stats.energy);
+        ends.push(sink.last);
+    }
+    let (a, b) = (ends[0], ends[1]);
+    assert!((a.t - 20.0).abs() < 1e-9 && (b.t - 20.0).abs() < 1e-9, "end times {} {}", a.t, b.t);
+    let scale = a.disp.abs().max(1e-3);
+    assert!((a.disp - b.disp).abs() < 1e-7 * scale, "after the jump: exact {} vs RODAS4 {}", a.disp, b.disp);
+    assert!((a.vel - b.vel).abs() < 1e-7 * 2.0 * scale, "velocity: exact {} vs RODAS4 {}", a.vel, b.vel);
+}

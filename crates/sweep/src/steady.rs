@@ -18,20 +18,29 @@
 //! 0.14}, against RODAS4 rtol 1e-9 with rel_tol 1e-8): the change-only test stopped β = 10,
 //! γ² = 0.25, τ = 0.14 after 413 cycles 2.5e-3 off (the limit needs ~6 000).
 //!
-//! **Poincaré extrapolation** (`extrapolate = true`, the default): where the cycle-end states
-//! converge along one slow mode, x_n ≈ x* + r^n v, the run jumps to the estimated limit
-//! x* = x_n + (x_n − x_{n−15}) r/(1 − r), r the ratio per 15 cycles (r/(1 − r) ≤ 1000), and goes on from there;
-//! only the cycles after the last jump count for the steady-state test, so the reported
-//! envelope is always simulated, never extrapolated. A jump needs 90 cycles since the start or
-//! the last jump, the last 60 of them with cycle-end samples (one a cycle) whose
-//! ratio from the earlier and the later half agree to 1e-3 (1 − r) (no faster mode left), the
-//! slider below half its slip force over them (the near-linear creep regime), and a drift still
-//! to come above 10 `rel_tol`; at most 4 a run. The ODE integrators offer their state through
-//! [`solvers::Sink::adjust`]; the exact ones do not (elasto_plastic has no creep). Measured on
-//! the sample above: every row within 5e-6 of the reference, 41 324 cycles instead of 61 189;
-//! on the full paper grid every converged row within 8e-6 of a run with rel_tol 1e-8, no
-//! extrapolation and rtol 1e-9 (the old change-only test: 1 669 damper_assembly rows off by
-//! more than 1e-5, up to 3.5e-3).
+//! **Poincaré extrapolation** (`extrapolate = true`, the default): near a periodic steady state
+//! the map from one cycle-end state to the next is close to linear, x_{n+1} − x* ≈ M (x_n − x*),
+//! and the slow parts of the approach are its eigenvalues near 1 — a creeping slider offset
+//! (real, 0.998 a cycle at β = 10), and the free vibration of a frame far above resonance, which
+//! decays by e^(−2πξ/β) and turns by 2π/β a forcing cycle (a complex pair: 440 cycles to 1e-6 at
+//! β = 10). The run fits M by least squares to the differences of the last 12 cycle-end states
+//! (reduced-rank extrapolation, as Skelboe 1980 did for the periodic steady states of circuits),
+//! jumps to the fixed point x* = x_n + M (I − M)⁻¹ (x_n − x_{n−1}), and goes on from there. Only
+//! the cycles after the last jump count for the steady-state test, so the reported envelope is
+//! always simulated, never extrapolated. A jump needs the fits on the earlier and on the later
+//! half of the differences to agree to 2 % of the jump (the map is linear over the window), the
+//! slider below half its slip force throughout (the near-linear regime), a jump at most 1000
+//! times the last change, and a drift still to come above `rel_tol`; at most 8 a run.
+//! Directions the differences do not excite (below 1e-5 of the dominant one) are left out of
+//! the fit, not regularised: a ridge would bias a slow eigenvalue μ, and the jump moves by
+//! δμ/(1 − μ)². The ODE integrators offer their state through [`solvers::Sink::adjust`] after
+//! every step, the exact ones in the elastic phase (elasto_plastic: its free vibration).
+//!
+//! Measured 2026-12-12 on the full paper grid against a run with rel_tol 1e-8, no extrapolation
+//! and rtol 1e-9: every converged row within 4e-6 (damper_assembly), 7e-7 (elasto_plastic),
+//! 7e-6 (friction_only), with 1.51 M cycles integrated (the earlier one-mode
+//! extrapolation, which needed 90 cycles of one real mode: 3.54 M; the old change-only test:
+//! 1 669 damper_assembly rows off by more than 1e-5, up to 3.5e-3).
 
 use models::Observation;
 use pipeline::SteadyPlan;
@@ -42,16 +51,23 @@ use solvers::{Case, Excitation, PeakSink, RunStats, Sink, SolveError};
 /// integrator's tolerance (measured: without the grid, rows at β ≈ 2–3 never passed the test at
 /// rtol 1e-7; with it none fails). 32 is finer than the steps the smooth phases take anyway.
 const GRID_PER_CYCLE: u32 = 32;
-/// A Poincaré extrapolation looks at the cycle-end states of the last 2·JUMP_SPAN cycles: the
-/// ratio per JUMP_SPAN/2 cycles from the earlier half and from the later half must agree, and
-/// the jump extrapolates the last JUMP_SPAN/2-cycle difference.
-const JUMP_SPAN: usize = 30;
-/// Largest r/(1 − r) an extrapolation may use (r ≤ 0.999 per JUMP_SPAN/2 cycles).
+/// A Poincaré extrapolation fits the linear cycle map d_{k+1} = M d_k to the differences of
+/// consecutive cycle-end states, twice: on the earlier FIT_PAIRS pairs and on the later ones.
+const FIT_PAIRS: usize = 5;
+/// Cycle-end states a fit looks at: 2·FIT_PAIRS pairs of differences.
+const FIT_SAMPLES: usize = 2 * FIT_PAIRS + 2;
+/// The two fits' jumps must agree to this fraction of the jump (else the map is not yet linear,
+/// or noise dominates the differences).
+const FIT_AGREEMENT: f64 = 0.02;
+/// Directions in which the differences carry less than this share of the largest Gram
+/// eigenvalue (an amplitude below 1e-5 of it) are taken as not excited, and left alone.
+const FIT_CUTOFF: f64 = 1e-10;
+/// Largest jump, in multiples of the last cycle's change (a mode decaying by 0.999 a cycle).
 const MAX_GAIN: f64 = 1000.0;
 /// Relative distance to a cycle boundary within which a record sits on it.
 const BOUNDARY: f64 = 1e-9;
 /// Extrapolations allowed in one run.
-const MAX_JUMPS: u32 = 4;
+const MAX_JUMPS: u32 = 8;
 
 /// Per-cycle envelope and the stopping rule.
 struct CycleSink {
@@ -64,8 +80,10 @@ struct CycleSink {
     cur_force: f64,
     /// cycles completed before the last jump
     closed_before: usize,
-    /// the state at each cycle end since the last jump (the last 2·JUMP_SPAN + 1)
-    samples: Vec<[f64; 3]>,
+    /// the state at each cycle end since the last jump (the last FIT_SAMPLES)
+    samples: Vec<Vec3>,
+    /// max |y_i| over the steps since the last jump
+    state_scale: Vec3,
     last_sample: usize,
     slip_force: f64,
     jumps: u32,
@@ -91,6 +109,7 @@ impl CycleSink {
             cur_force: 0.0,
             closed_before: 0,
             samples: Vec::new(),
+            state_scale: [0.0; DIMS],
             last_sample: 0,
             slip_force,
             jumps: 0,
@@ -181,6 +200,10 @@ impl CycleSink {
     /// replace it by the estimated limit of the cycle-end states when they converge along one
     /// slow mode. Returns true if it jumped.
     fn extrapolate(&mut self, t: f64, y: &mut [f64]) -> bool {
+        let dims = y.len().min(DIMS);
+        for i in 0..dims {
+            self.state_scale[i] = self.state_scale[i].max(y[i].abs());
+        }
         let k = (t / self.period).round();
         if (t - k * self.period).abs() > BOUNDARY * self.period || k as usize <= self.last_sample {
             return false;
@@ -190,71 +213,46 @@ impl CycleSink {
             self.samples.clear();
         }
         self.last_sample = k as usize;
-        let dims = y.len().min(3);
-        let mut x = [0.0; 3];
+        let mut x = [0.0; DIMS];
         x[..dims].copy_from_slice(&y[..dims]);
         self.samples.push(x);
-        let span = JUMP_SPAN;
-        if self.samples.len() > 2 * span + 1 {
+        if self.samples.len() > FIT_SAMPLES {
             self.samples.remove(0);
         }
         if !self.plan.extrapolate
             || self.converged
             || self.jumps >= MAX_JUMPS
-            || self.samples.len() < 2 * span + 1
-            || self.cycles.len() < 3 * span
+            || self.samples.len() < FIT_SAMPLES
+            || self.cycles.len() < FIT_SAMPLES
         {
             return false;
         }
         // only in the near-linear regime: the slider well below its slip force throughout
         let nf = self.cycle_force.len();
-        if self.cycle_force[nf - 2 * span..]
+        if self.cycle_force[nf - FIT_SAMPLES..]
             .iter()
             .chain([&self.cur_force])
             .any(|&f| !(f < 0.5 * self.slip_force))
         {
             return false;
         }
-        // the ratio per half span, from the earlier and the later half of the samples: a faster
-        // mode still present makes them differ; it must be gone to well below 1 − r, since the
-        // extrapolation multiplies errors in r by 1/(1 − r)²
-        let half = span / 2;
-        let ratio = |a: &[f64; 3], b: &[f64; 3], c: &[f64; 3]| {
-            let (mut d11, mut d21) = (0.0, 0.0);
-            for i in 0..dims {
-                let sc = a[i].abs().max(b[i].abs()).max(c[i].abs()).max(f64::MIN_POSITIVE);
-                let (p, q) = ((b[i] - a[i]) / sc, (c[i] - b[i]) / sc);
-                d11 += p * p;
-                d21 += p * q;
-            }
-            if d11 > 0.0 { d21 / d11 } else { f64::NAN }
+        let Some(jump) = cycle_map_jump(&self.samples, &self.state_scale, dims) else {
+            return false;
         };
-        let sm = &self.samples;
-        let r_early = ratio(&sm[0], &sm[half], &sm[2 * half]);
-        let (x1, x2) = (sm[2 * span - half], sm[2 * span]);
-        let r = ratio(&sm[2 * span - 2 * half], &x1, &x2);
-        let settled = r > 0.0 && r < 1.0 && (r_early - r).abs() <= 1e-3 * (1.0 - r);
-        if !settled {
-            return false;
-        }
-        let gain = r / (1.0 - r);
-        if gain > MAX_GAIN {
-            // too slow to extrapolate reliably: errors in r are multiplied by 1/(1 − r)²
-            return false;
-        }
-        // worth it only while the drift still to come is well above the tolerance
-        let drift = (0..dims)
-            .map(|i| gain * (x2[i] - x1[i]).abs() / x2[i].abs().max(x1[i].abs()).max(f64::MIN_POSITIVE))
-            .fold(0.0, f64::max);
-        if drift < 10.0 * self.plan.rel_tol {
+        // worth it only while the drift still to come is above the tolerance
+        let last = self.samples[FIT_SAMPLES - 1];
+        let drift =
+            (0..dims).map(|i| jump[i].abs() / last[i].abs().max(f64::MIN_POSITIVE)).fold(0.0, f64::max);
+        if drift < self.plan.rel_tol {
             return false;
         }
         for i in 0..dims {
-            y[i] = x2[i] + gain * (x2[i] - x1[i]);
+            y[i] = last[i] + jump[i];
         }
         self.jumps += 1;
         // the envelope so far belongs to the trajectory before the jump
         self.samples.clear();
+        self.state_scale = [0.0; DIMS];
         self.closed_before += self.cycles.len();
         self.cycles.clear();
         self.cycle_force.clear();
@@ -265,6 +263,176 @@ impl CycleSink {
         self.cur_force = 0.0;
         true
     }
+}
+
+/// Dimension of the states the extrapolation handles (u, u̇ and at most one damper state).
+const DIMS: usize = 3;
+type Vec3 = [f64; DIMS];
+type Mat3 = [[f64; DIMS]; DIMS];
+
+/// Solve `a x = b` on the leading `n × n` block by Gaussian elimination with partial pivoting;
+/// `None` if singular. (3×3 at most, once per extrapolation attempt: no library call pays.)
+fn solve_small(mut a: Mat3, mut b: Vec3, n: usize) -> Option<Vec3> {
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
+        if !(a[p][k].abs() > 0.0) || !a[p][k].is_finite() {
+            return None;
+        }
+        a.swap(p, k);
+        b.swap(p, k);
+        for i in k + 1..n {
+            let l = a[i][k] / a[k][k];
+            for j in k..n {
+                a[i][j] -= l * a[k][j];
+            }
+            b[i] -= l * b[k];
+        }
+    }
+    let mut x = [0.0; DIMS];
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| a[i][j] * x[j]).sum();
+        x[i] = (b[i] - s) / a[i][i];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Eigen-decomposition `g = V diag(λ) Vᵀ` of a symmetric matrix (leading `n × n`) by cyclic
+/// Jacobi rotations; returns (λ, V with eigenvectors as columns).
+fn symmetric_eigen(mut g: Mat3, n: usize) -> (Vec3, Mat3) {
+    let mut v = [[0.0; DIMS]; DIMS];
+    for (i, row) in v.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    for _sweep in 0..30 {
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .filter(|(i, j)| i != j)
+            .map(|(i, j)| g[i][j] * g[i][j])
+            .sum();
+        let diag: f64 = (0..n).map(|i| g[i][i] * g[i][i]).sum();
+        if off <= 1e-30 * diag {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if g[p][q] == 0.0 {
+                    continue;
+                }
+                let theta = (g[q][q] - g[p][p]) / (2.0 * g[p][q]);
+                let sign = if theta >= 0.0 { 1.0 } else { -1.0 };
+                let t = sign / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let sn = t * c;
+                // G ← Jᵀ G J with the rotation J in the (p, q) plane
+                for k in 0..n {
+                    let (gkp, gkq) = (g[k][p], g[k][q]);
+                    g[k][p] = c * gkp - sn * gkq;
+                    g[k][q] = sn * gkp + c * gkq;
+                }
+                for k in 0..n {
+                    let (gpk, gqk) = (g[p][k], g[q][k]);
+                    g[p][k] = c * gpk - sn * gqk;
+                    g[q][k] = sn * gpk + c * gqk;
+                }
+                for row in v.iter_mut().take(n) {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - sn * vq;
+                    row[q] = sn * vp + c * vq;
+                }
+            }
+        }
+    }
+    (std::array::from_fn(|i| g[i][i]), v)
+}
+
+/// Least-squares `M` with `d[k + 1] ≈ M d[k]` over the given differences, on the subspace the
+/// differences span (a pseudo-inverse of their Gram matrix: directions carrying less than
+/// FIT_CUTOFF of the largest share are not excited and map to zero; a ridge would bias the
+/// slow eigenvalue, and an error δ in an eigenvalue μ moves the jump by δ/(1 − μ)²).
+fn fit_cycle_map(d: &[Vec3], n: usize) -> Option<Mat3> {
+    let (mut g, mut c) = ([[0.0; DIMS]; DIMS], [[0.0; DIMS]; DIMS]);
+    for w in d.windows(2) {
+        for i in 0..n {
+            for j in 0..n {
+                g[i][j] += w[0][i] * w[0][j];
+                c[i][j] += w[1][i] * w[0][j];
+            }
+        }
+    }
+    let (lambda, v) = symmetric_eigen(g, n);
+    let top = lambda[..n].iter().copied().fold(0.0, f64::max);
+    if !(top > 0.0 && top.is_finite()) {
+        return None;
+    }
+    // G⁺ = Σ v_k v_kᵀ / λ_k over the excited directions
+    let mut g_plus = [[0.0; DIMS]; DIMS];
+    for k in 0..n {
+        if lambda[k] > FIT_CUTOFF * top {
+            for i in 0..n {
+                for j in 0..n {
+                    g_plus[i][j] += v[i][k] * v[j][k] / lambda[k];
+                }
+            }
+        }
+    }
+    let mut m = [[0.0; DIMS]; DIMS];
+    for i in 0..n {
+        for j in 0..n {
+            m[i][j] = (0..n).map(|k| c[i][k] * g_plus[k][j]).sum();
+        }
+    }
+    Some(m)
+}
+
+/// The jump `x* − x_last = M (I − M)⁻¹ d_last` to the fixed point of the linear cycle map `M`.
+fn fixed_point_jump(m: &Mat3, d_last: &Vec3, n: usize) -> Option<Vec3> {
+    let mut i_m = [[0.0; DIMS]; DIMS];
+    let mut md = [0.0; DIMS];
+    for i in 0..n {
+        for j in 0..n {
+            i_m[i][j] = if i == j { 1.0 } else { 0.0 } - m[i][j];
+            md[i] += m[i][j] * d_last[j];
+        }
+    }
+    solve_small(i_m, md, n)
+}
+
+/// The Poincaré extrapolation of cycle-end states `samples` (one a cycle, FIT_SAMPLES of
+/// them) to the fixed point of the cycle map, when the map is linear over them: fitted on the
+/// earlier and on the later half of the differences, the two jumps must agree. Works in
+/// coordinates scaled by each component's magnitude (the states have different units). This
+/// `scale` holds each component's magnitude over the cycles (not at cycle ends only, where
+/// u may pass through zero). This is reduced-rank extrapolation (Skelboe 1980, for periodic steady states of circuits): exact
+/// for a linear map whatever its modes (a slow creep, a lightly damped free vibration).
+fn cycle_map_jump(samples: &[Vec3], scale: &Vec3, n: usize) -> Option<Vec3> {
+    // a component that never moved (the slip of an elasto-plastic damper that stays elastic)
+    // has zero differences: any scale leaves it out of the fit
+    let scale: Vec3 = std::array::from_fn(|i| if scale[i] > 0.0 { scale[i] } else { 1.0 });
+    if !scale.iter().all(|s| s.is_finite()) {
+        return None;
+    }
+    let d: Vec<Vec3> = samples
+        .windows(2)
+        .map(|w| {
+            let mut v = [0.0; DIMS];
+            for i in 0..n {
+                v[i] = (w[1][i] - w[0][i]) / scale[i];
+            }
+            v
+        })
+        .collect();
+    let d_last = d[d.len() - 1];
+    let half = FIT_PAIRS;
+    let early = fit_cycle_map(&d[..=half], n)?;
+    let late = fit_cycle_map(&d[d.len() - 1 - half..], n)?;
+    let (je, jl) = (fixed_point_jump(&early, &d_last, n)?, fixed_point_jump(&late, &d_last, n)?);
+    let norm = |v: &Vec3| v[..n].iter().map(|x| x * x).sum::<f64>().sqrt();
+    let diff: Vec3 = std::array::from_fn(|i| je[i] - jl[i]);
+    let (size, step) = (norm(&jl), norm(&d_last));
+    if !(size <= MAX_GAIN * step) || norm(&diff) > FIT_AGREEMENT * size {
+        return None;
+    }
+    Some(std::array::from_fn(|i| jl[i] * scale[i]))
 }
 
 impl Sink for CycleSink {
@@ -498,6 +666,98 @@ mod tests {
         let first = jumped_at.expect("extrapolated");
         // without the jump the slow mode needs ln(1e-8/0.05)/ln(0.995) ≈ 3 100 cycles
         assert!(sink.converged && n < 400 && first < 100, "{n} cycles, first jump after {first}");
+    }
+
+    #[test]
+    fn jacobi_recovers_the_eigen_decomposition_of_a_symmetric_matrix() {
+        let g = [[4.0, 1.0, -2.0], [1.0, 2.0, 0.5], [-2.0, 0.5, 3.0]];
+        let (lambda, v) = symmetric_eigen(g, 3);
+        for k in 0..3 {
+            // G v_k = λ_k v_k, ‖v_k‖ = 1
+            let norm: f64 = (0..3).map(|i| v[i][k] * v[i][k]).sum();
+            assert!((norm - 1.0).abs() < 1e-12);
+            for i in 0..3 {
+                let gv: f64 = (0..3).map(|j| g[i][j] * v[j][k]).sum();
+                assert!((gv - lambda[k] * v[i][k]).abs() < 1e-12, "{gv} vs {}", lambda[k] * v[i][k]);
+            }
+        }
+        // trace and determinant are invariants
+        assert!((lambda.iter().sum::<f64>() - 9.0).abs() < 1e-12);
+        let det = 4.0 * (6.0 - 0.25) - 1.0 * (3.0 + 1.0) - 2.0 * (0.5 + 4.0);
+        assert!((lambda.iter().product::<f64>() - det).abs() < 1e-10);
+    }
+
+    #[test]
+    fn extrapolation_jumps_over_a_lightly_damped_free_vibration_and_a_creep() {
+        // the cycle map of a frame far above resonance: the free vibration turns by 0.63 rad and
+        // decays by 3 % a forcing cycle (a complex pair: no single ratio describes it) while a
+        // slider offset creeps away by 0.15 % a cycle. A one-mode extrapolation never fits this;
+        // the fitted linear map lands on the fixed point at once.
+        let fixed = [0.01, -0.002, 0.3];
+        let (rho, phi, slow) = (0.97f64, 0.63f64, 0.9985);
+        // modes in state space: the pair acts on (e1, e2) = columns below, the creep on e3
+        let basis = [[1.0, 0.2, 0.1], [0.0, 1.0, -0.3], [0.5, 0.1, 1.0]];
+        let state = |z: [f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|i| fixed[i] + (0..3).map(|k| basis[i][k] * z[k]).sum::<f64>())
+        };
+        let step = |z: [f64; 3]| {
+            let (c, s) = (rho * phi.cos(), rho * phi.sin());
+            [c * z[0] - s * z[1], s * z[0] + c * z[1], slow * z[2]]
+        };
+        let plan = SteadyPlan {
+            rel_tol: 1e-8,
+            window_cycles: 3,
+            min_cycles: 10,
+            max_cycles: 100_000,
+            extrapolate: true,
+        };
+        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+        let mut z = [3e-3, 0.0, 1e-3];
+        let obs = |t: f64, u: f64| Observation {
+            t,
+            disp: u,
+            vel: 0.0,
+            damper_force: 0.0,
+            slip: 0.0,
+            dissipated: 0.0,
+        };
+        let mut last = None;
+        let mut n = 0;
+        while !sink.converged && n < 20_000 {
+            let x = state(z);
+            sink.record(&obs(n as f64 + 0.5, x[0]));
+            sink.record(&obs(n as f64 + 0.75, -x[0]));
+            z = step(z);
+            let mut y = state(z);
+            sink.record(&obs(n as f64 + 1.0, y[0]));
+            if sink.adjust(n as f64 + 1.0, &mut y) {
+                // back to modal coordinates: solve basis · z = y − fixed
+                let r: [f64; 3] = std::array::from_fn(|i| y[i] - fixed[i]);
+                let (mut a, mut b) = (basis, r);
+                for k in 0..3 {
+                    for i in k + 1..3 {
+                        let l = a[i][k] / a[k][k];
+                        for j in k..3 {
+                            a[i][j] -= l * a[k][j];
+                        }
+                        b[i] -= l * b[k];
+                    }
+                }
+                for i in (0..3).rev() {
+                    let s: f64 = (i + 1..3).map(|j| a[i][j] * z[j]).sum();
+                    z[i] = (b[i] - s) / a[i][i];
+                }
+                let miss = (0..3).map(|i| (y[i] - fixed[i]).abs() / fixed[i].abs()).fold(0.0, f64::max);
+                last = Some((n, miss));
+            }
+            n += 1;
+        }
+        let (at, miss) = last.expect("extrapolated");
+        assert!(miss < 1e-6, "the last jump (after {at} cycles) lands {miss:e} from the fixed point");
+        // without jumps: the free vibration needs ln(1e-8/3e-3)/ln(0.97) ≈ 410 cycles, the creep
+        // 6 000. The first fit sees the free vibration only (the creep's changes are 1e-3 of
+        // its), the second the creep.
+        assert!(sink.converged && sink.jumps <= 3 && n < 60, "{n} cycles, {} jumps", sink.jumps);
     }
 
     #[test]

@@ -110,7 +110,7 @@ pub struct FrequencyRow {
     pub slipped: bool,
     /// Forcing cycles integrated (those skipped by extrapolations not counted).
     pub cycles: u32,
-    /// Poincaré extrapolations made (jumps ahead along a slowly decaying mode).
+    /// Poincaré extrapolations made (jumps to the fixed point of the fitted cycle map).
     pub extrapolations: u32,
     /// Did the steady-state test pass before the cap?
     pub converged: bool,
