@@ -48,6 +48,13 @@ pub trait OdeModel<const N: usize>: Sync {
     fn observe(&self, t: f64, y: &[f64; N]) -> Observation;
     /// Power flows at state `y` under force `f`.
     fn powers(&self, y: &[f64; N], f: f64) -> Powers;
+    /// `F(y, f)`, the power flows and the observation of a step-end state at once: the
+    /// integrators need all three there, and a model whose damper law is a transcendental
+    /// function evaluates it once for them (atan is a fifth of a Rosenbrock step).
+    #[inline]
+    fn at_step_end(&self, t: f64, y: &[f64; N], f: f64) -> ([f64; N], Powers, Observation) {
+        (self.rhs(y, f), self.powers(y, f), self.observe(t, y))
+    }
     /// Stored energy (kinetic, strain) of state `y`, J.
     fn stored(&self, y: &[f64; N]) -> (f64, f64);
     /// Absolute floor of the error scale of component `i` (in its units), so that components
@@ -146,7 +153,7 @@ impl FrictionOnlyOde {
     }
     #[inline]
     fn friction(&self, v: f64) -> f64 {
-        self.f_s * FRAC_2_PI * (self.alpha * v).atan()
+        self.f_s * FRAC_2_PI * libm::atan(self.alpha * v)
     }
 }
 
@@ -182,6 +189,14 @@ impl OdeModel<2> for FrictionOnlyOde {
     #[inline]
     fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
         self.fr.frame_powers(y[1], f, self.friction(y[1]) * y[1])
+    }
+    #[inline]
+    fn at_step_end(&self, t: f64, y: &[f64; 2], f: f64) -> ([f64; 2], Powers, Observation) {
+        let FrameConsts { inv_m, c, k, .. } = self.fr;
+        let (u, v) = (y[0], y[1]);
+        let fd = self.friction(v);
+        let obs = Observation { t, disp: u, vel: v, damper_force: fd, slip: u, dissipated: 0.0 };
+        ([v, (f - c * v - k * u - fd) * inv_m], self.fr.frame_powers(v, f, fd * v), obs)
     }
     fn stored(&self, y: &[f64; 2]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), 0.5 * self.fr.k * y[0] * y[0])
@@ -312,7 +327,7 @@ impl AssemblySlipRateOde {
     }
     #[inline]
     fn force(&self, s: f64) -> f64 {
-        self.st.f_s * FRAC_2_PI * s.atan()
+        self.st.f_s * FRAC_2_PI * libm::atan(s)
     }
 }
 
@@ -356,6 +371,17 @@ impl OdeModel<3> for AssemblySlipRateOde {
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
         self.fr.frame_powers(y[1], f, self.force(y[2]) * y[2] * self.st.inv_alpha)
+    }
+    #[inline]
+    fn at_step_end(&self, t: f64, y: &[f64; 3], f: f64) -> ([f64; 3], Powers, Observation) {
+        let FrameConsts { inv_m, c, k, .. } = self.fr;
+        let (u, v, s) = (y[0], y[1], y[2]);
+        let fd = self.force(s);
+        let rhs =
+            [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)];
+        let obs =
+            Observation { t, disp: u, vel: v, damper_force: fd, slip: u - fd / self.st.kb, dissipated: 0.0 };
+        (rhs, self.fr.frame_powers(v, f, fd * s * self.st.inv_alpha), obs)
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.force(y[2])))
@@ -502,5 +528,26 @@ mod tests {
         let (pa, pb) = (a.powers(&ya, 0.3), b.powers(&yb, 0.3));
         assert!((pa.damper - pb.damper).abs() < 1e-12 && pa.damper > 0.0);
         assert!((a.stored(&ya).1 - b.stored(&yb).1).abs() < 1e-12);
+    }
+
+    /// `at_step_end` against its three parts evaluated separately (models that override it
+    /// evaluate the damper law once).
+    fn check_step_end<const N: usize, M: OdeModel<N>>(m: &M, y: [f64; N], f: f64) {
+        let (rhs, pw, ob) = m.at_step_end(1.5, &y, f);
+        assert_eq!(rhs, m.rhs(&y, f), "{:?}", m.kind());
+        assert_eq!(pw, m.powers(&y, f), "{:?}", m.kind());
+        assert_eq!(ob, m.observe(1.5, &y), "{:?}", m.kind());
+    }
+
+    #[test]
+    fn the_step_end_evaluation_equals_its_parts() {
+        let (frame, d) = setup();
+        check_step_end(&ElasticOde::new(&frame), [0.1, -0.3], 0.4);
+        let fo = FrictionOnlyOde::new(&frame, &DamperSpec { kind: DamperKind::FrictionOnly, ..d });
+        check_step_end(&fo.expect("valid"), [0.1, 0.03], -0.2);
+        check_step_end(&AssemblyOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 0.0], 0.2);
+        check_step_end(&AssemblySlipRateOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 2.5], 0.2);
+        let ep = ElastoPlasticOde::new(&frame, &DamperSpec { kind: DamperKind::ElastoPlastic, ..d });
+        check_step_end(&ep.expect("valid"), [0.2, 0.3, -0.1], 0.2);
     }
 }

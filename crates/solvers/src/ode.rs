@@ -41,7 +41,8 @@ struct EnergySum {
 }
 
 impl EnergySum {
-    /// Simpson over [t, t + h] from the end states, their derivatives and the end/mid forces.
+    /// Simpson over [t, t + h] from the end states, their derivatives, the start force, the
+    /// powers at the end (from [`OdeModel::at_step_end`]) and the mid-step force.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn add<const N: usize, M: OdeModel<N>>(
@@ -49,7 +50,7 @@ impl EnergySum {
         model: &M,
         h: f64,
         (y0, f0, p0): (&[f64; N], &[f64; N], f64),
-        (y1, f1, p1): (&[f64; N], &[f64; N], f64),
+        (y1, f1, c): (&[f64; N], &[f64; N], Powers),
         pm: f64,
     ) {
         let mut ym = [0.0; N];
@@ -57,7 +58,7 @@ impl EnergySum {
             ym[i] = 0.5 * (y0[i] + y1[i]) + 0.125 * h * (f0[i] - f1[i]);
         }
         let a = self.last.unwrap_or_else(|| model.powers(y0, p0));
-        let (b, c) = (model.powers(&ym, pm), model.powers(y1, p1));
+        let b = model.powers(&ym, pm);
         self.last = Some(c);
         let w = h / 6.0;
         self.input += w * (a.input + 4.0 * b.input + c.input);
@@ -82,7 +83,12 @@ impl EnergySum {
 
 #[inline]
 fn observe<const N: usize, M: OdeModel<N>>(model: &M, t: f64, y: &[f64; N], e: &EnergySum) -> Observation {
-    Observation { dissipated: e.damper, ..model.observe(t, y) }
+    with_dissipation(model.observe(t, y), e)
+}
+
+#[inline]
+fn with_dissipation(o: Observation, e: &EnergySum) -> Observation {
+    Observation { dissipated: e.damper, ..o }
 }
 
 /// Error control of the adaptive integrators.
@@ -193,15 +199,15 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         let k4 = model.rhs(&axpy(&y, &[(h, &k3)]), p1);
         let y1 = axpy(&y, &[(h / 6.0, &k1), (h / 3.0, &k2), (h / 3.0, &k3), (h / 6.0, &k4)]);
         check_finite(t1, &y1)?;
-        let f1 = model.rhs(&y1, p1); // the next step's k1
+        let (f1, pw1, ob1) = model.at_step_end(t1, &y1, p1); // f1: the next step's k1
         work.rhs_evals += 4;
         work.steps += 1;
-        e.add(model, h, (&y, &k1, p), (&y1, &f1, p1), pm);
+        e.add(model, h, (&y, &k1, p), (&y1, &f1, pw1), pm);
         if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
             sink.extremum(te, ue);
         }
         (y, t, p, k1) = (y1, t1, p1, f1);
-        sink.record(&observe(model, t, &y, &e));
+        sink.record(&with_dissipation(ob1, &e));
         offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
         if sink.done() {
             break;
@@ -352,8 +358,9 @@ impl<const N: usize> DenseStep<N> {
 /// One Dormand–Prince attempt of step `hh` from `(t, y)` with `k1 = F(y)`, ending at `t1`.
 struct DpAttempt<const N: usize> {
     y1: [f64; N],
-    /// F at y1 (first same as last: the next step's k1)
+    /// F at y1 (first same as last: the next step's k1), and the powers and observation there
     k7: [f64; N],
+    end: (Powers, Observation),
     err: [f64; N],
     /// k3, k4, k5, k6 (for the dense output) and the stage y6 (for the stiffness estimate)
     k: [[f64; N]; 4],
@@ -407,12 +414,12 @@ fn dopri5_attempt<const N: usize, M: OdeModel<N>, L: Load>(
     let p1 = load.force(t1);
     let k6 = model.rhs(&y6, p1);
     let y1 = axpy(y, &[(hh * A71, k1), (hh * A73, &k3), (hh * A74, &k4), (hh * A75, &k5), (hh * A76, &k6)]);
-    let k7 = model.rhs(&y1, p1);
+    let (k7, pw1, ob1) = model.at_step_end(t1, &y1, p1);
     let mut err = [0.0; N];
     for i in 0..N {
         err[i] = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
     }
-    DpAttempt { y1, k7, err, k: [k3, k4, k5, k6], y6 }
+    DpAttempt { y1, k7, end: (pw1, ob1), err, k: [k3, k4, k5, k6], y6 }
 }
 
 /// Adaptive Dormand–Prince 5(4) over `[0, t_end]` from rest. Steps end on the load's kinks.
@@ -457,11 +464,11 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 sink.extremum(tz, dense.at(tz)[0]);
             }
             let p1 = load.force(t1);
-            e.add(model, t1 - t, (&y, &k1, p), (&y1, &k7, p1), load.force(0.5 * (t + t1)));
+            e.add(model, t1 - t, (&y, &k1, p), (&y1, &k7, a.end.0), load.force(0.5 * (t + t1)));
             ctl.accept(&y1);
             work.steps += 1;
             (t, y, p, k1) = (t1, y1, p1, k7);
-            sink.record(&observe(model, t, &y, &e));
+            sink.record(&with_dissipation(a.end.1, &e));
             offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
         } else {
             work.rejected += 1;
@@ -740,15 +747,16 @@ fn finish_step<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     model: &M,
     load: &L,
     (t, y, fy0, p0): (f64, &[f64; N], &[f64; N], f64),
-    (t1, y1, fy1, p1): (f64, &[f64; N], &[f64; N], f64),
+    (t1, y1, fy1): (f64, &[f64; N], &[f64; N]),
+    (pw1, ob1): (Powers, Observation),
     e: &mut EnergySum,
     sink: &mut S,
 ) {
-    e.add(model, t1 - t, (y, fy0, p0), (y1, fy1, p1), load.force(0.5 * (t + t1)));
+    e.add(model, t1 - t, (y, fy0, p0), (y1, fy1, pw1), load.force(0.5 * (t + t1)));
     if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
         sink.extremum(te, ue);
     }
-    sink.record(&observe(model, t1, y1, e));
+    sink.record(&with_dissipation(ob1, e));
 }
 
 fn rosenbrock<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L: Load, S: Sink>(
@@ -803,9 +811,9 @@ fn rosenbrock<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L:
             h = ctl.propose(hh, en);
             if en <= 1.0 {
                 let p1 = load.force(t1);
-                let fy1 = model.rhs(&y1, p1);
+                let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
                 work.rhs_evals += 1;
-                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1, p1), &mut e, sink);
+                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1), (pw1, ob1), &mut e, sink);
                 ctl.accept(&y1);
                 work.steps += 1;
                 (t, y, p0, fy0) = (t1, y1, p1, fy1);
@@ -910,7 +918,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 return Err(SolveError::StepUnderflow { t, h: hh });
             }
             let t1 = if lands { stop } else { t + hh };
-            let (y1, fy1, en) = if let Some((jac, dfdt)) = &jac_dfdt {
+            let (y1, fy1, end, en) = if let Some((jac, dfdt)) = &jac_dfdt {
                 work.lu_decompositions += 1;
                 let Some(lu) = iteration_matrix(jac, hh, RODAS4.gamma) else {
                     work.rejected += 1;
@@ -928,13 +936,14 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 );
                 let en =
                     if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
-                let fy1 = if en <= 1.0 {
+                let (fy1, end) = if en <= 1.0 {
                     work.rhs_evals += 1;
-                    model.rhs(&y1, load.force(t1))
+                    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, load.force(t1));
+                    (fy1, Some((pw1, ob1)))
                 } else {
-                    fy0
+                    (fy0, None)
                 };
-                (y1, fy1, en)
+                (y1, fy1, end, en)
             } else {
                 let a = dopri5_attempt(model, load, (t, &y, &fy0), hh, t1);
                 work.rhs_evals += 6;
@@ -948,15 +957,15 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                     stiff = true;
                     calm = 0;
                 }
-                (a.y1, a.k7, en)
+                (a.y1, a.k7, Some(a.end), en)
             };
             h = ctl.propose(hh, en);
             if !h.is_finite() {
                 return Err(SolveError::Diverged { t, what: "step size" });
             }
-            if en <= 1.0 {
+            if let (true, Some(end)) = (en <= 1.0, end) {
                 let p1 = load.force(t1);
-                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1, p1), &mut e, sink);
+                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1), end, &mut e, sink);
                 ctl_dp.accept(&y1);
                 ctl_ro.accept(&y1);
                 work.steps += 1;
