@@ -592,9 +592,11 @@ impl RawConfig {
             beta: grid("frequency_response.beta", &f.beta)?,
             gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
             tau: grid("frequency_response.tau", &f.tau)?,
-            // the integrator's noise must sit well below the steady-state test's tolerance: the
-            // test extrapolates from the changes per window, which noise would swamp
-            models: models("frequency_response.models", &f.models, &f.integrators, Some(0.1 * st.rel_tol))?,
+            // the integrator's error must sit below the steady-state test's tolerance: the test
+            // extrapolates from the changes per window. Measured on the full grid against a
+            // rel_tol 1e-8 / rtol 1e-9 reference: rtol = rel_tol/3 keeps every row within 5e-6
+            // (rel_tol/10: 7e-6, 25 % slower; rel_tol: friction_only rows 2.4e-4 off)
+            models: models("frequency_response.models", &f.models, &f.integrators, Some(st.rel_tol / 3.0))?,
             steady: SteadyPlan {
                 rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
                 window_cycles: st.window_cycles,
@@ -750,7 +752,7 @@ mod tests {
         assert_eq!(p.validation.models.len(), 4);
         assert_eq!(
             p.frequency_response.models[0].1,
-            Integrator::Auto { rtol: 0.1 * 1e-6 },
+            Integrator::Auto { rtol: 1e-6 / 3.0 },
             "tied to steady.rel_tol"
         );
         assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-4 }));

@@ -261,7 +261,7 @@ impl<const N: usize> Controller<N> {
         // e^(−1/q); the common orders without `powf` (a measurable share of a cheap step)
         let root = match self.order {
             4 => 1.0 / e.sqrt().sqrt(),
-            3 => 1.0 / e.cbrt(),
+            3 => 1.0 / cbrt_approx(e),
             _ => e.powf(-self.inv_order),
         };
         let mut fac = (0.9 * root).clamp(0.2, 5.0);
@@ -288,6 +288,15 @@ impl<const N: usize> Controller<N> {
             (h, false)
         }
     }
+}
+
+/// Cube root of `x > 0` to 0.1 % (relative), for the step-size factor of the order-3 methods,
+/// which needs no more: `f64::cbrt` is a slow software routine (14 % of a ROS3 step, measured).
+/// A guess from a third of the exponent bits, then one Newton step.
+#[inline]
+fn cbrt_approx(x: f64) -> f64 {
+    let y = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
+    (2.0 * y + x / (y * y)) * (1.0 / 3.0)
 }
 
 fn initial_step(t_end: f64, h_max: f64) -> f64 {
@@ -993,4 +1002,18 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         }
     }
     Ok(OdeRun { t, state: y, energy: e.account(model, &y), work })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn the_approximate_cube_root_is_good_to_a_tenth_of_a_percent() {
+        let mut worst: f64 = 0.0;
+        let mut x = 1e-12;
+        while x < 1e12 {
+            worst = worst.max((super::cbrt_approx(x) / x.cbrt() - 1.0).abs());
+            x *= 1.0173;
+        }
+        assert!(worst < 1.1e-3, "worst relative error {worst:e}");
+    }
 }

@@ -27,11 +27,11 @@ fn main() {
     let rel_tol = 1e-6;
     let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 10, max_cycles: 10_000, extrapolate };
     let integrator = match args.get(6) {
-        Some(name) => Integrator::from_parts(name, None, Some(rel_tol / 10.0), None).unwrap_or_else(|e| {
+        Some(name) => Integrator::from_parts(name, None, Some(rel_tol / 3.0), None).unwrap_or_else(|e| {
             eprintln!("{e}");
             std::process::exit(2)
         }),
-        None if kind.is_regularised() => Integrator::Auto { rtol: rel_tol / 10.0 },
+        None if kind.is_regularised() => Integrator::Auto { rtol: rel_tol / 3.0 },
         None => Integrator::default_for(kind),
     };
     let lambda = 10.0;
