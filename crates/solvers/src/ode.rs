@@ -11,7 +11,7 @@
 //! the step's ends and at a cubic-Hermite mid-step state (built from the right-hand sides the
 //! methods evaluate anyway), so its residual reflects the integrator's error.
 
-use crate::linalg::Lu;
+use crate::linalg::Inverse;
 use crate::sink::{Sink, hermite_extremum};
 use crate::{SolveError, Work};
 use models::ode::{OdeModel, Powers};
@@ -663,7 +663,7 @@ fn rosenbrock_attempt<const N: usize, const ST: usize, R: Method<ST>, M: OdeMode
     model: &M,
     load: &L,
     (t, y, fy0): (f64, &[f64; N], &[f64; N]),
-    lu: &Lu<N>,
+    lu: &Inverse<N>,
     dfdt: &[f64; N],
     (hh, t1): (f64, f64),
     work: &mut Work,
@@ -702,7 +702,7 @@ fn rosenbrock_attempt<const N: usize, const ST: usize, R: Method<ST>, M: OdeMode
                 b[i] += gh * dfdt[i];
             }
         }
-        k[s] = lu.solve(&b);
+        k[s] = lu.apply(&b);
     }
     let mut y1 = *y;
     let mut err = [0.0; N];
@@ -734,9 +734,9 @@ fn linearise<const N: usize, M: OdeModel<N>, L: Load>(
     (jac, dfdt)
 }
 
-/// Factorise `I/(hγ) − J`.
+/// Invert `I/(hγ) − J`.
 #[inline(always)]
-fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], hh: f64, gamma: f64) -> Option<Lu<N>> {
+fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], hh: f64, gamma: f64) -> Option<Inverse<N>> {
     let mut g = [[0.0; N]; N];
     let d = 1.0 / (hh * gamma);
     for i in 0..N {
@@ -745,7 +745,7 @@ fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], hh: f64, gamma: f64) ->
         }
         g[i][i] += d;
     }
-    Lu::factor(g)
+    Inverse::of(g)
 }
 
 /// Bookkeeping of an accepted step shared by the Rosenbrock and switching drivers: energy,
