@@ -655,55 +655,62 @@ pub fn ros3<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     rosenbrock::<N, 3, Ros3, M, L, S>(model, load, t_end, cfg, sink)
 }
 
-/// One Rosenbrock attempt of step `hh` from `(t, y)` with `fy0 = F(y)`, the factorised
-/// iteration matrix `lu` of `I/(hγ) − J` and `∂F/∂t`; returns `(y1, error estimate)`.
+/// Stage `st` of a Rosenbrock attempt of step `hh` from `(t, y)` to `t1`, given the stages
+/// before it in `k` and the inverse `inv` of the iteration matrix `I/(hγ) − J`: evaluates F
+/// where the tableau asks (into `fs`, which holds F(y) before the first) and solves for `k[st]`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn rosenbrock_attempt<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L: Load>(
-    model: &M,
-    load: &L,
-    (t, y, fy0): (f64, &[f64; N], &[f64; N]),
-    lu: &Inverse<N>,
+fn rosenbrock_stage<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L: Load>(
+    st: usize,
+    (model, load): (&M, &L),
+    (t, y, t1, hh): (f64, &[f64; N], f64, f64),
+    inv: &Inverse<N>,
     dfdt: &[f64; N],
-    (hh, t1): (f64, f64),
+    fs: &mut [f64; N],
+    k: &mut [[f64; N]; ST],
     work: &mut Work,
+) {
+    let tab = &R::TAB;
+    if st > 0 && tab.new_f[st] {
+        let mut ys = *y;
+        for (j, kj) in k.iter().enumerate().take(st) {
+            let a = tab.a[st][j];
+            if a != 0.0 {
+                for i in 0..N {
+                    ys[i] += a * kj[i];
+                }
+            }
+        }
+        let ts = if tab.alpha[st] == 1.0 { t1 } else { t + tab.alpha[st] * hh };
+        work.rhs_evals += 1;
+        *fs = model.rhs(&ys, load.force(ts));
+    }
+    let inv_h = 1.0 / hh;
+    let mut b = *fs;
+    for (j, kj) in k.iter().enumerate().take(st) {
+        let c = tab.c[st][j] * inv_h;
+        if c != 0.0 {
+            for i in 0..N {
+                b[i] += c * kj[i];
+            }
+        }
+    }
+    let gh = tab.gamma_i[st] * hh;
+    if gh != 0.0 {
+        for i in 0..N {
+            b[i] += gh * dfdt[i];
+        }
+    }
+    k[st] = inv.apply(&b);
+}
+
+/// The end state and error estimate of a Rosenbrock attempt from `y` with stages `k`.
+#[inline(always)]
+fn rosenbrock_combine<const N: usize, const ST: usize, R: Method<ST>>(
+    y: &[f64; N],
+    k: &[[f64; N]; ST],
 ) -> ([f64; N], [f64; N]) {
     let tab = &R::TAB;
-    let inv_h = 1.0 / hh;
-    let mut k = [[0.0; N]; ST];
-    let mut fs = *fy0;
-    for s in 0..ST {
-        if s > 0 && tab.new_f[s] {
-            let mut ys = *y;
-            for (j, kj) in k.iter().enumerate().take(s) {
-                let a = tab.a[s][j];
-                if a != 0.0 {
-                    for i in 0..N {
-                        ys[i] += a * kj[i];
-                    }
-                }
-            }
-            let ts = if tab.alpha[s] == 1.0 { t1 } else { t + tab.alpha[s] * hh };
-            work.rhs_evals += 1;
-            fs = model.rhs(&ys, load.force(ts));
-        }
-        let mut b = fs;
-        for (j, kj) in k.iter().enumerate().take(s) {
-            let c = tab.c[s][j] * inv_h;
-            if c != 0.0 {
-                for i in 0..N {
-                    b[i] += c * kj[i];
-                }
-            }
-        }
-        let gh = tab.gamma_i[s] * hh;
-        if gh != 0.0 {
-            for i in 0..N {
-                b[i] += gh * dfdt[i];
-            }
-        }
-        k[s] = lu.apply(&b);
-    }
     let mut y1 = *y;
     let mut err = [0.0; N];
     for (s, ks) in k.iter().enumerate() {
@@ -775,67 +782,209 @@ fn rosenbrock<const N: usize, const ST: usize, R: Method<ST>, M: OdeModel<N>, L:
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
+    let [run] = rosenbrock_lanes::<N, ST, 1, R, M, L, S>([model], [load], [t_end], cfg, [sink]);
+    run
+}
+
+/// One lane of [`rosenbrock_lanes`]: an independent run's state between attempts.
+struct Lane<const N: usize> {
+    t: f64,
+    y: [f64; N],
+    p0: f64,
+    fy0: [f64; N],
+    h: f64,
+    ctl: Controller<N>,
+    work: Work,
+    e: EnergySum,
+    /// `J` and `∂F/∂t` at (t, y), kept over rejected attempts
+    lin: Option<([[f64; N]; N], [f64; N])>,
+    result: Option<Result<OdeRun<N>, SolveError>>,
+}
+
+/// What one lane attempts this round.
+struct LaneAttempt<const N: usize> {
+    hh: f64,
+    t1: f64,
+    inv: Inverse<N>,
+}
+
+/// `L` independent runs of the same Rosenbrock method (each with its own model, load, sink,
+/// steps and rejections), advanced together one attempt a round and, inside an attempt, one
+/// stage at a time across the lanes. Every run is exactly what [`rosenbrock`] computes for it
+/// (the same operations in the same order); interleaving only lets the processor overlap the
+/// lanes' dependency chains: a stage needs the previous stage's solution, so one run alone
+/// leaves most of the core idle.
+#[allow(clippy::too_many_lines)]
+fn rosenbrock_lanes<
+    const N: usize,
+    const ST: usize,
+    const LN: usize,
+    R: Method<ST>,
+    M: OdeModel<N>,
+    L: Load,
+    S: Sink,
+>(
+    models: [&M; LN],
+    loads: [&L; LN],
+    t_end: [f64; LN],
+    cfg: AdaptiveConfig,
+    sinks: [&mut S; LN],
+) -> [Result<OdeRun<N>, SolveError>; LN] {
     let tab = &R::TAB;
-    cfg.validate()?;
-    let mut ctl = Controller::new(model, cfg, tab.error_order);
-    let mut y = model.at_rest();
-    let mut t = 0.0;
-    let mut work = Work::default();
-    let mut e = EnergySum::default();
-    sink.record(&observe(model, t, &y, &e));
-    let mut p0 = load.force(t);
-    let mut fy0 = model.rhs(&y, p0);
-    work.rhs_evals += 1;
-    let mut h = initial_step(t_end, cfg.h_max);
-    while t < t_end && !sink.done() {
-        if work.steps + work.rejected >= cfg.max_steps {
-            return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+    let mut sinks = sinks;
+    if let Err(e) = cfg.validate() {
+        return std::array::from_fn(|_| Err(e.clone()));
+    }
+    let mut lanes: [Lane<N>; LN] = std::array::from_fn(|l| {
+        let (model, load) = (models[l], loads[l]);
+        let y = model.at_rest();
+        let e = EnergySum::default();
+        sinks[l].record(&observe(model, 0.0, &y, &e));
+        let p0 = load.force(0.0);
+        let fy0 = model.rhs(&y, p0);
+        Lane {
+            t: 0.0,
+            y,
+            p0,
+            fy0,
+            h: initial_step(t_end[l], cfg.h_max),
+            ctl: Controller::new(model, cfg, tab.error_order),
+            work: Work { rhs_evals: 1, ..Work::default() },
+            e,
+            lin: None,
+            result: None,
         }
-        let stop = load.next_breakpoint(t).min(t_end);
-        let (jac, dfdt) = linearise(model, load, t, &y, p0);
-        work.jacobian_evals += 1;
-        // retry loop with this Jacobian
-        loop {
-            let (hh, lands) = ctl.clip(t, h, stop);
-            if hh <= 1e-14 * t.abs().max(1.0) {
-                return Err(SolveError::StepUnderflow { t, h: hh });
-            }
-            work.lu_decompositions += 1;
-            let Some(lu) = iteration_matrix(&jac, hh, tab.gamma) else {
-                work.rejected += 1;
-                h *= 0.5;
+    });
+    loop {
+        // plan this round's attempts
+        let mut plan: [Option<LaneAttempt<N>>; LN] = std::array::from_fn(|_| None);
+        let mut running = false;
+        for l in 0..LN {
+            let (model, load, lane) = (models[l], loads[l], &mut lanes[l]);
+            if lane.result.is_some() {
                 continue;
+            }
+            if lane.t >= t_end[l] || sinks[l].done() {
+                let y = lane.y;
+                lane.result = Some(Ok(OdeRun {
+                    t: lane.t,
+                    state: y,
+                    energy: lane.e.account(model, &y),
+                    work: lane.work,
+                }));
+                continue;
+            }
+            running = true;
+            if lane.work.steps + lane.work.rejected >= cfg.max_steps {
+                let w = lane.work;
+                lane.result =
+                    Some(Err(SolveError::TooManySteps { t: lane.t, steps: w.steps, limit: cfg.max_steps }));
+                continue;
+            }
+            let (jac, _) = *lane.lin.get_or_insert_with(|| {
+                lane.work.jacobian_evals += 1;
+                linearise(model, load, lane.t, &lane.y, lane.p0)
+            });
+            let stop = load.next_breakpoint(lane.t).min(t_end[l]);
+            let (hh, lands) = lane.ctl.clip(lane.t, lane.h, stop);
+            if hh <= 1e-14 * lane.t.abs().max(1.0) {
+                lane.result = Some(Err(SolveError::StepUnderflow { t: lane.t, h: hh }));
+                continue;
+            }
+            lane.work.lu_decompositions += 1;
+            match iteration_matrix(&jac, hh, tab.gamma) {
+                Some(inv) => {
+                    plan[l] = Some(LaneAttempt { hh, t1: if lands { stop } else { lane.t + hh }, inv })
+                }
+                None => {
+                    lane.work.rejected += 1;
+                    lane.h *= 0.5;
+                }
+            }
+        }
+        if !running {
+            break;
+        }
+        // the attempts, stage by stage across the lanes
+        let mut k = [[[0.0; N]; ST]; LN];
+        let mut fs: [[f64; N]; LN] = std::array::from_fn(|l| lanes[l].fy0);
+        let dfdt: [[f64; N]; LN] = std::array::from_fn(|l| lanes[l].lin.as_ref().map_or([0.0; N], |x| x.1));
+        for st in 0..ST {
+            for l in 0..LN {
+                let (Some(a), lane) = (&plan[l], &mut lanes[l]) else { continue };
+                rosenbrock_stage::<N, ST, R, M, L>(
+                    st,
+                    (models[l], loads[l]),
+                    (lane.t, &lane.y, a.t1, a.hh),
+                    &a.inv,
+                    &dfdt[l],
+                    &mut fs[l],
+                    &mut k[l],
+                    &mut lane.work,
+                );
+            }
+        }
+        // accept or reject each
+        for l in 0..LN {
+            let Some(a) = &plan[l] else { continue };
+            let (model, load) = (models[l], loads[l]);
+            let lane = &mut lanes[l];
+            let (y1, err) = rosenbrock_combine::<N, ST, R>(&lane.y, &k[l]);
+            let en = if y1.iter().all(|x| x.is_finite()) {
+                lane.ctl.norm(&lane.y, &y1, &err)
+            } else {
+                f64::INFINITY
             };
-            let t1 = if lands { stop } else { t + hh };
-            let (y1, err) = rosenbrock_attempt::<N, ST, R, M, L>(
-                model,
-                load,
-                (t, &y, &fy0),
-                &lu,
-                &dfdt,
-                (hh, t1),
-                &mut work,
-            );
-            let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
-            h = ctl.propose(hh, en);
+            lane.h = lane.ctl.propose(a.hh, en);
             if en <= 1.0 {
+                let (t, t1) = (lane.t, a.t1);
                 let p1 = load.force(t1);
                 let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
-                work.rhs_evals += 1;
-                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1), (pw1, ob1), &mut e, sink);
-                ctl.accept(&y1);
-                work.steps += 1;
-                (t, y, p0, fy0) = (t1, y1, p1, fy1);
-                offer_jump(model, sink, t, &mut y, p0, &mut fy0, &mut e, &mut work);
-                break;
-            }
-            work.rejected += 1;
-            if work.steps + work.rejected >= cfg.max_steps {
-                return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
+                lane.work.rhs_evals += 1;
+                let sink = &mut *sinks[l];
+                finish_step(
+                    model,
+                    load,
+                    (t, &lane.y, &lane.fy0, lane.p0),
+                    (t1, &y1, &fy1),
+                    (pw1, ob1),
+                    &mut lane.e,
+                    sink,
+                );
+                lane.ctl.accept(&y1);
+                lane.work.steps += 1;
+                (lane.t, lane.y, lane.p0, lane.fy0) = (t1, y1, p1, fy1);
+                offer_jump(
+                    model,
+                    sink,
+                    lane.t,
+                    &mut lane.y,
+                    lane.p0,
+                    &mut lane.fy0,
+                    &mut lane.e,
+                    &mut lane.work,
+                );
+                lane.lin = None;
+            } else {
+                lane.work.rejected += 1;
             }
         }
     }
-    Ok(OdeRun { t, state: y, energy: e.account(model, &y), work })
+    lanes.map(|lane| {
+        lane.result.unwrap_or(Err(SolveError::Diverged { t: lane.t, what: "lane never finished" }))
+    })
+}
+
+/// Adaptive RODAS4 for `LN` independent runs at once (see [`rosenbrock_lanes`]): each result is
+/// exactly what [`rodas4`] returns for that run alone.
+pub fn rodas4_lanes<const N: usize, const LN: usize, M: OdeModel<N>, L: Load, S: Sink>(
+    models: [&M; LN],
+    loads: [&L; LN],
+    t_end: [f64; LN],
+    cfg: AdaptiveConfig,
+    sinks: [&mut S; LN],
+) -> [Result<OdeRun<N>, SolveError>; LN] {
+    rosenbrock_lanes::<N, 6, LN, Rodas4, M, L, S>(models, loads, t_end, cfg, sinks)
 }
 
 /// Spectral radius of `J`, estimated by power iteration on `D⁻¹ J D` (D: the running scales
@@ -934,15 +1083,20 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                     h *= 0.5;
                     continue;
                 };
-                let (y1, err) = rosenbrock_attempt::<N, 6, Rodas4, M, L>(
-                    model,
-                    load,
-                    (t, &y, &fy0),
-                    &lu,
-                    dfdt,
-                    (hh, t1),
-                    &mut work,
-                );
+                let (mut k, mut fs) = ([[0.0; N]; 6], fy0);
+                for st in 0..6 {
+                    rosenbrock_stage::<N, 6, Rodas4, M, L>(
+                        st,
+                        (model, load),
+                        (t, &y, t1, hh),
+                        &lu,
+                        dfdt,
+                        &mut fs,
+                        &mut k,
+                        &mut work,
+                    );
+                }
+                let (y1, err) = rosenbrock_combine::<N, 6, Rodas4>(&y, &k);
                 let en =
                     if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
                 let (fy1, end) = if en <= 1.0 {

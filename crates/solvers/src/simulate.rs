@@ -189,6 +189,45 @@ pub fn simulate<S: Sink>(case: &Case<'_>, sink: &mut S) -> Result<RunStats, Solv
     }
 }
 
+/// Run `LN` cases at once, each into its own sink; each result is exactly
+/// `simulate(cases[l], sinks[l])`. Cases RODAS4 runs on damper_assembly under ground motion
+/// are interleaved stage by stage ([`crate::ode::rodas4_lanes`]: a Rosenbrock step is a chain
+/// of dependent stages, and two chains share a core better than one); any other combination
+/// runs one case after the other.
+pub fn simulate_lanes<const LN: usize, S: Sink>(
+    cases: [&Case<'_>; LN],
+    sinks: [&mut S; LN],
+) -> [Result<RunStats, SolveError>; LN] {
+    let rtol = match cases[0].integrator {
+        Integrator::Rodas4 { rtol } => Some(rtol),
+        _ => None,
+    };
+    let grounds: [Option<&GroundMotion<'_>>; LN] = std::array::from_fn(|l| match &cases[l].excitation {
+        Excitation::Ground(g) => Some(g),
+        Excitation::Harmonic(_) => None,
+    });
+    let models: [Option<AssemblySlipRateOde>; LN] = std::array::from_fn(|l| {
+        let c = cases[l];
+        let fits = c.damper.kind == DamperKind::DamperAssembly
+            && rtol.is_some_and(|r| c.integrator == Integrator::Rodas4 { rtol: r })
+            && c.t_end_s > 0.0
+            && c.t_end_s.is_finite();
+        if fits { AssemblySlipRateOde::new(&c.frame, &c.damper).ok() } else { None }
+    });
+    if let (Some(rtol), true, true) =
+        (rtol, grounds.iter().all(Option::is_some), models.iter().all(Option::is_some))
+    {
+        let models: [&AssemblySlipRateOde; LN] =
+            std::array::from_fn(|l| models[l].as_ref().expect("checked"));
+        let loads: [&GroundMotion<'_>; LN] = std::array::from_fn(|l| grounds[l].expect("checked"));
+        let t_end = std::array::from_fn(|l| cases[l].t_end_s);
+        let runs = crate::ode::rodas4_lanes(models, loads, t_end, AdaptiveConfig::with_rtol(rtol), sinks);
+        return runs.map(|r| r.map(|run| RunStats { work: run.work, energy: run.energy }));
+    }
+    let mut sinks = sinks;
+    std::array::from_fn(|l| simulate(cases[l], &mut *sinks[l]))
+}
+
 fn ode<const N: usize, M: OdeModel<N>, L: ExactLoad, S: Sink>(
     model: &M,
     load: &L,

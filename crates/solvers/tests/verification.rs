@@ -735,3 +735,61 @@ fn a_jump_offered_by_the_sink_is_taken_and_booked_in_the_energy_account() {
     assert!((a.disp - b.disp).abs() < 1e-7 * scale, "after the jump: exact {} vs RODAS4 {}", a.disp, b.disp);
     assert!((a.vel - b.vel).abs() < 1e-7 * 2.0 * scale, "velocity: exact {} vs RODAS4 {}", a.vel, b.vel);
 }
+
+#[test]
+fn cases_run_together_give_exactly_what_they_give_alone() {
+    // simulate_lanes interleaves RODAS4 runs of damper_assembly stage by stage; every number of
+    // every lane must equal its run alone, bit for bit, whatever the lanes' step sequences
+    // (different periods and slip forces here, so different steps, rejections and slips)
+    let accel: Vec<f64> =
+        (0..2500).map(|i| 4.0 * (1.3 * i as f64 * 0.01).sin() * (-(i as f64) * 0.0015).exp()).collect();
+    let g = GroundMotion::new(1.0, 0.01, &accel).expect("valid");
+    let case = |period: f64, f_s: f64, integrator: Integrator| Case {
+        frame: Frame::with_period(1.0, period, 0.05).expect("valid"),
+        damper: damper(DamperKind::DamperAssembly, 1.5, f_s, 100.0),
+        excitation: Excitation::Ground(g),
+        t_end_s: g.duration(),
+        integrator,
+    };
+    let r4 = Integrator::Rodas4 { rtol: 1e-5 };
+    let sets = [
+        [case(0.08, 0.02, r4), case(0.3, 0.1, r4), case(1.0, 0.05, r4), case(2.5, 0.3, r4)],
+        // a lane the interleaving kernel does not take: all run one after the other
+        [
+            case(0.08, 0.02, r4),
+            case(0.3, 0.1, Integrator::Ros3 { rtol: 1e-5 }),
+            case(1.0, 0.05, r4),
+            case(2.5, 0.3, r4),
+        ],
+    ];
+    for cases in &sets {
+        // a regularised slider counts as slipping within 5 % of f_s (as in the sweeps)
+        let sink = |c: &Case<'_>| PeakSink::new(c.damper.slip_force_n, 0.05);
+        let mut together: Vec<PeakSink> = cases.iter().map(sink).collect();
+        let runs = {
+            let [a, b, c, d] = &mut together[..] else { unreachable!() };
+            solvers::simulate_lanes([&cases[0], &cases[1], &cases[2], &cases[3]], [a, b, c, d])
+        };
+        let mut steps = Vec::new();
+        for (l, run) in runs.into_iter().enumerate() {
+            let run = run.unwrap_or_else(|e| panic!("lane {l}: {e}"));
+            let mut alone = sink(&cases[l]);
+            let stats = simulate(&cases[l], &mut alone).unwrap_or_else(|e| panic!("lane {l}: {e}"));
+            assert!(
+                together[l].accumulated_slip > 0.0,
+                "lane {l}: the slider should move: {:?}",
+                together[l]
+            );
+            assert_eq!(
+                (together[l].peak_disp, together[l].peak_time, together[l].slip_count),
+                (alone.peak_disp, alone.peak_time, alone.slip_count),
+                "lane {l}"
+            );
+            assert_eq!(together[l].accumulated_slip, alone.accumulated_slip, "lane {l}");
+            assert_eq!((run.work, run.energy), (stats.work, stats.energy), "lane {l}");
+            steps.push(run.work.steps);
+        }
+        steps.dedup();
+        assert_eq!(steps.len(), 4, "the lanes should step differently: {steps:?}");
+    }
+}

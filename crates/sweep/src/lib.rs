@@ -13,4 +13,4 @@ pub mod spectra;
 pub mod steady;
 pub mod studies;
 
-pub use par::{Failure, SweepReport, par_map};
+pub use par::{Failure, SweepReport, par_map, par_map_grouped};

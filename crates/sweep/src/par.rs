@@ -1,6 +1,6 @@
 //! Parallel map over cases with ordered results, failures as data and a progress bar.
 
-use indicatif::{ParallelProgressIterator, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
@@ -52,7 +52,27 @@ where
     F: Fn(&C) -> Result<R, String> + Sync,
     D: Fn(&C) -> String + Sync,
 {
+    par_map_grouped(label, cases, 1, describe, |group| group.iter().map(&f).collect())
+}
+
+/// As [`par_map`], with the cases handed to `f` in consecutive groups of `group` (the last may
+/// be shorter), for kernels that run several cases at once; `f` returns one result per case of
+/// its group, in order. A panic fails every case of its group.
+pub fn par_map_grouped<C, R, F, D>(
+    label: &str,
+    cases: &[C],
+    group: usize,
+    describe: D,
+    f: F,
+) -> SweepReport<R>
+where
+    C: Sync,
+    R: Send,
+    F: Fn(&[C]) -> Vec<Result<R, String>> + Sync,
+    D: Fn(&C) -> String + Sync,
+{
     let t0 = Instant::now();
+    let group = group.max(1);
     let bar = ProgressBar::with_draw_target(Some(cases.len() as u64), ProgressDrawTarget::stderr());
     if let Ok(style) =
         ProgressStyle::with_template("{prefix:>18} {bar:40} {pos}/{len} cases, {per_sec}, eta {eta}")
@@ -60,28 +80,34 @@ where
         bar.set_style(style);
     }
     bar.set_prefix(label.to_string());
-    let out: Vec<(usize, Result<R, String>)> = cases
-        .par_iter()
-        .enumerate()
-        .progress_with(bar.clone())
-        .map(|(i, c)| {
-            let r = match catch_unwind(AssertUnwindSafe(|| f(c))) {
-                Ok(r) => r,
-                Err(p) => Err(format!(
-                    "panicked: {}",
-                    p.downcast_ref::<String>()
-                        .map(String::as_str)
-                        .or(p.downcast_ref::<&str>().copied())
-                        .unwrap_or("?")
-                )),
+    let out: Vec<Vec<Result<R, String>>> = cases
+        .par_chunks(group)
+        .map(|chunk| {
+            let r = match catch_unwind(AssertUnwindSafe(|| f(chunk))) {
+                Ok(r) if r.len() == chunk.len() => r,
+                Ok(r) => {
+                    let e = format!("internal: {} results for a group of {} cases", r.len(), chunk.len());
+                    chunk.iter().map(|_| Err(e.clone())).collect()
+                }
+                Err(p) => {
+                    let e = format!(
+                        "panicked: {}",
+                        p.downcast_ref::<String>()
+                            .map(String::as_str)
+                            .or(p.downcast_ref::<&str>().copied())
+                            .unwrap_or("?")
+                    );
+                    chunk.iter().map(|_| Err(e.clone())).collect()
+                }
             };
-            (i, r)
+            bar.inc(chunk.len() as u64);
+            r
         })
         .collect();
     bar.finish_and_clear();
-    let mut rows = Vec::with_capacity(out.len());
+    let mut rows = Vec::with_capacity(cases.len());
     let mut failures = Vec::new();
-    for (i, r) in out {
+    for (i, r) in out.into_iter().flatten().enumerate() {
         match r {
             Ok(v) => rows.push((i, v)),
             Err(error) => failures.push(Failure { index: i, case: describe(&cases[i]), error }),
@@ -113,5 +139,30 @@ mod tests {
         assert!(r.failures.iter().any(|f| f.index == 500 && f.error.contains("boom at 500")));
         assert!(r.rows.windows(2).all(|w| w[0].0 < w[1].0));
         assert!(r.rows.iter().all(|(i, v)| *v == 2 * *i as u32));
+    }
+
+    #[test]
+    fn grouped_cases_keep_their_order_and_a_panic_fails_its_group_only() {
+        let cases: Vec<u32> = (0..101).collect();
+        let r = par_map_grouped(
+            "test",
+            &cases,
+            4,
+            |c| format!("case {c}"),
+            |g| {
+                assert!(g.len() == 4 || g == [100], "group {g:?}");
+                if g.contains(&50) {
+                    panic!("boom");
+                }
+                g.iter().map(|&c| if c % 10 == 3 { Err(format!("odd {c}")) } else { Ok(c + 1) }).collect()
+            },
+        );
+        assert_eq!(r.cases, 101);
+        // the group 48..52 panicked; 3, 13, ... failed alone
+        let failed: Vec<usize> = r.failures.iter().map(|f| f.index).collect();
+        assert!([48, 49, 50, 51].iter().all(|i| failed.contains(i)));
+        assert_eq!(failed.len(), 4 + 10, "{failed:?}"); // 3, 13, …, 93 and the group 48..51
+        assert!(r.rows.iter().all(|(i, v)| *v == *i as u32 + 1));
+        assert!(r.rows.windows(2).all(|w| w[0].0 < w[1].0));
     }
 }

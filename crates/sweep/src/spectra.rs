@@ -7,12 +7,12 @@
 //! the continuous solution: located exactly inside steps by the exact integrators, on the cubic
 //! Hermite interpolant by RODAS4 and RK4.
 
-use crate::par::{SweepReport, par_map};
+use crate::par::{SweepReport, par_map_grouped};
 use crate::studies::{damper_at, slip_tolerance};
 use models::{DamperKind, Frame, GroundMotion};
 use pipeline::{Physics, SpectraPlan};
 use solvers::spectrum::{SpectrumOptions, elastic_peaks};
-use solvers::{Case, Excitation, Integrator, PeakSink};
+use solvers::{Case, Excitation, Integrator, PeakSink, RunStats};
 
 /// A scaled record as the study needs it.
 #[derive(Clone, Debug)]
@@ -60,6 +60,9 @@ pub struct SpectrumRow {
     pub energy_residual: f64,
 }
 
+/// Cases run together by the interleaving kernel.
+const LANES: usize = 4;
+
 #[derive(Clone, Copy, Debug)]
 struct SpecCase {
     record: usize,
@@ -95,51 +98,81 @@ pub fn spectra(
             }
         }
     }
-    par_map(
+    // the case and its peak sink, or why it cannot run
+    let setup = |c: &SpecCase| -> Result<(Case<'_>, PeakSink), String> {
+        let rec = &records[c.record];
+        let period = plan.periods_s[c.period];
+        let frame = Frame::with_period(physics.mass_kg, period, physics.xi).map_err(|e| e.to_string())?;
+        let damper = damper_at(physics, c.model, c.gamma2, c.tau);
+        let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
+        let shortest = if c.model.has_staging() { period / (1.0 + c.gamma2).sqrt() } else { period };
+        let integrator = match c.integrator {
+            Integrator::Exact { max_step_s: None } => {
+                Integrator::Exact { max_step_s: Some(plan.max_step_fraction * shortest) }
+            }
+            other => other,
+        };
+        let case =
+            Case { frame, damper, excitation: Excitation::Ground(g), t_end_s: g.duration(), integrator };
+        Ok((case, PeakSink::new(damper.slip_force_n, slip_tolerance(c.model))))
+    };
+    let row = |c: &SpecCase, peaks: &PeakSink, stats: RunStats| {
+        let bare_peak = bare[c.record][c.period];
+        SpectrumRow {
+            record: c.record,
+            model: c.model,
+            integrator: c.integrator,
+            gamma2: c.gamma2,
+            tau: c.tau,
+            period_s: plan.periods_s[c.period],
+            peak_disp_m: peaks.peak_disp,
+            peak_time_s: peaks.peak_time,
+            bare_peak_disp_m: bare_peak,
+            normalized: peaks.peak_disp / bare_peak,
+            slip_count: peaks.slip_count,
+            max_damper_force_n: peaks.max_damper_force,
+            dissipated_energy_j: stats.energy.damper,
+            energy_residual: stats.energy.relative_residual(),
+        }
+    };
+    // cases LANES at a time: neighbouring periods of one record, model, γ² and τ, which the
+    // RODAS4 kernel interleaves (solvers::simulate_lanes; the same numbers as one at a time)
+    par_map_grouped(
         "spectra",
         &cases,
+        LANES,
         |c| {
             format!(
                 "record {}, model {}, gamma2 {}, tau {}, period {} s",
                 records[c.record].name, c.model, c.gamma2, c.tau, plan.periods_s[c.period]
             )
         },
-        |c| {
-            let rec = &records[c.record];
-            let period = plan.periods_s[c.period];
-            let frame = Frame::with_period(physics.mass_kg, period, physics.xi).map_err(|e| e.to_string())?;
-            let damper = damper_at(physics, c.model, c.gamma2, c.tau);
-            let f_s = damper.slip_force_n;
-            let g =
-                GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
-            let shortest = if c.model.has_staging() { period / (1.0 + c.gamma2).sqrt() } else { period };
-            let integrator = match c.integrator {
-                Integrator::Exact { max_step_s: None } => {
-                    Integrator::Exact { max_step_s: Some(plan.max_step_fraction * shortest) }
-                }
-                other => other,
+        |group| {
+            let run_alone = |c: &SpecCase| -> Result<SpectrumRow, String> {
+                let (case, mut peaks) = setup(c)?;
+                let stats = solvers::simulate(&case, &mut peaks).map_err(|e| e.to_string())?;
+                Ok(row(c, &peaks, stats))
             };
-            let case =
-                Case { frame, damper, excitation: Excitation::Ground(g), t_end_s: g.duration(), integrator };
-            let mut peaks = PeakSink::new(f_s, slip_tolerance(c.model));
-            let stats = solvers::simulate(&case, &mut peaks).map_err(|e| e.to_string())?;
-            let bare_peak = bare[c.record][c.period];
-            Ok(SpectrumRow {
-                record: c.record,
-                model: c.model,
-                integrator: c.integrator,
-                gamma2: c.gamma2,
-                tau: c.tau,
-                period_s: period,
-                peak_disp_m: peaks.peak_disp,
-                peak_time_s: peaks.peak_time,
-                bare_peak_disp_m: bare_peak,
-                normalized: peaks.peak_disp / bare_peak,
-                slip_count: peaks.slip_count,
-                max_damper_force_n: peaks.max_damper_force,
-                dissipated_energy_j: stats.energy.damper,
-                energy_residual: stats.energy.relative_residual(),
-            })
+            let Ok(group) = <&[SpecCase; LANES]>::try_from(group) else {
+                return group.iter().map(run_alone).collect();
+            };
+            let set: Vec<_> = group.iter().map(setup).collect();
+            if set.iter().any(Result::is_err) {
+                return group.iter().map(run_alone).collect();
+            }
+            let mut set: Vec<(Case<'_>, PeakSink)> = set.into_iter().flatten().collect();
+            let (cases, peaks): (Vec<_>, Vec<_>) = set.iter_mut().map(|(c, p)| (&*c, p)).unzip();
+            let (Ok(cases), Ok(peaks)) =
+                (<[&Case<'_>; LANES]>::try_from(cases), <[&mut PeakSink; LANES]>::try_from(peaks))
+            else {
+                return group.iter().map(run_alone).collect();
+            };
+            let runs = solvers::simulate_lanes(cases, peaks);
+            runs.into_iter()
+                .zip(&set)
+                .zip(group)
+                .map(|((r, (_, peaks)), c)| r.map(|st| row(c, peaks, st)).map_err(|e| e.to_string()))
+                .collect()
         },
     )
 }
