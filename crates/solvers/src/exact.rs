@@ -24,7 +24,7 @@
 //! integrals use Simpson's rule with a Hermite mid-step velocity (error O(h⁴)).
 
 pub use crate::phase::Forcing;
-use crate::phase::{Oscillator, Trajectory, find_root};
+use crate::phase::{Oscillator, Trajectory, find_root, find_root_newton};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
 use models::{EnergyAccount, Frame, GroundMotion, Harmonic, Load, Observation};
@@ -131,6 +131,11 @@ struct Driver<'o> {
     work: Work,
     /// Φ(τ) of the stiff and soft oscillators for the last τ asked (almost always the grid step)
     cache: [(f64, [[f64; 2]; 2]); 2],
+}
+
+/// Where the chord through (a, fa) and (b, fb) crosses zero: the first guess of a root.
+fn secant(a: f64, b: f64, fa: f64, fb: f64) -> f64 {
+    a - fa * (b - a) / (fb - fa)
 }
 
 /// Find a point in (t, t + tau) where `g` has the sign `want` (> 0 if true), when g(t) ≈ 0:
@@ -323,13 +328,19 @@ impl Driver<'_> {
             // the cubic Hermite estimate of the extremum is good to ~1e-4 over a grid step
             // (≤ a tenth of a period by default): when it is well inside the yield surface and
             // the sink does not need it, skip locating it exactly
-            if let Some((_, ua)) = crate::sink::hermite_extremum(self.t, self.u, self.v, tb, u1, v1)
+            let estimate = crate::sink::hermite_extremum(self.t, self.u, self.v, tb, u1, v1);
+            if let Some((_, ua)) = estimate
                 && (kb * (ua - up)).abs() < 0.99 * f_s
                 && !sink.needs_extremum(ua)
             {
                 return None;
             }
-            let te = find_root(|t| tr.at(t).1, self.t, tb, self.v, v1);
+            let guess = estimate.map_or(f64::NAN, |(t, _)| t);
+            let dv = |t: f64| {
+                let (_, v, a) = tr.state(t);
+                (v, a)
+            };
+            let te = find_root_newton(dv, (self.t, tb), (self.v, v1), guess);
             let ue = tr.at(te).0;
             self.work.rhs_evals += 40;
             let fde = kb * (ue - up);
@@ -353,7 +364,12 @@ impl Driver<'_> {
             }
         };
         self.work.rhs_evals += 40;
-        Some(find_root(g, t_lo, t_hi, g(t_lo), g(t_hi)))
+        let dg = |t: f64| {
+            let (u, v) = tr.at(t);
+            (d * kb * (u - up) - f_s, d * kb * v)
+        };
+        let (g_lo, g_hi) = (g(t_lo), g(t_hi));
+        Some(find_root_newton(dg, (t_lo, t_hi), (g_lo, g_hi), secant(t_lo, t_hi, g_lo, g_hi)))
     }
 
     /// Slip phase in direction d: the first time in (t, tb] where d·u̇ reaches 0, if any.
@@ -371,7 +387,12 @@ impl Driver<'_> {
             }
         };
         self.work.rhs_evals += 40;
-        Some(find_root(g, t_lo, tb, g(t_lo), d * v1))
+        let dg = |t: f64| {
+            let (_, v, a) = tr.state(t);
+            (d * v, d * a)
+        };
+        let g_lo = g(t_lo);
+        Some(find_root_newton(dg, (t_lo, tb), (g_lo, d * v1), secant(t_lo, tb, g_lo, d * v1)))
     }
 
     /// Decide the phase after an event at the current state.

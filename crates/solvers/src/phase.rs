@@ -114,6 +114,13 @@ pub(crate) struct Trajectory<'a> {
 }
 
 impl<'a> Trajectory<'a> {
+    /// (u, u̇, ü) at t.
+    #[inline]
+    pub(crate) fn state(&self, t: f64) -> (f64, f64, f64) {
+        let (u, v) = self.at(t);
+        (u, v, self.osc.accel(self.forcing.value(t), self.f0, u, v))
+    }
+
     pub(crate) fn start(osc: &'a Oscillator, forcing: Forcing, f0: f64, t0: f64, u: f64, v: f64) -> Self {
         let (up, vp) = osc.particular(&forcing, f0, t0);
         Self { osc, forcing, f0, t0, y0: [u - up, v - vp] }
@@ -133,6 +140,51 @@ impl<'a> Trajectory<'a> {
         let yd = phi[1][0] * self.y0[0] + phi[1][1] * self.y0[1];
         (up + y, vp + yd)
     }
+}
+
+/// A root of `f` in [a, b] given `f(a) = fa`, `f(b) = fb` of opposite signs (or one zero), by
+/// Newton's method from `guess` on `fd(t) = (f, f')`, kept inside the shrinking bracket (a
+/// bisection where a Newton step would leave it), to round-off in t. The exact integrators'
+/// events have analytic derivatives (velocity for a yield, acceleration for a velocity zero)
+/// and a cubic Hermite guess good to ~1e-4 of the step: two or three iterations where regula
+/// falsi takes ten to twenty, each a closed-form evaluation with an exp and a sin_cos.
+pub(crate) fn find_root_newton(
+    fd: impl Fn(f64) -> (f64, f64),
+    (a, b): (f64, f64),
+    (fa, fb): (f64, f64),
+    guess: f64,
+) -> f64 {
+    if fa == 0.0 {
+        return a;
+    }
+    if fb == 0.0 {
+        return b;
+    }
+    // (a, b) ascending from here; f has the sign it has at a on [a, root)
+    let (mut a, mut b, neg_at_a) = if a <= b { (a, b, fa < 0.0) } else { (b, a, fb < 0.0) };
+    let mut x = if guess > a && guess < b { guess } else { 0.5 * (a + b) };
+    for _ in 0..100 {
+        let (fx, dfx) = fd(x);
+        if fx == 0.0 {
+            return x;
+        }
+        if (fx < 0.0) == neg_at_a {
+            a = x;
+        } else {
+            b = x;
+        }
+        if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300) {
+            return x;
+        }
+        let step = fx / dfx;
+        let next = x - step;
+        if step.abs() <= 2.0 * f64::EPSILON * x.abs().max(1e-300) {
+            // converged: the Newton correction is below round-off
+            return if next >= a && next <= b { next } else { x };
+        }
+        x = if step.is_finite() && next > a && next < b { next } else { 0.5 * (a + b) };
+    }
+    x
 }
 
 /// A root of `f` in [a, b] given `f(a) = fa`, `f(b) = fb` of opposite signs (or one zero), by
@@ -189,6 +241,48 @@ mod tests {
         assert!((r - 2f64.sqrt()).abs() < 4e-16, "{r}");
         let r = find_root(|x: f64| x.cos() - x, 0.0, 1.0, 1.0, 1f64.cos() - 1.0);
         assert!((r.cos() - r).abs() < 1e-15);
+    }
+
+    #[test]
+    fn newton_root_finder_reaches_round_off_and_stays_in_the_bracket() {
+        let f = |x: f64| (x * x - 2.0, 2.0 * x);
+        for guess in [1.4, 0.1, 5.0, f64::NAN] {
+            let r = find_root_newton(f, (0.0, 2.0), (-2.0, 2.0), guess);
+            assert!((r - 2f64.sqrt()).abs() < 4e-16, "guess {guess}: {r}");
+        }
+        // reversed bracket and a flat derivative at the start: bisection takes over
+        let g = |x: f64| (x.cos() - x, -x.sin() - 1.0);
+        let r = find_root_newton(g, (1.0, 0.0), (1f64.cos() - 1.0, 1.0), 0.9);
+        assert!((r.cos() - r).abs() < 1e-15, "{r}");
+        let h = |x: f64| ((x - 0.3).powi(3), 3.0 * (x - 0.3).powi(2)); // a triple root
+        let r = find_root_newton(h, (0.0, 1.0), (-0.027, 0.343), 0.3 + 1e-3);
+        assert!((r - 0.3).abs() < 1e-5, "{r}");
+    }
+
+    #[test]
+    fn newton_finds_a_velocity_zero_of_a_trajectory_as_regula_falsi_does() {
+        // converging onto a bracket end: the converged point, not a bisection, comes back
+        let osc = Oscillator::new(1.0, 0.4, 2000.0);
+        let tr =
+            Trajectory::start(&osc, Forcing::Ramp { t0: 0.0, p0: 0.3, slope: -5.0 }, 0.1, 0.0, 1e-3, 0.05);
+        let v = |t: f64| tr.at(t).1;
+        let mut checked = 0;
+        for i in 0..300 {
+            let (a, b) = (i as f64 * 0.003, (i + 1) as f64 * 0.003);
+            if v(a) * v(b) < 0.0 {
+                let r1 = find_root(v, a, b, v(a), v(b));
+                for guess in [a + 1e-9, 0.5 * (a + b), b - 1e-9] {
+                    let dv = |t: f64| {
+                        let (_, v, acc) = tr.state(t);
+                        (v, acc)
+                    };
+                    let r2 = find_root_newton(dv, (a, b), (v(a), v(b)), guess);
+                    assert!((r1 - r2).abs() <= 1e-14 * r1, "[{a}, {b}] from {guess}: {r1} vs {r2}");
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 10, "{checked} zeros");
     }
 
     #[test]
