@@ -536,7 +536,7 @@ impl RawConfig {
                 // steady-state runs of the regularised models: DOPRI5/RODAS4 switching (they are
                 // stiff only while slipping; most cycles are smooth) at the tolerance given
                 let integ = match steady_rtol {
-                    Some(t) if kind.is_regularised() => Integrator::Auto { rtol: t },
+                    Some(t) if kind.is_regularised() => Integrator::Auto { rtol: steady_rtol_for(kind, t) },
                     _ => Integrator::default_for(kind),
                 };
                 out.push((kind, integ));
@@ -592,11 +592,7 @@ impl RawConfig {
             beta: grid("frequency_response.beta", &f.beta)?,
             gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
             tau: grid("frequency_response.tau", &f.tau)?,
-            // the integrator's error must sit below the steady-state test's tolerance: the test
-            // extrapolates from the changes per window. Measured on the full grid against a
-            // rel_tol 1e-8 / rtol 1e-9 reference: rtol = rel_tol/3 keeps every row within 5e-6
-            // (rel_tol/10: 7e-6, 25 % slower; rel_tol: friction_only rows 2.4e-4 off)
-            models: models("frequency_response.models", &f.models, &f.integrators, Some(st.rel_tol / 3.0))?,
+            models: models("frequency_response.models", &f.models, &f.integrators, Some(st.rel_tol))?,
             steady: SteadyPlan {
                 rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
                 window_cycles: st.window_cycles,
@@ -732,6 +728,16 @@ impl Plan {
     }
 }
 
+/// The default rtol of a regularised model's steady-state runs for the test tolerance `rel_tol`:
+/// the integrator's error must sit below what the test measures (it extrapolates from the
+/// changes per window). Measured on the full paper grid against a rel_tol 1e-8 / rtol 1e-9
+/// reference: damper_assembly rows stay within 4e-6 at rel_tol/3 (as at /10, 20 % faster);
+/// friction_only near resonance needs rel_tol/10 (7e-6; at /5 and /3 a few rows land 1.2e-5
+/// and 1.4e-5 off, on step patterns that lock in differently).
+pub fn steady_rtol_for(kind: DamperKind, rel_tol: f64) -> f64 {
+    if kind == DamperKind::FrictionOnly { rel_tol / 10.0 } else { rel_tol / 3.0 }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -750,10 +756,14 @@ mod tests {
         assert_eq!(p.spectra.gamma2, PAPER_GAMMA2.to_vec());
         assert_eq!(p.motions.dir, Path::new("dir/ground_motions"));
         assert_eq!(p.validation.models.len(), 4);
+        // tied to steady.rel_tol = 1e-6: friction_only at a tenth, damper_assembly at a third
         assert_eq!(
-            p.frequency_response.models[0].1,
-            Integrator::Auto { rtol: 1e-6 / 3.0 },
-            "tied to steady.rel_tol"
+            p.frequency_response.models[0],
+            (DamperKind::FrictionOnly, Integrator::Auto { rtol: 1e-7 })
+        );
+        assert_eq!(
+            p.frequency_response.models[1],
+            (DamperKind::DamperAssembly, Integrator::Auto { rtol: 1e-6 / 3.0 })
         );
         assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-4 }));
     }

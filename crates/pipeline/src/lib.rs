@@ -27,7 +27,7 @@ pub mod time;
 pub use commit::{StageCommit, atomic_write};
 pub use config::{
     ConfigError, FrequencyPlan, MotionsPlan, Physics, Plan, RawConfig, ReportPlan, SpectraPlan, SteadyPlan,
-    ValidationPlan,
+    ValidationPlan, steady_rtol_for,
 };
 pub use fingerprint::{Fingerprinter, code_hash, sha256_file, sha256_hex};
 pub use grid::Spacing;

@@ -27,11 +27,14 @@ fn main() {
     let rel_tol = 1e-6;
     let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 10, max_cycles: 10_000, extrapolate };
     let integrator = match args.get(6) {
-        Some(name) => Integrator::from_parts(name, None, Some(rel_tol / 3.0), None).unwrap_or_else(|e| {
-            eprintln!("{e}");
-            std::process::exit(2)
-        }),
-        None if kind.is_regularised() => Integrator::Auto { rtol: rel_tol / 3.0 },
+        Some(name) => {
+            Integrator::from_parts(name, None, Some(pipeline::steady_rtol_for(kind, rel_tol)), None)
+                .unwrap_or_else(|e| {
+                    eprintln!("{e}");
+                    std::process::exit(2)
+                })
+        }
+        None if kind.is_regularised() => Integrator::Auto { rtol: pipeline::steady_rtol_for(kind, rel_tol) },
         None => Integrator::default_for(kind),
     };
     let lambda = 10.0;
