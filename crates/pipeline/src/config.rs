@@ -165,7 +165,7 @@ pub struct RawSteady {
 
 impl Default for RawSteady {
     fn default() -> Self {
-        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 10, max_cycles: 10_000, extrapolate: true }
+        Self { rel_tol: 1e-6, window_cycles: 3, min_cycles: 6, max_cycles: 10_000, extrapolate: true }
     }
 }
 

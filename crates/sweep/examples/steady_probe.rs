@@ -25,7 +25,7 @@ fn main() {
     let tau: f64 = arg(&args, 4, "TAU");
     let extrapolate = args.get(5).is_none_or(|s| s != "0");
     let rel_tol = 1e-6;
-    let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 10, max_cycles: 10_000, extrapolate };
+    let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 10_000, extrapolate };
     let integrator = match args.get(6) {
         Some(name) => {
             Integrator::from_parts(name, None, Some(pipeline::steady_rtol_for(kind, rel_tol)), None)

@@ -7,9 +7,11 @@
 //! rather than single cycles also settles sub-harmonic responses. The run stops when the
 //! *distance to the limit* is below `rel_tol`, estimated as the change c times r/(1 − r), r the
 //! change's ratio per window measured over the last 5 windows and over the 5 before, the slower
-//! of the two (the geometric tail of the changes still to come), on six tests in a row; changes that no longer shrink count as
-//! integration noise and pass when below `rel_tol`/10. After `max_cycles` cycles the result
-//! is marked unconverged.
+//! of the two (the geometric tail of the changes still to come), on six tests in a row. Changes
+//! that no longer shrink count as integration noise and pass when below `rel_tol`/10; changes
+//! that shrink with ratios that disagree pass as noise only when below `rel_tol`/10 and below
+//! `rel_tol` over the whole baseline (round-off on an envelope at its limit, not a faster mode
+//! still dying out). After `max_cycles` cycles the result is marked unconverged.
 //!
 //! Why the tail and not the change alone: a start-up offset of the regularised slider creeps
 //! away with the Maxwell time constant (2αf_s/π)(1/k_b + 1/k), hundreds of forcing cycles at
@@ -163,13 +165,20 @@ impl CycleSink {
                         let r_late = per_window(change, c[j - 1 - half]);
                         let r_early = per_window(c[j - 1 - half], c[j - 1 - 2 * half]);
                         let r = r_late.max(r_early);
-                        if r < 1.0 {
-                            // a clean geometric decay (the two ratios agree) with a small tail;
-                            // ratios that disagree mean a faster mode is still dying out
-                            (r_late - r_early).abs() <= 0.25 * (1.0 - r) && change * r / (1.0 - r) <= tol
-                        } else {
+                        if r < 1.0 && (r_late - r_early).abs() <= 0.25 * (1.0 - r) {
+                            // a clean geometric decay (the two ratios agree): its tail is small
+                            change * r / (1.0 - r) <= tol
+                        } else if r >= 1.0 {
                             // not shrinking: integration noise, which is fine well below tol
                             change <= 0.1 * tol
+                        } else {
+                            // shrinking, but the ratios disagree: a faster mode still dying out
+                            // (its changes were large over the baseline), or noise whose ratios
+                            // are random — the round-off of an envelope already at its limit
+                            // (measured: such rows, elasto_plastic after an exact jump, never
+                            // passed six tests in a row and ran to the cap). Noise passes when
+                            // it stayed small over the whole baseline.
+                            change <= 0.1 * tol && c[j - 1 - 2 * half..j].iter().all(|&x| x <= tol)
                         }
                     });
             self.passes = if pass { self.passes + 1 } else { 0 };
@@ -758,6 +767,36 @@ mod tests {
         // 6 000. The first fit sees the free vibration only (the creep's changes are 1e-3 of
         // its), the second the creep.
         assert!(sink.converged && sink.jumps <= 3 && n < 60, "{n} cycles, {} jumps", sink.jumps);
+    }
+
+    #[test]
+    fn a_row_at_its_limit_to_round_off_passes_the_test() {
+        // elasto_plastic far above resonance never slips: the exact integrator's jump lands on
+        // the periodic state, and the envelope's changes are round-off in a repeating pattern
+        // (2e-15, 6e-15, 1e-14, 9e-15, …) whose ratios are neither a clean decay nor growth.
+        // With only those two branches the row ran to the cap of 10 000 cycles.
+        let plan = SteadyPlan {
+            rel_tol: 1e-6,
+            window_cycles: 3,
+            min_cycles: 6,
+            max_cycles: 10_000,
+            extrapolate: true,
+        };
+        let beta = 9.232325452886464;
+        let case = Case {
+            frame: Frame::new(1.0, 10.0 / beta, 0.05).expect("valid"),
+            damper: DamperSpec {
+                kind: models::DamperKind::ElastoPlastic,
+                gamma2: 0.5,
+                slip_force_n: 0.06 * 9.81,
+                alpha_s_per_m: 100.0,
+            },
+            excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
+            t_end_s: 1.0,
+            integrator: Integrator::Exact { max_step_s: None },
+        };
+        let s = steady_state(&case, &plan, 1e-9).expect("runs");
+        assert!(s.converged && s.cycles < 100 && s.jumps >= 1, "{} cycles, {} jumps", s.cycles, s.jumps);
     }
 
     #[test]
