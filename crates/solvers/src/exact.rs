@@ -131,6 +131,21 @@ struct Driver<'o> {
     work: Work,
     /// Φ(τ) of the stiff and soft oscillators for the last τ asked (almost always the grid step)
     cache: [(f64, [[f64; 2]; 2]); 2],
+    /// where the last event-free step ended, on which motion, with the particular solution and
+    /// the forcing there: the next step starts from them (a sine forcing costs trig calls)
+    step_end: Option<StepEnd>,
+}
+
+/// The end of an event-free step of the exact integrators (see `Driver::step_end`).
+#[derive(Clone, Copy, Debug)]
+struct StepEnd {
+    t: f64,
+    /// 0: the elastic phase's oscillator, 1: the other
+    slot: usize,
+    f0: f64,
+    forcing: Forcing,
+    particular: (f64, f64),
+    p: f64,
 }
 
 /// Where the chord through (a, fa) and (b, fb) crosses zero: the first guess of a root.
@@ -237,12 +252,13 @@ impl Driver<'_> {
     }
 
     /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy.
-    fn advance(&mut self, tr: &Trajectory<'_>, t1: f64, u1: f64, v1: f64) {
+    /// `p0`, `p1`: the forcing at the two ends.
+    fn advance(&mut self, tr: &Trajectory<'_>, (t1, u1, v1): (f64, f64, f64), (p0, p1): (f64, f64)) {
         let (osc, f0) = (self.osc(), self.offset());
         let h = t1 - self.t;
         if h > 0.0 && self.phase != Phase::Stick {
             let f = &tr.forcing;
-            let p = [f.value(self.t), f.value(self.t + 0.5 * h), f.value(t1)];
+            let p = [p0, f.value(self.t + 0.5 * h), p1];
             let a0 = osc.accel(p[0], f0, self.u, self.v);
             let a1 = osc.accel(p[2], f0, u1, v1);
             self.sums.add(osc.c, h, p, self.v, a0, v1, a1);
@@ -273,10 +289,19 @@ impl Driver<'_> {
                 continue;
             }
             let osc = *self.osc();
-            let tr = Trajectory::start(&osc, forcing, self.offset(), self.t, self.u, self.v);
+            let (f0, slot) = (self.offset(), usize::from(self.phase != Phase::Elastic));
+            // the step before ended here on the same motion: its end values are this start's
+            let carried = self
+                .step_end
+                .filter(|c| c.t == self.t && c.slot == slot && c.f0 == f0 && c.forcing == forcing);
+            let tr = match carried {
+                Some(c) => Trajectory::start_from(&osc, forcing, f0, self.t, (self.u, self.v), c.particular),
+                None => Trajectory::start(&osc, forcing, f0, self.t, self.u, self.v),
+            };
+            let p0 = carried.map_or_else(|| forcing.value(self.t), |c| c.p);
             let tau = tb - self.t;
             let phi = self.free(tau);
-            let (u1, v1) = tr.at_with(tb, &phi);
+            let ((u1, v1), particular) = tr.at_with_particular(tb, &phi);
             self.work.rhs_evals += 1;
             if !(u1.is_finite() && v1.is_finite()) {
                 return Err(SolveError::Diverged { t: tb, what: "state" });
@@ -288,17 +313,21 @@ impl Driver<'_> {
             };
             match event {
                 None => {
-                    self.advance(&tr, tb, u1, v1);
+                    let p1 = forcing.value(tb);
+                    self.advance(&tr, (tb, u1, v1), (p0, p1));
                     self.work.steps += 1;
-                    sink.record(&self.observe(forcing.value(tb)));
+                    self.step_end = Some(StepEnd { t: tb, slot, f0, forcing, particular, p: p1 });
+                    sink.record(&self.observe(p1));
                 }
                 Some(te) => {
                     let (ue, ve) = tr.at(te);
-                    self.advance(&tr, te, ue, ve);
+                    let pe = forcing.value(te);
+                    self.advance(&tr, (te, ue, ve), (p0, pe));
                     self.switch(forcing);
                     self.work.events += 1;
                     events_here += 1;
-                    sink.record(&self.observe(forcing.value(te)));
+                    self.step_end = None;
+                    sink.record(&self.observe(pe));
                 }
             }
         }
@@ -521,6 +550,7 @@ fn run<L: ExactLoad, S: Sink>(
         sums: Integrals::default(),
         work: Work::default(),
         cache: [(f64::NAN, [[0.0; 2]; 2]); 2],
+        step_end: None,
     };
     sink.record(&dr.observe(p0));
     'segments: for i in 0..load.segment_count() {

@@ -122,7 +122,19 @@ impl<'a> Trajectory<'a> {
     }
 
     pub(crate) fn start(osc: &'a Oscillator, forcing: Forcing, f0: f64, t0: f64, u: f64, v: f64) -> Self {
-        let (up, vp) = osc.particular(&forcing, f0, t0);
+        Self::start_from(osc, forcing, f0, t0, (u, v), osc.particular(&forcing, f0, t0))
+    }
+
+    /// As [`Trajectory::start`], given the particular solution at `t0` (known from the step
+    /// before when it ended there with the same oscillator, forcing and offset).
+    pub(crate) fn start_from(
+        osc: &'a Oscillator,
+        forcing: Forcing,
+        f0: f64,
+        t0: f64,
+        (u, v): (f64, f64),
+        (up, vp): (f64, f64),
+    ) -> Self {
         Self { osc, forcing, f0, t0, y0: [u - up, v - vp] }
     }
 
@@ -135,10 +147,16 @@ impl<'a> Trajectory<'a> {
     /// (u, u̇) at t with a precomputed Φ(t − t0).
     #[inline]
     pub(crate) fn at_with(&self, t: f64, phi: &[[f64; 2]; 2]) -> (f64, f64) {
+        self.at_with_particular(t, phi).0
+    }
+
+    /// (u, u̇) at t with a precomputed Φ(t − t0), and the particular solution there.
+    #[inline]
+    pub(crate) fn at_with_particular(&self, t: f64, phi: &[[f64; 2]; 2]) -> ((f64, f64), (f64, f64)) {
         let (up, vp) = self.osc.particular(&self.forcing, self.f0, t);
         let y = phi[0][0] * self.y0[0] + phi[0][1] * self.y0[1];
         let yd = phi[1][0] * self.y0[0] + phi[1][1] * self.y0[1];
-        (up + y, vp + yd)
+        ((up + y, vp + yd), (up, vp))
     }
 }
 
