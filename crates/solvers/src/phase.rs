@@ -46,6 +46,10 @@ pub(crate) struct Oscillator {
     sigma: f64,
     wd: f64,
     w2: f64,
+    /// 1/k and 1/m: the closed forms are evaluated every step, and a division there sits on
+    /// the step's critical path
+    inv_k: f64,
+    inv_m: f64,
 }
 
 impl Oscillator {
@@ -53,7 +57,7 @@ impl Oscillator {
         let w2 = k / m;
         let sigma = c / (2.0 * m);
         let wd = (w2 - sigma * sigma).max(0.0).sqrt();
-        Self { m, c, k, sigma, wd, w2 }
+        Self { m, c, k, sigma, wd, w2, inv_k: 1.0 / k, inv_m: 1.0 / m }
     }
 
     /// Φ(τ): free motion (y, ẏ)(0) ↦ (y, ẏ)(τ).
@@ -70,8 +74,8 @@ impl Oscillator {
     pub(crate) fn particular(&self, forcing: &Forcing, f0: f64, t: f64) -> (f64, f64) {
         match *forcing {
             Forcing::Ramp { t0, p0, slope } => {
-                let vp = slope / self.k;
-                ((p0 + slope * (t - t0) + f0 - self.c * vp) / self.k, vp)
+                let vp = slope * self.inv_k;
+                ((p0 + slope * (t - t0) + f0 - self.c * vp) * self.inv_k, vp)
             }
             Forcing::Sine { amp, lambda } => {
                 let re = self.k - self.m * lambda * lambda;
@@ -79,7 +83,7 @@ impl Oscillator {
                 let d = re * re + im * im;
                 let (ps, pc) = (amp * re / d, -amp * im / d);
                 let (s, c) = (lambda * t).sin_cos();
-                (ps * s + pc * c + f0 / self.k, lambda * (ps * c - pc * s))
+                (ps * s + pc * c + f0 * self.inv_k, lambda * (ps * c - pc * s))
             }
         }
     }
@@ -98,7 +102,7 @@ impl Oscillator {
     /// Acceleration of `m ü + c u̇ + K u = p + f0`.
     #[inline]
     pub(crate) fn accel(&self, p: f64, f0: f64, u: f64, v: f64) -> f64 {
-        (p + f0 - self.c * v - self.k * u) / self.m
+        (p + f0 - self.c * v - self.k * u) * self.inv_m
     }
 }
 
