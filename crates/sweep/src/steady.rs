@@ -555,6 +555,11 @@ mod tests {
         }
     }
 
+    /// An observation of displacement `u` at `t` (nothing else matters to the cycle sink here).
+    fn obs(t: f64, u: f64) -> Observation {
+        Observation { t, disp: u, vel: 0.0, damper_force: 0.0, slip: 0.0, dissipated: 0.0 }
+    }
+
     /// Feed the sink one cycle with envelope (a, −b).
     fn feed(sink: &mut CycleSink, n: usize, a: f64, b: f64) {
         let t = sink.period;
@@ -646,14 +651,6 @@ mod tests {
         let mut jumped_at = None;
         while !sink.converged && n < 20_000 {
             let x: Vec<f64> = (0..3).map(|i| fixed[i] + a * slow[i] + b * fast[i]).collect();
-            let obs = |t: f64, u: f64| Observation {
-                t,
-                disp: u,
-                vel: 0.0,
-                damper_force: 0.0,
-                slip: 0.0,
-                dissipated: 0.0,
-            };
             sink.record(&obs(n as f64 + 0.5, x[0]));
             sink.record(&obs(n as f64 + 0.75, -x[0]));
             let mut y = [0.0; 3];
@@ -722,14 +719,6 @@ mod tests {
         };
         let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
         let mut z = [3e-3, 0.0, 1e-3];
-        let obs = |t: f64, u: f64| Observation {
-            t,
-            disp: u,
-            vel: 0.0,
-            damper_force: 0.0,
-            slip: 0.0,
-            dissipated: 0.0,
-        };
         let mut last = None;
         let mut n = 0;
         while !sink.converged && n < 20_000 {
@@ -742,20 +731,7 @@ mod tests {
             if sink.adjust(n as f64 + 1.0, &mut y) {
                 // back to modal coordinates: solve basis · z = y − fixed
                 let r: [f64; 3] = std::array::from_fn(|i| y[i] - fixed[i]);
-                let (mut a, mut b) = (basis, r);
-                for k in 0..3 {
-                    for i in k + 1..3 {
-                        let l = a[i][k] / a[k][k];
-                        for j in k..3 {
-                            a[i][j] -= l * a[k][j];
-                        }
-                        b[i] -= l * b[k];
-                    }
-                }
-                for i in (0..3).rev() {
-                    let s: f64 = (i + 1..3).map(|j| a[i][j] * z[j]).sum();
-                    z[i] = (b[i] - s) / a[i][i];
-                }
+                z = solve_small(basis, r, 3).expect("a regular basis");
                 let miss = (0..3).map(|i| (y[i] - fixed[i]).abs() / fixed[i].abs()).fold(0.0, f64::max);
                 last = Some((n, miss));
             }
