@@ -11,7 +11,9 @@
 //! that no longer shrink count as integration noise and pass when below `rel_tol`/10; changes
 //! that shrink with ratios that disagree pass as noise only when below `rel_tol`/10 and below
 //! `rel_tol` over the whole baseline (round-off on an envelope at its limit, not a faster mode
-//! still dying out). After `max_cycles` cycles the result is marked unconverged.
+//! still dying out); changes at round-off (≤ 1e-12) pass whatever came before them (far
+//! below resonance the start-up transient is gone in a few cycles, and the noise that follows
+//! has random ratios). After `max_cycles` cycles the result is marked unconverged.
 //!
 //! Why the tail and not the change alone: a start-up offset of the regularised slider creeps
 //! away with the Maxwell time constant (2αf_s/π)(1/k_b + 1/k), hundreds of forcing cycles at
@@ -40,7 +42,7 @@
 //!
 //! Measured 2026-12-12 on the full paper grid against a run with rel_tol 1e-8, no extrapolation
 //! and rtol 1e-9: every converged row within 4e-6 (damper_assembly), 7e-7 (elasto_plastic),
-//! 7e-6 (friction_only), with 1.51 M cycles integrated (the earlier one-mode
+//! 7e-6 (friction_only), with 1.12 M cycles integrated (1.22 M before the round-off branch; the earlier one-mode
 //! extrapolation, which needed 90 cycles of one real mode: 3.54 M; the old change-only test:
 //! 1 669 damper_assembly rows off by more than 1e-5, up to 3.5e-3).
 
@@ -68,6 +70,10 @@ const FIT_CUTOFF: f64 = 1e-10;
 const MAX_GAIN: f64 = 1000.0;
 /// Relative distance to a cycle boundary within which a record sits on it.
 const BOUNDARY: f64 = 1e-9;
+/// A relative change of the envelope at or below this is round-off (a few thousand ulps):
+/// its ratios measure nothing, and a mode slow enough to leave `rel_tol` still to come behind
+/// such a change would need millions of cycles, far beyond the cap. Such a test passes.
+const ROUND_OFF: f64 = 1e-12;
 /// Extrapolations allowed in one run.
 const MAX_JUMPS: u32 = 8;
 
@@ -154,7 +160,7 @@ impl CycleSink {
             let j = self.changes.len();
             let half = (5 * w).min((j - 1) / 2);
             let pass = change <= tol
-                && (change == 0.0
+                && (change <= ROUND_OFF.min(0.1 * tol)
                     || half >= w && {
                         // the ratio per window over the last `half` cycles and over the `half`
                         // before, and the slower of the two: a faster mode dying out in the
@@ -630,6 +636,54 @@ mod tests {
             10_000,
         );
         assert!(sink.converged && n < 200, "{n} cycles");
+    }
+
+    #[test]
+    fn a_transient_gone_to_round_off_passes_at_once() {
+        // a fast transient (1e-3 · 0.01ⁿ, a frame far below resonance) and then round-off whose
+        // ratios are random: with the baseline still holding the transient's large changes, the
+        // noise branch failed every test whose change happened to shrink, and such rows ran
+        // 30 cycles instead of 17 (damper_assembly, beta = 0.1, gamma2 = 1, tau = 0.08)
+        let mut x: u64 = 987;
+        let (sink, n) = settle(
+            |n| {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let noise = ((x >> 11) as f64 / (1u64 << 53) as f64) * 2e-15;
+                let v = 1.0 + 1e-3 * 0.01f64.powi(n) + noise;
+                (v, v)
+            },
+            1000,
+        );
+        // the transient is round-off from the 11th cycle: six passes from there (a cycle closes
+        // when the next one's first point arrives); without the round-off branch, 22
+        assert!(sink.converged && n <= 17, "{n} cycles");
+    }
+
+    #[test]
+    fn a_row_far_below_resonance_stops_soon_and_on_its_limit() {
+        let run = |rel_tol: f64, rtol: f64, extrapolate: bool| {
+            let plan =
+                SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 10_000, extrapolate };
+            let case = Case {
+                frame: Frame::new(1.0, 10.0 / 0.1, 0.05).expect("valid"),
+                damper: DamperSpec {
+                    kind: models::DamperKind::DamperAssembly,
+                    gamma2: 1.0,
+                    slip_force_n: 0.08 * 9.81,
+                    alpha_s_per_m: 100.0,
+                },
+                excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
+                t_end_s: 1.0,
+                integrator: Integrator::Auto { rtol },
+            };
+            steady_state(&case, &plan, 0.05).expect("runs")
+        };
+        let s = run(1e-6, 1e-6 / 3.0, true);
+        let tight = run(1e-9, 1e-10, false);
+        // 13 cycles (without the round-off branch: 30)
+        assert!(s.converged && s.cycles <= 16, "{} cycles", s.cycles);
+        let err = (s.amplitude_m / tight.amplitude_m - 1.0).abs();
+        assert!(err < 1e-6, "{} vs {}: {err:e}", s.amplitude_m, tight.amplitude_m);
     }
 
     #[test]
