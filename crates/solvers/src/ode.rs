@@ -262,6 +262,7 @@ impl<const N: usize> Controller<N> {
         let root = match self.order {
             4 => 1.0 / e.sqrt().sqrt(),
             3 => 1.0 / cbrt_approx(e),
+            5 => 1.0 / fifth_root_approx(e),
             _ => e.powf(-self.inv_order),
         };
         let mut fac = (0.9 * root).clamp(0.2, 5.0);
@@ -297,6 +298,16 @@ impl<const N: usize> Controller<N> {
 fn cbrt_approx(x: f64) -> f64 {
     let y = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
     (2.0 * y + x / (y * y)) * (1.0 / 3.0)
+}
+
+/// Fifth root of `x > 0` to 0.4 % (relative), for DOPRI5's step-size factor (`powf` was 6 % of
+/// a frequency-response run, measured). A guess from a fifth of the exponent bits, then one
+/// Newton step.
+#[inline]
+fn fifth_root_approx(x: f64) -> f64 {
+    let y = f64::from_bits(x.to_bits() / 5 + 0x3325_b080_4571_e666);
+    let y2 = y * y;
+    (4.0 * y + x / (y2 * y2)) * 0.2
 }
 
 fn initial_step(t_end: f64, h_max: f64) -> f64 {
@@ -987,37 +998,39 @@ pub fn rodas4_lanes<const N: usize, const LN: usize, M: OdeModel<N>, L: Load, S:
     rosenbrock_lanes::<N, 6, LN, Rodas4, M, L, S>(models, loads, t_end, cfg, sinks)
 }
 
-/// Spectral radius of `J`, estimated by power iteration on `D⁻¹ J D` (D: the running scales
-/// of the state, which balance the units; eigenvalues do not change under the scaling): the
-/// growth of ‖B^k x‖ from k = 2 to 6. A complex dominant pair makes the growth wobble, so this
-/// is an estimate within a small factor, which is all the switch needs.
+/// Spectral radius of `J`, estimated by power iteration on `B = D⁻¹ J D` (D: the running
+/// scales of the state, which balance the units; eigenvalues do not change under the
+/// scaling): the growth of ‖B^k x‖ from k = 2 to 6, x = (1, …, 1). A complex dominant pair
+/// makes the growth wobble, so this is an estimate within a small factor, which is all the
+/// switch needs. `B^k x = D⁻¹ J^k (D x)`, so the iterates are `J^k` applied to the scales,
+/// unnormalised (six products cannot overflow for any rate a step could resolve; a
+/// non-finite or zero result is reported as such): no division or square root inside the
+/// loop, which made up most of the cost (14 % of a frequency-response run, measured).
 fn spectral_radius<const N: usize>(jac: &[[f64; N]; N], scale: &[f64; N]) -> f64 {
-    let mut b = [[0.0; N]; N];
-    for i in 0..N {
-        for j in 0..N {
-            b[i][j] = jac[i][j] * scale[j] / scale[i];
-        }
-    }
-    let mut x = [1.0; N];
-    let mut norms = [0.0; 7];
-    for n in norms.iter_mut().skip(1) {
+    let mut w = *scale;
+    let mut w2 = [0.0; N];
+    for k in 1..=6 {
         let mut z = [0.0; N];
         for i in 0..N {
             for j in 0..N {
-                z[i] += b[i][j] * x[j];
+                z[i] += jac[i][j] * w[j];
             }
         }
-        let nz = z.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !(nz > 0.0 && nz.is_finite()) {
-            return if nz == 0.0 { 0.0 } else { f64::INFINITY };
+        w = z;
+        if k == 2 {
+            w2 = w;
         }
-        for i in 0..N {
-            x[i] = z[i] / nz;
-        }
-        *n = nz;
     }
-    // ‖B^6 x‖ / ‖B^2 x‖ = n3 n4 n5 n6 (each n_k is the growth of one normalised iterate)
-    (norms[3] * norms[4] * norms[5] * norms[6]).sqrt().sqrt()
+    let norm2 = |v: &[f64; N]| (0..N).map(|i| (v[i] / scale[i]) * (v[i] / scale[i])).sum::<f64>();
+    let (n2, n6) = (norm2(&w2), norm2(&w));
+    if !(n6.is_finite() && n2.is_finite()) {
+        return f64::INFINITY;
+    }
+    if n2 == 0.0 || n6 == 0.0 {
+        return 0.0;
+    }
+    // (‖B⁶x‖² / ‖B²x‖²)^(1/8)
+    (n6 / n2).sqrt().sqrt().sqrt()
 }
 
 /// Adaptive with automatic stiffness switching, as LSODA does between Adams and BDF:
@@ -1169,5 +1182,37 @@ mod tests {
             x *= 1.0173;
         }
         assert!(worst < 1.1e-3, "worst relative error {worst:e}");
+    }
+
+    #[test]
+    fn the_spectral_radius_estimate_is_within_a_small_factor() {
+        // a damped oscillator (a complex pair of modulus ω) in the units of a quasi-static
+        // response (velocity scale λ·u, not ω·u), and a stiff 3×3 with eigenvalues −5e4, −1 ± 3i
+        for (omega, lambda) in [(200.0, 10.0), (3.0, 10.0), (1e4, 1.0)] {
+            let jac = [[0.0, 1.0], [-omega * omega, -0.1 * omega]];
+            let rho = super::spectral_radius(&jac, &[1e-3, lambda * 1e-3]);
+            assert!((rho / omega - 1.0).abs() < 0.5, "omega {omega}: {rho}");
+        }
+        // block-diagonal [[−1, 3], [−3, −1]] ⊕ [−5e4], mixed by a rotation of the axes
+        let (c, s) = (0.6, 0.8);
+        let jac = [
+            [-1.0, 3.0 * c, 3.0 * s],
+            [-3.0 * c, -1.0 * c * c - 5e4 * s * s, (-1.0 + 5e4) * c * s],
+            [-3.0 * s, (-1.0 + 5e4) * c * s, -1.0 * s * s - 5e4 * c * c],
+        ];
+        let rho = super::spectral_radius(&jac, &[1.0, 2.0, 0.5]);
+        assert!((rho / 5e4 - 1.0).abs() < 0.2, "{rho}");
+        assert_eq!(super::spectral_radius(&[[0.0; 2]; 2], &[1.0, 1.0]), 0.0);
+    }
+
+    #[test]
+    fn the_approximate_fifth_root_is_good_to_half_a_percent() {
+        let mut worst: f64 = 0.0;
+        let mut x = 1e-12;
+        while x < 1e12 {
+            worst = worst.max((super::fifth_root_approx(x) / x.powf(0.2) - 1.0).abs());
+            x *= 1.0173;
+        }
+        assert!(worst < 3.5e-3, "worst relative error {worst:e}");
     }
 }
