@@ -1197,8 +1197,8 @@ mod tests {
         let (c, s) = (0.6, 0.8);
         let jac = [
             [-1.0, 3.0 * c, 3.0 * s],
-            [-3.0 * c, -1.0 * c * c - 5e4 * s * s, (-1.0 + 5e4) * c * s],
-            [-3.0 * s, (-1.0 + 5e4) * c * s, -1.0 * s * s - 5e4 * c * c],
+            [-3.0 * c, -(c * c) - 5e4 * s * s, (-1.0 + 5e4) * c * s],
+            [-3.0 * s, (-1.0 + 5e4) * c * s, -(s * s) - 5e4 * c * c],
         ];
         let rho = super::spectral_radius(&jac, &[1.0, 2.0, 0.5]);
         assert!((rho / 5e4 - 1.0).abs() < 0.2, "{rho}");
