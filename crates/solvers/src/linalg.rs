@@ -88,7 +88,10 @@ pub(crate) struct Inverse<const N: usize>([[f64; N]; N]);
 
 impl<const N: usize> Inverse<N> {
     /// `a⁻¹`, by cofactors for N ≤ 3 (a shallow expression), by LU with partial pivoting
-    /// otherwise; `None` if `a` is singular or the inverse is not finite.
+    /// otherwise; `None` if `a` is singular or the inverse is not finite. Inlined: a
+    /// Rosenbrock step inverts once, and the call and the per-entry checks were a tenth of a
+    /// spectrum run (measured).
+    #[inline(always)]
     pub(crate) fn of(a: [[f64; N]; N]) -> Option<Self> {
         let mut inv = [[0.0; N]; N];
         match N {
@@ -130,7 +133,8 @@ impl<const N: usize> Inverse<N> {
                 }
             }
         }
-        inv.iter().flatten().all(|x| x.is_finite()).then_some(Self(inv))
+        // one test for all: a NaN or an infinity anywhere makes the sum non-finite
+        inv.iter().flatten().sum::<f64>().is_finite().then_some(Self(inv))
     }
 
     /// `a⁻¹ b`.

@@ -385,6 +385,8 @@ struct DpAttempt<const N: usize> {
     /// k3, k4, k5, k6 (for the dense output) and the stage y6 (for the stiffness estimate)
     k: [[f64; N]; 4],
     y6: [f64; N],
+    /// the force at t + h (a harmonic force costs a sine: evaluated once)
+    p1: f64,
 }
 
 impl<const N: usize> DpAttempt<N> {
@@ -439,7 +441,7 @@ fn dopri5_attempt<const N: usize, M: OdeModel<N>, L: Load>(
     for i in 0..N {
         err[i] = hh * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
     }
-    DpAttempt { y1, k7, end: (pw1, ob1), err, k: [k3, k4, k5, k6], y6 }
+    DpAttempt { y1, k7, end: (pw1, ob1), err, k: [k3, k4, k5, k6], y6, p1 }
 }
 
 /// Adaptive Dormand–Prince 5(4) over `[0, t_end]` from rest. Steps end on the load's kinks.
@@ -483,7 +485,7 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 let tz = crate::phase::find_root(|s| dense.at(s)[1], t, t1, y[1], y1[1]);
                 sink.extremum(tz, dense.at(tz)[0]);
             }
-            let p1 = load.force(t1);
+            let p1 = a.p1;
             e.add(model, t1 - t, (&y, &k1, p), (&y1, &k7, a.end.0), load.force(0.5 * (t + t1)));
             ctl.accept(&y1);
             work.steps += 1;
@@ -1114,8 +1116,9 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                     if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
                 let (fy1, end) = if en <= 1.0 {
                     work.rhs_evals += 1;
-                    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, load.force(t1));
-                    (fy1, Some((pw1, ob1)))
+                    let p1 = load.force(t1);
+                    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
+                    (fy1, Some((pw1, ob1, p1)))
                 } else {
                     (fy0, None)
                 };
@@ -1133,15 +1136,14 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                     stiff = true;
                     calm = 0;
                 }
-                (a.y1, a.k7, Some(a.end), en)
+                (a.y1, a.k7, Some((a.end.0, a.end.1, a.p1)), en)
             };
             h = ctl.propose(hh, en);
             if !h.is_finite() {
                 return Err(SolveError::Diverged { t, what: "step size" });
             }
-            if let (true, Some(end)) = (en <= 1.0, end) {
-                let p1 = load.force(t1);
-                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1), end, &mut e, sink);
+            if let (true, Some((pw1, ob1, p1))) = (en <= 1.0, end) {
+                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1), (pw1, ob1), &mut e, sink);
                 ctl_dp.accept(&y1);
                 ctl_ro.accept(&y1);
                 work.steps += 1;
