@@ -25,6 +25,10 @@ pub struct Powers {
     pub viscous: f64,
     /// Slider dissipation f_d u̇_p (≥ 0).
     pub damper: f64,
+    /// Its rate of change d(f_d u̇_p)/dt along the motion, W/s: the energy quadrature uses it
+    /// at the step ends (a corrected trapezoid), which spares a mid-step evaluation of the
+    /// damper law (an atan: a seventh of those in a Rosenbrock step).
+    pub damper_rate: f64,
 }
 
 /// A first-order system `y' = F(y, f)` driven by the external force `f(t)` (N).
@@ -57,6 +61,8 @@ pub trait OdeModel<const N: usize>: Sync {
     }
     /// Stored energy (kinetic, strain) of state `y`, J.
     fn stored(&self, y: &[f64; N]) -> (f64, f64);
+    /// The frame's viscous coefficient c, N·s/m (the viscous power is c u̇²).
+    fn viscous_damping(&self) -> f64;
     /// Absolute floor of the error scale of component `i` (in its units), so that components
     /// that start at zero do not demand a relative accuracy of nothing.
     fn abs_floor(&self, i: usize) -> f64;
@@ -88,8 +94,8 @@ impl FrameConsts {
         0.5 * self.m * v * v
     }
     #[inline]
-    fn frame_powers(&self, v: f64, f: f64, damper: f64) -> Powers {
-        Powers { input: f * v, viscous: self.c * v * v, damper }
+    fn frame_powers(&self, v: f64, f: f64, (damper, damper_rate): (f64, f64)) -> Powers {
+        Powers { input: f * v, viscous: self.c * v * v, damper, damper_rate }
     }
 }
 
@@ -127,10 +133,13 @@ impl OdeModel<2> for ElasticOde {
     }
     #[inline]
     fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
-        self.fr.frame_powers(y[1], f, 0.0)
+        self.fr.frame_powers(y[1], f, (0.0, 0.0))
     }
     fn stored(&self, y: &[f64; 2]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), 0.5 * self.fr.k * y[0] * y[0])
+    }
+    fn viscous_damping(&self) -> f64 {
+        self.fr.c
     }
     fn abs_floor(&self, i: usize) -> f64 {
         self.fr.floor(0.0, i)
@@ -154,6 +163,13 @@ impl FrictionOnlyOde {
     #[inline]
     fn friction(&self, v: f64) -> f64 {
         self.f_s * FRAC_2_PI * libm::atan(self.alpha * v)
+    }
+    /// (f_d v, d/dt) given f_d and the acceleration: d(f_d v)/dt = (f_d'(v) v + f_d) a.
+    #[inline]
+    fn damper_power(&self, v: f64, fd: f64, a: f64) -> (f64, f64) {
+        let av = self.alpha * v;
+        let dfd_dv = self.f_s * FRAC_2_PI * self.alpha / (1.0 + av * av);
+        (fd * v, (dfd_dv * v + fd) * a)
     }
 }
 
@@ -188,7 +204,7 @@ impl OdeModel<2> for FrictionOnlyOde {
     }
     #[inline]
     fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
-        self.fr.frame_powers(y[1], f, self.friction(y[1]) * y[1])
+        self.at_step_end(0.0, y, f).1
     }
     #[inline]
     fn at_step_end(&self, t: f64, y: &[f64; 2], f: f64) -> ([f64; 2], Powers, Observation) {
@@ -196,10 +212,14 @@ impl OdeModel<2> for FrictionOnlyOde {
         let (u, v) = (y[0], y[1]);
         let fd = self.friction(v);
         let obs = Observation { t, disp: u, vel: v, damper_force: fd, slip: u, dissipated: 0.0 };
-        ([v, (f - c * v - k * u - fd) * inv_m], self.fr.frame_powers(v, f, fd * v), obs)
+        let a = (f - c * v - k * u - fd) * inv_m;
+        ([v, a], self.fr.frame_powers(v, f, self.damper_power(v, fd, a)), obs)
     }
     fn stored(&self, y: &[f64; 2]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), 0.5 * self.fr.k * y[0] * y[0])
+    }
+    fn viscous_damping(&self) -> f64 {
+        self.fr.c
     }
     fn abs_floor(&self, i: usize) -> f64 {
         self.fr.floor(self.f_s, i)
@@ -295,11 +315,19 @@ impl OdeModel<3> for AssemblyOde {
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
-        let fd = self.st.kb * (y[0] - y[2]);
-        self.fr.frame_powers(y[1], f, fd * self.slip_rate(fd))
+        // d(f_d u̇_p)/dt = ḟ_d u̇_p + f_d ü_p, ḟ_d = k_b (u̇ − u̇_p), ü_p = (1 + (α u̇_p)²) π ḟ_d / (2 f_s α)
+        let Staging { kb, f_s, alpha, .. } = self.st;
+        let fd = kb * (y[0] - y[2]);
+        let vp = self.slip_rate(fd);
+        let fd_dot = kb * (y[1] - vp);
+        let ap = (1.0 + alpha * vp * alpha * vp) * FRAC_PI_2 * fd_dot / (f_s * alpha);
+        self.fr.frame_powers(y[1], f, (fd * vp, fd_dot * vp + fd * ap))
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
         self.st.stored_up(&self.fr, y)
+    }
+    fn viscous_damping(&self) -> f64 {
+        self.fr.c
     }
     fn abs_floor(&self, i: usize) -> f64 {
         self.fr.floor(self.st.f_s, if i == 2 { 0 } else { i })
@@ -328,6 +356,12 @@ impl AssemblySlipRateOde {
     #[inline]
     fn force(&self, s: f64) -> f64 {
         self.st.f_s * FRAC_2_PI * libm::atan(s)
+    }
+    /// (f_d s/α, d/dt) given f_d = (2 f_s/π) atan s and ṡ: (f_d'(s) s + f_d) ṡ/α.
+    #[inline]
+    fn damper_power(&self, s: f64, fd: f64, s_dot: f64) -> (f64, f64) {
+        let dfd_ds = self.st.f_s * FRAC_2_PI / (1.0 + s * s);
+        (fd * s * self.st.inv_alpha, (dfd_ds * s + fd) * s_dot * self.st.inv_alpha)
     }
 }
 
@@ -370,7 +404,7 @@ impl OdeModel<3> for AssemblySlipRateOde {
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
-        self.fr.frame_powers(y[1], f, self.force(y[2]) * y[2] * self.st.inv_alpha)
+        self.at_step_end(0.0, y, f).1
     }
     #[inline]
     fn at_step_end(&self, t: f64, y: &[f64; 3], f: f64) -> ([f64; 3], Powers, Observation) {
@@ -381,10 +415,13 @@ impl OdeModel<3> for AssemblySlipRateOde {
             [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)];
         let obs =
             Observation { t, disp: u, vel: v, damper_force: fd, slip: u - fd / self.st.kb, dissipated: 0.0 };
-        (rhs, self.fr.frame_powers(v, f, fd * s * self.st.inv_alpha), obs)
+        (rhs, self.fr.frame_powers(v, f, self.damper_power(s, fd, rhs[2])), obs)
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.force(y[2])))
+    }
+    fn viscous_damping(&self) -> f64 {
+        self.fr.c
     }
     fn abs_floor(&self, i: usize) -> f64 {
         if i == 2 { 1e-6 } else { self.fr.floor(self.st.f_s, i) }
@@ -439,12 +476,16 @@ impl OdeModel<3> for ElastoPlasticOde {
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
+        // plastic: f_d = ±f_s held, u̇_p = u̇, so d(f_d u̇)/dt = f_d ü
         let fd = self.st.kb * (y[0] - y[2]);
-        let vp = if self.plastic(fd, y[1]) { y[1] } else { 0.0 };
-        self.fr.frame_powers(y[1], f, fd * vp)
+        let damper = if self.plastic(fd, y[1]) { (fd * y[1], fd * self.rhs(y, f)[1]) } else { (0.0, 0.0) };
+        self.fr.frame_powers(y[1], f, damper)
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
         self.st.stored_up(&self.fr, y)
+    }
+    fn viscous_damping(&self) -> f64 {
+        self.fr.c
     }
     fn abs_floor(&self, i: usize) -> f64 {
         self.fr.floor(self.st.f_s, if i == 2 { 0 } else { i })
@@ -509,6 +550,41 @@ mod tests {
         check_jacobian(&ep, [0.2, 0.3, -0.1], 0.2); // plastic phase
     }
 
+    /// The damper power's rate against a central difference of the damper power along the
+    /// flow, y ± ε F(y, f) (the force frozen: the damper power does not depend on it).
+    fn check_damper_rate<const N: usize, M: OdeModel<N>>(m: &M, y: [f64; N], f: f64) {
+        let dy = m.rhs(&y, f);
+        let eps = 1e-7;
+        let shifted = |sign: f64| {
+            let mut z = y;
+            for i in 0..N {
+                z[i] += sign * eps * dy[i];
+            }
+            m.powers(&z, f).damper
+        };
+        let fd = (shifted(1.0) - shifted(-1.0)) / (2.0 * eps);
+        let rate = m.powers(&y, f).damper_rate;
+        assert!(
+            (fd - rate).abs() <= 1e-5 * (1e-3 + fd.abs()),
+            "{:?}: rate {rate} vs difference {fd}",
+            m.kind()
+        );
+    }
+
+    #[test]
+    fn damper_power_rates_match_finite_differences() {
+        let (frame, d) = setup();
+        let fo = FrictionOnlyOde::new(&frame, &DamperSpec { kind: DamperKind::FrictionOnly, ..d });
+        check_damper_rate(&fo.expect("valid"), [0.1, 0.03], -0.2);
+        check_damper_rate(&AssemblyOde::new(&frame, &d).expect("valid"), [0.1, 0.3, 0.0], 0.2);
+        for s in [0.3, 2.5, -7.0] {
+            check_damper_rate(&AssemblySlipRateOde::new(&frame, &d).expect("valid"), [0.1, 0.3, s], 0.2);
+        }
+        let ep = ElastoPlasticOde::new(&frame, &DamperSpec { kind: DamperKind::ElastoPlastic, ..d });
+        check_damper_rate(&ep.expect("valid"), [0.2, 0.3, -0.1], 0.2); // plastic phase
+        assert_eq!(ElasticOde::new(&frame).powers(&[0.1, 0.2], 0.3).damper_rate, 0.0);
+    }
+
     #[test]
     fn the_two_assembly_forms_describe_the_same_state() {
         // Same (u, v, u_p) ⇒ same damper force and slip rate (s = α u̇_p).
@@ -527,6 +603,8 @@ mod tests {
         assert!((a.rhs(&ya, 0.3)[1] - b.rhs(&yb, 0.3)[1]).abs() < 1e-12);
         let (pa, pb) = (a.powers(&ya, 0.3), b.powers(&yb, 0.3));
         assert!((pa.damper - pb.damper).abs() < 1e-12 && pa.damper > 0.0);
+        let rate_scale = pa.damper_rate.abs().max(1.0);
+        assert!((pa.damper_rate - pb.damper_rate).abs() < 1e-10 * rate_scale, "{pa:?} vs {pb:?}");
         assert!((a.stored(&ya).1 - b.stored(&yb).1).abs() < 1e-12);
     }
 

@@ -41,8 +41,12 @@ struct EnergySum {
 }
 
 impl EnergySum {
-    /// Simpson over [t, t + h] from the end states, their derivatives, the start force, the
-    /// powers at the end (from [`OdeModel::at_step_end`]) and the mid-step force.
+    /// Add [t, t + h] from the end states, their derivatives, the start force, the powers at the
+    /// end (from [`OdeModel::at_step_end`]) and the mid-step force: input and viscous power by
+    /// Simpson's rule with the cubic Hermite mid-step velocity, the damper's by the trapezoid
+    /// corrected with the end slopes, h/2 (P0 + P1) + h²/12 (P0' − P1') (the same order, and no
+    /// mid-step evaluation of the damper law; measured: 2–3 % of a spectrum run), never below
+    /// zero. States begin with (u, u̇), as everywhere here.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn add<const N: usize, M: OdeModel<N>>(
@@ -53,17 +57,17 @@ impl EnergySum {
         (y1, f1, c): (&[f64; N], &[f64; N], Powers),
         pm: f64,
     ) {
-        let mut ym = [0.0; N];
-        for i in 0..N {
-            ym[i] = 0.5 * (y0[i] + y1[i]) + 0.125 * h * (f0[i] - f1[i]);
-        }
         let a = self.last.unwrap_or_else(|| model.powers(y0, p0));
-        let b = model.powers(&ym, pm);
         self.last = Some(c);
+        let (v0, v1) = (y0[1], y1[1]);
+        let vm = 0.5 * (v0 + v1) + 0.125 * h * (f0[1] - f1[1]);
         let w = h / 6.0;
-        self.input += w * (a.input + 4.0 * b.input + c.input);
-        self.viscous += w * (a.viscous + 4.0 * b.viscous + c.viscous);
-        self.damper += w * (a.damper + 4.0 * b.damper + c.damper);
+        self.input += w * (a.input + 4.0 * pm * vm + c.input);
+        self.viscous += w * (a.viscous + 4.0 * model.viscous_damping() * vm * vm + c.viscous);
+        // the corrected trapezoid integrates a cubic, which can dip below zero where the power
+        // rises from or falls to nothing; the slider only dissipates
+        let dissipated = 0.5 * h * (a.damper + c.damper) + h * h / 12.0 * (a.damper_rate - c.damper_rate);
+        self.damper += dissipated.max(0.0);
     }
 
     /// The state jumped from `old` to `new` (a sink's [`Sink::adjust`]): book the change of
