@@ -65,9 +65,16 @@ impl Load for Harmonic {
         }
         // the force is smooth: these are not kinks, only the instants steps must land on
         let g = self.grid_s;
-        let b = ((t / g).floor() + 1.0) * g;
+        let b = (floor_nonnegative(t / g) + 1.0) * g;
         if b - t <= 1e-9 * g { b + g } else { b }
     }
+}
+
+/// ⌊x⌋ for x ≥ 0 (times since the start) by truncation: `f64::floor` is a library call on the
+/// baseline x86-64 target, and the integrators ask for the next breakpoint every step.
+#[inline]
+fn floor_nonnegative(x: f64) -> f64 {
+    if x >= 0.0 { (x as i64) as f64 } else { x.floor() }
 }
 
 /// (sin θ, cos θ) to within 2 ulp of 1 for |θ| < 2²⁰·π/2 (a million radians: 160 000 forcing
@@ -113,6 +120,8 @@ pub struct GroundMotion<'a> {
     mass_kg: f64,
     dt_s: f64,
     inv_dt: f64,
+    /// time of the last sample, s
+    duration_s: f64,
     accel_mps2: &'a [f64],
 }
 
@@ -131,7 +140,8 @@ impl<'a> GroundMotion<'a> {
                 problem: format!("sample {i} is {} (not finite)", accel_mps2[i]),
             });
         }
-        Ok(Self { mass_kg, dt_s, inv_dt: 1.0 / dt_s, accel_mps2 })
+        let duration_s = (accel_mps2.len() - 1) as f64 * dt_s;
+        Ok(Self { mass_kg, dt_s, inv_dt: 1.0 / dt_s, duration_s, accel_mps2 })
     }
     /// Sample interval, s.
     pub fn dt(&self) -> f64 {
@@ -147,7 +157,7 @@ impl<'a> GroundMotion<'a> {
     }
     /// Time of the last sample, s.
     pub fn duration(&self) -> f64 {
-        (self.accel_mps2.len() - 1) as f64 * self.dt_s
+        self.duration_s
     }
     /// The force −m a_g at sample `i` (0 past the end), N.
     #[inline]
@@ -159,9 +169,11 @@ impl<'a> GroundMotion<'a> {
     fn segment(&self, t: f64) -> (usize, f64) {
         let x = (t * self.inv_dt).max(0.0);
         // x ≥ 0: truncation is floor, and a single instruction where `floor` is a libm call on
-        // the baseline x86-64 target (integrators call this several times a step)
-        let i = x as usize;
-        (i, x - i as f64)
+        // the baseline x86-64 target (integrators call this several times a step); through
+        // i64, because the baseline has no unsigned conversions and `as usize` both ways
+        // costs a dozen instructions (x beyond i64 saturates, far past any record's end)
+        let i = x as i64;
+        (i as usize, x - i as f64)
     }
 }
 
@@ -190,8 +202,8 @@ impl Load for GroundMotion<'_> {
         if t >= last {
             return f64::INFINITY;
         }
-        let (i, _) = self.segment(t);
-        let mut next = (i + 1) as f64 * self.dt_s;
+        let x = (t * self.inv_dt).max(0.0);
+        let mut next = ((x as i64) + 1) as f64 * self.dt_s;
         if next - t <= 1e-9 * self.dt_s {
             next += self.dt_s;
         }

@@ -198,9 +198,11 @@ impl CycleSink {
     fn point(&mut self, t: f64, u: f64) {
         // a record on a cycle boundary (to 1e-9 of a period: the step grid's k·T/32 rounds
         // either way) belongs to both cycles
-        let k = (t / self.period + BOUNDARY).floor() as usize;
+        // t ≥ 0: truncation is floor (through i64: `floor` and `as usize` are slow on the
+        // baseline x86-64 target, and this runs every step)
+        let k = (t / self.period + BOUNDARY) as i64 as usize;
         while self.current < k {
-            if (t - k as f64 * self.period).abs() <= BOUNDARY * self.period {
+            if (t - k as i64 as f64 * self.period).abs() <= BOUNDARY * self.period {
                 self.cur_max = self.cur_max.max(u);
                 self.cur_min = self.cur_min.min(u);
             }
