@@ -234,8 +234,8 @@ pub struct RawSpectra {
     pub tau: toml::Value,
     /// Models to run.
     pub models: Vec<String>,
-    /// Sub-step the record so that the grid step is at most this fraction of the shortest
-    /// period in play.
+    /// Sub-step the bare frame's spectrum (the normaliser) to at most this fraction of the
+    /// period (matters only for the `samples` peak reading).
     pub max_step_fraction: f64,
     /// `continuous` (the true maximum inside a step) or `samples` (at grid instants).
     pub peak: String,
@@ -395,7 +395,7 @@ pub struct SpectraPlan {
     pub tau: Vec<f64>,
     /// Models with their integrators.
     pub models: Vec<(DamperKind, Integrator)>,
-    /// Grid step ≤ this fraction of the shortest period in play.
+    /// Sub-steps of the bare frame's spectrum ≤ this fraction of the period.
     pub max_step_fraction: f64,
     /// Peak reading.
     pub peak: PeakReading,

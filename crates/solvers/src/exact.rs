@@ -16,6 +16,14 @@
 //! record's samples, at most `max_step` long) only to look for events and to report; each
 //! event is located by root finding on the closed form, to round-off, and the new phase starts
 //! there. There is no step-size error: refining the grid changes results only at round-off.
+//! That needs every event inside a step to be seen, not only those the end values show: a
+//! rough record can turn the velocity through zero and back within one step (a slip end, or a
+//! pair of extrema one of which yields), so a step whose velocity may dip is cut at the dip
+//! (`Driver::velocity_dip`, exact for records), and an extremum inside a step is examined
+//! before its end value. Measured before these (grid a tenth of the period, against a
+//! fiftieth): peaks 1.4e-4 and dissipation 1.6e-4 off on the synthetic records; after, a
+//! fiftieth, a tenth, a quarter and four tenths agree to 5e-13 and 3e-11 over the full
+//! spectra grid (`tests/verification.rs` checks four such cases).
 //!
 //! Interior extrema of u (velocity zeros inside a step) are located too, so the peak is the
 //! continuous one, not the largest sample.
@@ -82,12 +90,18 @@ pub struct ExactRun {
     pub work: Work,
 }
 
-/// The longest grid step that keeps event detection safe: a tenth of the shortest period in
-/// play (the stiffened frame's, and the forcing's for a harmonic load).
+/// The default grid step: under a record, a quarter of the shortest period in play (the
+/// stiffened frame's; the event search is exact on any step below half the damped period, see
+/// `Driver::velocity_dip`, and measured: grids of a fiftieth to four tenths of the period give
+/// the same spectra to 5e-13); under a harmonic load, a tenth of the shorter of that and the
+/// forcing period (there the acceleration is not a pure damped sinusoid, and the dip search
+/// relies on its Hermite error bound alone).
 pub fn default_max_step(frame: &Frame, gamma2: f64, forcing_rad_s: Option<f64>) -> f64 {
     let stiff = frame.period() / (1.0 + gamma2.max(0.0)).sqrt();
-    let forcing = forcing_rad_s.map_or(f64::INFINITY, |l| 2.0 * std::f64::consts::PI / l);
-    stiff.min(forcing) / 10.0
+    match forcing_rad_s {
+        None => stiff / 4.0,
+        Some(l) => stiff.min(2.0 * std::f64::consts::PI / l) / 10.0,
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -301,8 +315,21 @@ impl Driver<'_> {
             let p0 = carried.map_or_else(|| forcing.value(self.t), |c| c.p);
             let tau = tb - self.t;
             let phi = self.free(tau);
-            let ((u1, v1), particular) = tr.at_with_particular(tb, &phi);
+            let ((mut u1, mut v1), mut particular) = tr.at_with_particular(tb, &phi);
             self.work.rhs_evals += 1;
+            // a velocity that dips through zero and back inside the step hides a slip end or a
+            // pair of extrema from the end values: end this step at the dip, so that each part
+            // has at most one sign change of u̇
+            let mut tb_here = tb;
+            if u1.is_finite()
+                && v1.is_finite()
+                && let Some(tm) = self.velocity_dip(&tr, tb, (p0, forcing.value(tb)), (u1, v1))
+            {
+                tb_here = tm;
+                ((u1, v1), particular) = tr.at_with_particular(tm, &self.osc().free(tm - self.t));
+                self.work.rhs_evals += 1;
+            }
+            let tb = tb_here;
             if !(u1.is_finite() && v1.is_finite()) {
                 return Err(SolveError::Diverged { t: tb, what: "state" });
             }
@@ -334,6 +361,60 @@ impl Driver<'_> {
         Ok(())
     }
 
+    /// Where to end the step [t, tb] early so that u̇ changes sign at most once in it, if that
+    /// is needed: at the point where u̇ has the sign opposite to its sign at both ends (it then
+    /// changed sign twice inside: a rough record can turn the motion around and back within a
+    /// step, and the end values hide the slip end or the pair of extrema; measured, a slip end
+    /// missed at a grid step of a tenth of the period). Exact for ramp loads on steps shorter
+    /// than half the damped period (longer ones are cut to that first): u̇ is a constant plus a
+    /// damped sinusoid, so ü has at most one zero there, and u̇ dips only if ü changes sign;
+    /// the cubic Hermite estimate of u̇'s extremum, off by at most h⁴/384 · max|d⁴u̇/dt⁴|, rules
+    /// the dip out cheaply on most such steps; otherwise the extremum is located (ü = 0).
+    fn velocity_dip(
+        &mut self,
+        tr: &Trajectory<'_>,
+        tb: f64,
+        (p0, p1): (f64, f64),
+        (u1, v1): (f64, f64),
+    ) -> Option<f64> {
+        let (t0, v0) = (self.t, self.v);
+        let (osc, f0) = (tr.osc, tr.f0);
+        if tb - t0 > 0.9 * osc.half_period() {
+            return Some(t0 + 0.5 * osc.half_period());
+        }
+        if self.phase == Phase::Stick || v1 == 0.0 {
+            return None;
+        }
+        let (a0, a1) = (osc.accel(p0, f0, self.u, v0), osc.accel(p1, f0, u1, v1));
+        // the sign u̇ has just after t0; from rest, in an elastic phase (after a slip end), that
+        // of ü (a slip from rest, coulomb's breakaway, is the slip-end search's to handle)
+        let s0 = match self.phase {
+            _ if v0 != 0.0 => v0.signum(),
+            Phase::Elastic if a0 != 0.0 => a0.signum(),
+            _ => return None,
+        };
+        if s0 * v1 < 0.0 {
+            if v0 != 0.0 {
+                // one sign change, seen by the end values: the event searches handle it
+                return None;
+            }
+            // from rest, ending the other way: the turn inside is invisible to the searches
+            // (they compare the ends); end the step where u̇ has left zero the first way
+            return leave_zero(&|t| tr.at(t).1 * s0, t0, tb - t0, true);
+        }
+        let (tm, vm) = crate::sink::hermite_extremum(t0, v0, a0, tb, v1, a1)?;
+        let h = tb - t0;
+        let h2 = h * h;
+        let bound = h2 * h2 / 384.0 * osc.fourth_derivative_bounds(tr).1;
+        if vm * s0 > bound {
+            return None;
+        }
+        self.work.rhs_evals += 40;
+        let ts = find_root_newton(|t| tr.accel_and_jerk(t), (t0, tb), (a0, a1), tm);
+        let vs = tr.at(ts).1;
+        (vs * s0 <= 0.0 && ts > t0 && ts < tb).then_some(ts)
+    }
+
     /// Elastic phase: the first time in (t, tb] where k_b (u − u_p) reaches ±f_s, if any;
     /// reports an interior displacement extremum to the sink when there is no yield.
     ///
@@ -351,33 +432,38 @@ impl Driver<'_> {
         let (kb, up, f_s) = (self.kb, self.up, self.f_s);
         let mut end = None;
         let fd1 = kb * (u1 - up);
-        if fd1.abs() > f_s {
-            end = Some((tb, fd1.signum()));
-        } else if self.v * v1 < 0.0 {
-            // the cubic Hermite estimate of the extremum is good to ~1e-4 over a grid step
-            // (≤ a tenth of a period by default): when it is well inside the yield surface and
-            // the sink does not need it, skip locating it exactly
+        // an extremum inside comes first: a long step can carry the motion past it and through
+        // the whole elastic range to the other side, and the end value alone would put the
+        // yield there
+        if self.v * v1 < 0.0 {
+            // the cubic Hermite estimate of the extremum is off by at most h⁴/384 · max|u⁗|:
+            // when even that far out it is inside the yield surface and the sink does not need
+            // it, skip locating it exactly
             let estimate = crate::sink::hermite_extremum(self.t, self.u, self.v, tb, u1, v1);
-            if let Some((_, ua)) = estimate
-                && (kb * (ua - up)).abs() < 0.99 * f_s
-                && !sink.needs_extremum(ua)
-            {
-                return None;
+            let skip = estimate.is_some_and(|(_, ua)| {
+                let h2 = (tb - self.t) * (tb - self.t);
+                let off = h2 * h2 / 384.0 * tr.osc.fourth_derivative_bounds(tr).0;
+                kb * ((ua - up).abs() + off) < f_s && !sink.needs_extremum(ua.signum() * (ua.abs() + off))
+            });
+            if !skip {
+                let guess = estimate.map_or(f64::NAN, |(t, _)| t);
+                let dv = |t: f64| {
+                    let (_, v, a) = tr.state(t);
+                    (v, a)
+                };
+                let te = find_root_newton(dv, (self.t, tb), (self.v, v1), guess);
+                let ue = tr.at(te).0;
+                self.work.rhs_evals += 40;
+                let fde = kb * (ue - up);
+                if fde.abs() > f_s {
+                    end = Some((te, fde.signum()));
+                } else {
+                    sink.extremum(te, ue);
+                }
             }
-            let guess = estimate.map_or(f64::NAN, |(t, _)| t);
-            let dv = |t: f64| {
-                let (_, v, a) = tr.state(t);
-                (v, a)
-            };
-            let te = find_root_newton(dv, (self.t, tb), (self.v, v1), guess);
-            let ue = tr.at(te).0;
-            self.work.rhs_evals += 40;
-            let fde = kb * (ue - up);
-            if fde.abs() > f_s {
-                end = Some((te, fde.signum()));
-            } else {
-                sink.extremum(te, ue);
-            }
+        }
+        if end.is_none() && fd1.abs() > f_s {
+            end = Some((tb, fd1.signum()));
         }
         let (t_hi, d) = end?;
         let g = |t: f64| d * kb * (tr.at(t).0 - up) - f_s;

@@ -35,6 +35,15 @@ impl Forcing {
             Forcing::Sine { amp, lambda } => amp * (lambda * t).sin(),
         }
     }
+
+    /// dp/dt at t, N/s.
+    #[inline]
+    pub(crate) fn rate(&self, t: f64) -> f64 {
+        match *self {
+            Forcing::Ramp { slope, .. } => slope,
+            Forcing::Sine { amp, lambda } => amp * lambda * (lambda * t).cos(),
+        }
+    }
 }
 
 /// An under-damped linear oscillator `m ü + c u̇ + K u = …` with its derived constants.
@@ -99,6 +108,34 @@ impl Oscillator {
         }
     }
 
+    /// Bounds on |d⁴u/dt⁴| and |d⁴u̇/dt⁴| along `tr` (for the error of cubic Hermite
+    /// estimates, h⁴/384 times these): the free part's velocity is a damped sinusoid of
+    /// amplitude R = √(ẏ² + ((σ ẏ + ω² y)/ω_d)²) at t0, and each derivative multiplies its
+    /// amplitude by ω = √(σ² + ω_d²) (so ω³R and ω⁴R); a sine's particular part, of amplitude
+    /// U, adds λ⁴U and λ⁵U (a ramp's adds nothing).
+    pub(crate) fn fourth_derivative_bounds(&self, tr: &Trajectory<'_>) -> (f64, f64) {
+        let [y, yd] = tr.y0;
+        let q = (self.sigma * yd + self.w2 * y) / self.wd;
+        let r = (yd * yd + q * q).sqrt();
+        let w3r = self.w2 * self.w2.sqrt() * r;
+        let (pu, pv) = match tr.forcing {
+            Forcing::Ramp { .. } => (0.0, 0.0),
+            Forcing::Sine { amp, lambda } => {
+                let re = self.k - self.m * lambda * lambda;
+                let im = self.c * lambda;
+                let l4 = lambda * lambda * lambda * lambda;
+                let u = amp.abs() / (re * re + im * im).sqrt();
+                (l4 * u, l4 * lambda * u)
+            }
+        };
+        (w3r + pu, self.w2 * self.w2 * r + pv)
+    }
+
+    /// Half the damped period π/ω_d, s: the spacing of the acceleration's zeros in free motion.
+    pub(crate) fn half_period(&self) -> f64 {
+        std::f64::consts::PI / self.wd
+    }
+
     /// Acceleration of `m ü + c u̇ + K u = p + f0`.
     #[inline]
     pub(crate) fn accel(&self, p: f64, f0: f64, u: f64, v: f64) -> f64 {
@@ -140,6 +177,13 @@ impl<'a> Trajectory<'a> {
         (up, vp): (f64, f64),
     ) -> Self {
         Self { osc, forcing, f0, t0, y0: [u - up, v - vp] }
+    }
+
+    /// (ü, d³u/dt³) at t: the acceleration and its rate, for locating an extremum of u̇.
+    #[inline]
+    pub(crate) fn accel_and_jerk(&self, t: f64) -> (f64, f64) {
+        let (_, v, a) = self.state(t);
+        (a, (self.forcing.rate(t) - self.osc.c * a - self.osc.k * v) * self.osc.inv_m)
     }
 
     /// (u, u̇) at t, computing Φ(t − t0).

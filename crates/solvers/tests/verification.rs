@@ -793,3 +793,43 @@ fn cases_run_together_give_exactly_what_they_give_alone() {
         assert_eq!(steps.len(), 4, "the lanes should step differently: {steps:?}");
     }
 }
+
+#[test]
+fn the_exact_integrators_do_not_depend_on_their_grid_step_on_a_rough_record() {
+    // The grid step only decides where events are looked for; every event is located on the
+    // closed form, so any grid must give the same motion to round-off. On a rough record the
+    // velocity can turn through zero and back inside one step: with only the step ends to go
+    // by, a grid of a tenth of the period missed slip ends and yields (measured before the
+    // fix: peaks 1.4e-4 and dissipation 1.6e-4 off on the SYNTH3 stand-in record at
+    // T = 0.35 s, gamma2 = 2, tau = 0.02, against a fiftieth of the period).
+    let spec = motion::SyntheticSpec::preset_set().remove(2);
+    let rec = motion::synthesize(&spec).scale_to_pga(0.36, 9.81).expect("scales");
+    let g = GroundMotion::new(1.0, rec.dt_s, &rec.accel_mps2).expect("valid");
+    for (period, gamma2, tau) in
+        [(0.35274, 2.0, 0.02), (0.121, 1.5, 0.1), (0.1527, 2.0, 0.08), (1.0, 0.25, 0.02)]
+    {
+        let shortest = period / f64::sqrt(1.0 + gamma2);
+        let run = |fraction: f64| {
+            let case = Case {
+                frame: Frame::with_period(1.0, period, 0.05).expect("valid"),
+                damper: damper(DamperKind::ElastoPlastic, gamma2, tau * 9.81, 100.0),
+                excitation: Excitation::Ground(g),
+                t_end_s: g.duration(),
+                integrator: Integrator::Exact { max_step_s: Some(fraction * shortest) },
+            };
+            let (p, stats) = peak(&case);
+            (p.peak_disp, p.accumulated_slip, stats.energy.damper, stats.work.events)
+        };
+        let fine = run(0.02);
+        for fraction in [0.1, 0.25, 0.4] {
+            let coarse = run(fraction);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * a.abs().max(b.abs()).max(1e-12);
+            assert!(
+                close(coarse.0, fine.0) && close(coarse.1, fine.1) && close(coarse.2, fine.2),
+                "T {period} gamma2 {gamma2} tau {tau}, grid {fraction} of the period: \
+                 (peak, slip, dissipated, events) {coarse:?} vs {fine:?} on a fiftieth"
+            );
+            assert_eq!(coarse.3, fine.3, "T {period}: events");
+        }
+    }
+}

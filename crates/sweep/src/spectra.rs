@@ -1,11 +1,13 @@
 //! The response-spectrum study (Figs 8–11): peak |u| of the damped frame under each record,
 //! normalised by the bare frame's peak at the same period and ξ.
 //!
-//! The input is linear between the record's samples (the exact integrators follow it exactly);
-//! the integration grid is sub-stepped to at most `max_step_fraction` of the shortest period in
-//! play (T/√(1+γ²) for the staged models). With `peak = "continuous"` the peak is the maximum of
-//! the continuous solution: located exactly inside steps by the exact integrators, on the cubic
-//! Hermite interpolant by RODAS4 and RK4.
+//! The input is linear between the record's samples (the exact integrators follow it exactly,
+//! on a grid of a quarter of the shortest period in play, T/√(1+γ²), where they look for events:
+//! their results do not depend on it; RODAS4 ends a step on every sample). The bare frame's
+//! spectrum, the normaliser, is sub-stepped to at most `max_step_fraction` of the period (which
+//! matters only for `peak = "samples"`: PEER's convention is a tenth). With
+//! `peak = "continuous"` the peak is the maximum of the continuous solution: located exactly
+//! inside steps by the exact integrators, on the cubic Hermite interpolant by RODAS4 and RK4.
 
 use crate::par::{SweepReport, par_map_grouped};
 use crate::studies::{damper_at, slip_tolerance};
@@ -105,15 +107,13 @@ pub fn spectra(
         let frame = Frame::with_period(physics.mass_kg, period, physics.xi).map_err(|e| e.to_string())?;
         let damper = damper_at(physics, c.model, c.gamma2, c.tau);
         let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
-        let shortest = if c.model.has_staging() { period / (1.0 + c.gamma2).sqrt() } else { period };
-        let integrator = match c.integrator {
-            Integrator::Exact { max_step_s: None } => {
-                Integrator::Exact { max_step_s: Some(plan.max_step_fraction * shortest) }
-            }
-            other => other,
+        let case = Case {
+            frame,
+            damper,
+            excitation: Excitation::Ground(g),
+            t_end_s: g.duration(),
+            integrator: c.integrator,
         };
-        let case =
-            Case { frame, damper, excitation: Excitation::Ground(g), t_end_s: g.duration(), integrator };
         Ok((case, PeakSink::new(damper.slip_force_n, slip_tolerance(c.model))))
     };
     let row = |c: &SpecCase, peaks: &PeakSink, stats: RunStats| {

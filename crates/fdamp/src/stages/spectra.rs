@@ -86,7 +86,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         notes,
         summary: json!({ "cases": report.cases, "failures": report.failures.len(), "wall_s": report.wall_s,
                          "cases_per_s": report.cases as f64 / report.wall_s.max(1e-9),
-                         "records": recs.names, "input": "linear between samples; grid sub-stepped to <= max_step_fraction x shortest period",
+                         "records": recs.names, "input": "linear between samples; bare spectrum sub-stepped to <= max_step_fraction x period; exact integrators on a grid of a quarter of the shortest period (results independent of it)",
                          "peak_reading": peak }),
     })
 }
