@@ -264,7 +264,7 @@ impl<const N: usize> Controller<N> {
         let e = e.max(1e-10);
         // e^(−1/q); the common orders without `powf` (a measurable share of a cheap step)
         let root = match self.order {
-            4 => 1.0 / e.sqrt().sqrt(),
+            4 => inverse_fourth_root_approx(e),
             3 => 1.0 / cbrt_approx(e),
             5 => 1.0 / fifth_root_approx(e),
             _ => e.powf(-self.inv_order),
@@ -302,6 +302,16 @@ impl<const N: usize> Controller<N> {
 fn cbrt_approx(x: f64) -> f64 {
     let y = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
     (2.0 * y + x / (y * y)) * (1.0 / 3.0)
+}
+
+/// x^(−1/4) for `x > 0` to 0.3 % (relative), for the order-4 methods' step-size factor: two
+/// square roots and a division sat on the step's critical path (5 % of a spectrum run's
+/// samples). A guess from a quarter of the exponent bits, then one Newton step.
+#[inline]
+fn inverse_fourth_root_approx(x: f64) -> f64 {
+    let y = f64::from_bits(0x4fea_ef26_ce91_4000 - x.to_bits() / 4);
+    let y2 = y * y;
+    y * (1.25 - 0.25 * x * y2 * y2)
 }
 
 /// Fifth root of `x > 0` to 0.4 % (relative), for DOPRI5's step-size factor (`powf` was 6 % of
@@ -1209,6 +1219,17 @@ mod tests {
         let rho = super::spectral_radius(&jac, &[1.0, 2.0, 0.5]);
         assert!((rho / 5e4 - 1.0).abs() < 0.2, "{rho}");
         assert_eq!(super::spectral_radius(&[[0.0; 2]; 2], &[1.0, 1.0]), 0.0);
+    }
+
+    #[test]
+    fn the_approximate_inverse_fourth_root_is_good_to_a_third_of_a_percent() {
+        let mut worst: f64 = 0.0;
+        let mut x = 1e-10;
+        while x < 1e10 {
+            worst = worst.max((super::inverse_fourth_root_approx(x) * x.sqrt().sqrt() - 1.0).abs());
+            x *= 1.0173;
+        }
+        assert!(worst < 3.1e-3, "worst relative error {worst:e}");
     }
 
     #[test]
