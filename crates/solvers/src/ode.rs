@@ -246,7 +246,7 @@ impl<const N: usize> Controller<N> {
     fn norm(&self, y: &[f64; N], y1: &[f64; N], err: &[f64; N]) -> f64 {
         let mut s = 0.0;
         for i in 0..N {
-            let sc = self.cfg.rtol * y[i].abs().max(y1[i].abs()).max(self.reference[i]);
+            let sc = self.cfg.rtol * larger(larger(y[i].abs(), y1[i].abs()), self.reference[i]);
             let e = err[i] / sc;
             s += e * e;
         }
@@ -255,7 +255,7 @@ impl<const N: usize> Controller<N> {
 
     fn accept(&mut self, y1: &[f64; N]) {
         for i in 0..N {
-            self.reference[i] = self.reference[i].max(y1[i].abs());
+            self.reference[i] = larger(self.reference[i], y1[i].abs());
         }
     }
 
@@ -302,6 +302,13 @@ impl<const N: usize> Controller<N> {
 fn cbrt_approx(x: f64) -> f64 {
     let y = f64::from_bits(x.to_bits() / 3 + 0x2a9f_7893_782d_a1ce);
     (2.0 * y + x / (y * y)) * (1.0 / 3.0)
+}
+
+/// The larger of `a` and `b` by one comparison (`f64::max` also sorts out NaNs, which costs
+/// instructions on every step; the states here are finite, checked before they are used).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
 }
 
 /// x^(−1/4) for `x > 0` to 0.3 % (relative), for the order-4 methods' step-size factor: two
