@@ -162,12 +162,14 @@ impl<'a> Trajectory<'a> {
         (u, v, self.osc.accel(self.forcing.value(t), self.f0, u, v))
     }
 
+    #[inline]
     pub(crate) fn start(osc: &'a Oscillator, forcing: Forcing, f0: f64, t0: f64, u: f64, v: f64) -> Self {
         Self::start_from(osc, forcing, f0, t0, (u, v), osc.particular(&forcing, f0, t0))
     }
 
     /// As [`Trajectory::start`], given the particular solution at `t0` (known from the step
     /// before when it ended there with the same oscillator, forcing and offset).
+    #[inline]
     pub(crate) fn start_from(
         osc: &'a Oscillator,
         forcing: Forcing,
