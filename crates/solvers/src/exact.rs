@@ -184,6 +184,7 @@ fn leave_zero(g: &impl Fn(f64) -> f64, t: f64, tau: f64, want_positive: bool) ->
 impl Driver<'_> {
     /// Φ(τ) of the current phase's oscillator, from the cache when τ is the cached step to
     /// within 1e-13 relative (a time shift of that size is below the results' round-off).
+    #[inline]
     fn free(&mut self, tau: f64) -> [[f64; 2]; 2] {
         let slot = usize::from(self.phase != Phase::Elastic);
         let (h, phi) = self.cache[slot];
@@ -267,6 +268,7 @@ impl Driver<'_> {
 
     /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy.
     /// `p0`, `p1`: the forcing at the two ends.
+    #[inline]
     fn advance(&mut self, tr: &Trajectory<'_>, (t1, u1, v1): (f64, f64, f64), (p0, p1): (f64, f64)) {
         let (osc, f0) = (self.osc(), self.offset());
         let h = t1 - self.t;
@@ -370,6 +372,7 @@ impl Driver<'_> {
     /// damped sinusoid, so ü has at most one zero there, and u̇ dips only if ü changes sign;
     /// the cubic Hermite estimate of u̇'s extremum, off by at most h⁴/384 · max|d⁴u̇/dt⁴|, rules
     /// the dip out cheaply on most such steps; otherwise the extremum is located (ü = 0).
+    #[inline]
     fn velocity_dip(
         &mut self,
         tr: &Trajectory<'_>,
