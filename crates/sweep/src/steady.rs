@@ -11,9 +11,10 @@
 //! that no longer shrink count as integration noise and pass when below `rel_tol`/10; changes
 //! that shrink with ratios that disagree pass as noise only when below `rel_tol`/10 and below
 //! `rel_tol` over the whole baseline (round-off on an envelope at its limit, not a faster mode
-//! still dying out); changes at round-off (≤ 1e-12) pass whatever came before them (far
-//! below resonance the start-up transient is gone in a few cycles, and the noise that follows
-//! has random ratios). After `max_cycles` cycles the result is marked unconverged.
+//! still dying out); changes at round-off (≤ 1e-12) pass whatever came before them, and three
+//! of them in a row are enough (far below resonance the start-up transient is gone in a few
+//! cycles, and the noise that follows has random ratios). After `max_cycles` cycles the result
+//! is marked unconverged.
 //!
 //! Why the tail and not the change alone: a start-up offset of the regularised slider creeps
 //! away with the Maxwell time constant (2αf_s/π)(1/k_b + 1/k), hundreds of forcing cycles at
@@ -100,6 +101,8 @@ struct CycleSink {
     changes: Vec<f64>,
     /// consecutive tests passed
     passes: u32,
+    /// consecutive tests whose change was round-off
+    round_off_passes: u32,
     current: usize,
     cur_max: f64,
     cur_min: f64,
@@ -123,6 +126,7 @@ impl CycleSink {
             jumps: 0,
             changes: Vec::new(),
             passes: 0,
+            round_off_passes: 0,
             current: 0,
             cur_max: f64::MIN,
             cur_min: f64::MAX,
@@ -188,10 +192,14 @@ impl CycleSink {
                         }
                     });
             self.passes = if pass { self.passes + 1 } else { 0 };
+            let round_off = change <= ROUND_OFF.min(0.1 * tol);
+            self.round_off_passes = if round_off { self.round_off_passes + 1 } else { 0 };
             // six consecutive tests: a change passing through zero, or the beat of a decaying
             // free vibration, passes a test or three, not six (measured: with three, a row
-            // stopped 2e-5 short of its limit after an extrapolation)
-            self.converged = self.passes >= 6;
+            // stopped 2e-5 short of its limit after an extrapolation); but three changes in a
+            // row at round-off are no such coincidence (far below resonance the transient is
+            // gone in a few cycles, and the other three cycles cost a third of such a row)
+            self.converged = self.passes >= 6 || self.round_off_passes >= 3;
         }
     }
 
@@ -275,6 +283,7 @@ impl CycleSink {
         self.cycle_force.clear();
         self.changes.clear();
         self.passes = 0;
+        self.round_off_passes = 0;
         self.cur_max = y[0];
         self.cur_min = y[0];
         self.cur_force = 0.0;
@@ -656,9 +665,10 @@ mod tests {
             },
             1000,
         );
-        // the transient is round-off from the 11th cycle: six passes from there (a cycle closes
-        // when the next one's first point arrives); without the round-off branch, 22
-        assert!(sink.converged && n <= 17, "{n} cycles");
+        // the transient is round-off from the 11th cycle: three round-off passes from there (a
+        // cycle closes when the next one's first point arrives); without the round-off
+        // branch, 22
+        assert!(sink.converged && n <= 14, "{n} cycles");
     }
 
     #[test]
@@ -682,8 +692,8 @@ mod tests {
         };
         let s = run(1e-6, 1e-6 / 3.0, true);
         let tight = run(1e-9, 1e-10, false);
-        // 13 cycles (without the round-off branch: 30)
-        assert!(s.converged && s.cycles <= 16, "{} cycles", s.cycles);
+        // 10 cycles (without the round-off branch: 30)
+        assert!(s.converged && s.cycles <= 11, "{} cycles", s.cycles);
         let err = (s.amplitude_m / tight.amplitude_m - 1.0).abs();
         assert!(err < 1e-6, "{} vs {}: {err:e}", s.amplitude_m, tight.amplitude_m);
     }
