@@ -33,8 +33,10 @@
 //! jumps to the fixed point x* = x_n + M (I − M)⁻¹ (x_n − x_{n−1}), and goes on from there. Only
 //! the cycles after the last jump count for the steady-state test, so the reported envelope is
 //! always simulated, never extrapolated. A jump needs the fits on the earlier and on the later
-//! half of the differences to agree to 2 % of the jump (the map is linear over the window), the
-//! slider below half its slip force throughout (the near-linear regime), a jump at most 1000
+//! half of the differences to agree to 2 % of the jump (the map is linear over the window), for
+//! elasto_plastic the slider below half its slip force throughout (its cycle map switches
+//! formula at a slip; the regularised sliders' maps are smooth, and jumping while they slip cut
+//! friction_only's cycles by half, measured, every row still within 7e-6), a jump at most 1000
 //! times the last change, and a drift still to come above `rel_tol`; at most 8 a run.
 //! Directions the differences do not excite (below 1e-5 of the dominant one) are left out of
 //! the fit, not regularised: a ridge would bias a slow eigenvalue μ, and the jump moves by
@@ -95,6 +97,8 @@ struct CycleSink {
     state_scale: Vec3,
     last_sample: usize,
     slip_force: f64,
+    /// may a jump be made while the slider is near its slip force? (smooth models only)
+    jump_while_slipping: bool,
     jumps: u32,
     /// change between the last window and the one before, relative, at each completed cycle
     /// from the first test on
@@ -123,6 +127,7 @@ impl CycleSink {
             state_scale: [0.0; DIMS],
             last_sample: 0,
             slip_force,
+            jump_while_slipping: false,
             jumps: 0,
             changes: Vec::new(),
             passes: 0,
@@ -252,12 +257,16 @@ impl CycleSink {
         {
             return false;
         }
-        // only in the near-linear regime: the slider well below its slip force throughout
+        // only where the cycle map is smooth: the regularised sliders' everywhere (the fits'
+        // agreement keeps the jump in the map's linear range), elasto_plastic's with the slider
+        // well below its slip force throughout (a slip is a switch of the map's formula: jumps
+        // made across one were measured 3.6e-3 off)
         let nf = self.cycle_force.len();
-        if self.cycle_force[nf - FIT_SAMPLES..]
-            .iter()
-            .chain([&self.cur_force])
-            .any(|&f| !(f < 0.5 * self.slip_force))
+        if !self.jump_while_slipping
+            && self.cycle_force[nf - FIT_SAMPLES..]
+                .iter()
+                .chain([&self.cur_force])
+                .any(|&f| !(f < 0.5 * self.slip_force))
         {
             return false;
         }
@@ -508,6 +517,7 @@ pub fn steady_state(case: &Case<'_>, plan: &SteadyPlan, slip_tol: f64) -> Result
     };
     let period = h.period();
     let mut sink = CycleSink::new(period, *plan, case.damper.slip_force_n, slip_tol);
+    sink.jump_while_slipping = case.damper.kind.is_regularised();
     let run = Case {
         t_end_s: plan.max_cycles as f64 * period,
         excitation: Excitation::Harmonic(h.with_step_grid(GRID_PER_CYCLE)),
@@ -696,6 +706,36 @@ mod tests {
         assert!(s.converged && s.cycles <= 11, "{} cycles", s.cycles);
         let err = (s.amplitude_m / tight.amplitude_m - 1.0).abs();
         assert!(err < 1e-6, "{} vs {}: {err:e}", s.amplitude_m, tight.amplitude_m);
+    }
+
+    #[test]
+    fn a_regularised_slider_near_its_slip_force_may_jump() {
+        // friction_only far above resonance: the slider's force stays above half its slip
+        // force, and without jumps the slow approach took 838 cycles; its cycle map is smooth,
+        // so the fit may be used there (not so elasto_plastic's, which switches at a slip)
+        let run = |rel_tol: f64, rtol: f64, extrapolate: bool| {
+            let plan =
+                SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 20_000, extrapolate };
+            let case = Case {
+                frame: Frame::new(1.0, 10.0 / 10.0, 0.05).expect("valid"),
+                damper: DamperSpec {
+                    kind: models::DamperKind::FrictionOnly,
+                    gamma2: 1.0,
+                    slip_force_n: 0.14 * 9.81,
+                    alpha_s_per_m: 100.0,
+                },
+                excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
+                t_end_s: 1.0,
+                integrator: Integrator::Auto { rtol },
+            };
+            steady_state(&case, &plan, 0.05).expect("runs")
+        };
+        let s = run(1e-6, 1e-7, true);
+        let tight = run(1e-9, 1e-10, false);
+        assert!(s.max_damper_force_n > 0.5 * 0.14 * 9.81, "the case should be near its slip force");
+        assert!(s.converged && s.cycles < 100 && s.jumps >= 1, "{} cycles, {} jumps", s.cycles, s.jumps);
+        let err = (s.amplitude_m / tight.amplitude_m - 1.0).abs();
+        assert!(err < 1e-6, "{} vs {} ({} cycles): {err:e}", s.amplitude_m, tight.amplitude_m, tight.cycles);
     }
 
     #[test]
