@@ -644,14 +644,19 @@ mod tests {
         }
     }
 
+    /// A uniform number in [0, 1) from a linear congruential generator's state.
+    fn uniform(x: &mut u64) -> f64 {
+        *x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*x >> 11) as f64 / (1u64 << 53) as f64
+    }
+
     #[test]
     fn an_envelope_that_only_jitters_below_the_tolerance_passes() {
         // integration noise of 2e-8 (relative) on a settled envelope: no trend to extrapolate
         let mut x: u64 = 12345;
         let (sink, n) = settle(
             |_| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                let jitter = ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 4e-8;
+                let jitter = (uniform(&mut x) - 0.5) * 4e-8;
                 (1.0 + jitter, 1.0 - jitter)
             },
             10_000,
@@ -668,9 +673,7 @@ mod tests {
         let mut x: u64 = 987;
         let (sink, n) = settle(
             |n| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                let noise = ((x >> 11) as f64 / (1u64 << 53) as f64) * 2e-15;
-                let v = 1.0 + 1e-3 * 0.01f64.powi(n) + noise;
+                let v = 1.0 + 1e-3 * 0.01f64.powi(n) + uniform(&mut x) * 2e-15;
                 (v, v)
             },
             1000,
@@ -681,27 +684,31 @@ mod tests {
         assert!(sink.converged && n <= 14, "{n} cycles");
     }
 
+    /// The steady state of one frequency-response row (λ = 10 rad/s, A = 1 N, ξ = 0.05,
+    /// α = 100 s/m, `auto` at `rtol`), with the stopping rule at `rel_tol`.
+    fn row(
+        kind: models::DamperKind,
+        (beta, tau): (f64, f64),
+        rel_tol: f64,
+        rtol: f64,
+        extrapolate: bool,
+    ) -> Steady {
+        let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 20_000, extrapolate };
+        let case = Case {
+            frame: Frame::new(1.0, 10.0 / beta, 0.05).expect("valid"),
+            damper: DamperSpec { kind, gamma2: 1.0, slip_force_n: tau * 9.81, alpha_s_per_m: 100.0 },
+            excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
+            t_end_s: 1.0,
+            integrator: Integrator::Auto { rtol },
+        };
+        steady_state(&case, &plan, 0.05).expect("runs")
+    }
+
     #[test]
     fn a_row_far_below_resonance_stops_soon_and_on_its_limit() {
-        let run = |rel_tol: f64, rtol: f64, extrapolate: bool| {
-            let plan =
-                SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 10_000, extrapolate };
-            let case = Case {
-                frame: Frame::new(1.0, 10.0 / 0.1, 0.05).expect("valid"),
-                damper: DamperSpec {
-                    kind: models::DamperKind::DamperAssembly,
-                    gamma2: 1.0,
-                    slip_force_n: 0.08 * 9.81,
-                    alpha_s_per_m: 100.0,
-                },
-                excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
-                t_end_s: 1.0,
-                integrator: Integrator::Auto { rtol },
-            };
-            steady_state(&case, &plan, 0.05).expect("runs")
-        };
-        let s = run(1e-6, 1e-6 / 3.0, true);
-        let tight = run(1e-9, 1e-10, false);
+        let kind = models::DamperKind::DamperAssembly;
+        let s = row(kind, (0.1, 0.08), 1e-6, 1e-6 / 3.0, true);
+        let tight = row(kind, (0.1, 0.08), 1e-9, 1e-10, false);
         // 10 cycles (without the round-off branch: 30)
         assert!(s.converged && s.cycles <= 11, "{} cycles", s.cycles);
         let err = (s.amplitude_m / tight.amplitude_m - 1.0).abs();
@@ -713,25 +720,9 @@ mod tests {
         // friction_only far above resonance: the slider's force stays above half its slip
         // force, and without jumps the slow approach took 838 cycles; its cycle map is smooth,
         // so the fit may be used there (not so elasto_plastic's, which switches at a slip)
-        let run = |rel_tol: f64, rtol: f64, extrapolate: bool| {
-            let plan =
-                SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 20_000, extrapolate };
-            let case = Case {
-                frame: Frame::new(1.0, 10.0 / 10.0, 0.05).expect("valid"),
-                damper: DamperSpec {
-                    kind: models::DamperKind::FrictionOnly,
-                    gamma2: 1.0,
-                    slip_force_n: 0.14 * 9.81,
-                    alpha_s_per_m: 100.0,
-                },
-                excitation: Excitation::Harmonic(Harmonic::new(1.0, 10.0).expect("valid")),
-                t_end_s: 1.0,
-                integrator: Integrator::Auto { rtol },
-            };
-            steady_state(&case, &plan, 0.05).expect("runs")
-        };
-        let s = run(1e-6, 1e-7, true);
-        let tight = run(1e-9, 1e-10, false);
+        let kind = models::DamperKind::FrictionOnly;
+        let s = row(kind, (10.0, 0.14), 1e-6, 1e-7, true);
+        let tight = row(kind, (10.0, 0.14), 1e-9, 1e-10, false);
         assert!(s.max_damper_force_n > 0.5 * 0.14 * 9.81, "the case should be near its slip force");
         assert!(s.converged && s.cycles < 100 && s.jumps >= 1, "{} cycles, {} jumps", s.cycles, s.jumps);
         let err = (s.amplitude_m / tight.amplitude_m - 1.0).abs();
