@@ -729,18 +729,16 @@ mod tests {
         assert!(err < 1e-6, "{} vs {} ({} cycles): {err:e}", s.amplitude_m, tight.amplitude_m, tight.cycles);
     }
 
+    /// The stopping rule for the synthetic cycle maps: tight, extrapolating.
+    fn map_plan() -> SteadyPlan {
+        SteadyPlan { rel_tol: 1e-8, window_cycles: 3, min_cycles: 10, max_cycles: 100_000, extrapolate: true }
+    }
+
     #[test]
     fn extrapolation_lands_on_the_fixed_point_of_a_linear_cycle_map() {
         // cycle-end states of a linear map with a slow mode (0.995 a cycle) and a fast one
         // (0.7): x_{n+1} − x* = M (x_n − x*). The envelope follows u = x[0].
-        let plan = SteadyPlan {
-            rel_tol: 1e-8,
-            window_cycles: 3,
-            min_cycles: 10,
-            max_cycles: 100_000,
-            extrapolate: true,
-        };
-        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+        let mut sink = CycleSink::new(1.0, map_plan(), 1.0, 1e-9);
         let fixed = [0.8, -0.1, 0.02];
         let (slow, fast) = ([1.0, 0.3, -0.2], [0.2, -1.0, 0.5]);
         let (mut a, mut b) = (0.05, 0.05); // offsets along the two modes
@@ -807,14 +805,7 @@ mod tests {
             let (c, s) = (rho * phi.cos(), rho * phi.sin());
             [c * z[0] - s * z[1], s * z[0] + c * z[1], slow * z[2]]
         };
-        let plan = SteadyPlan {
-            rel_tol: 1e-8,
-            window_cycles: 3,
-            min_cycles: 10,
-            max_cycles: 100_000,
-            extrapolate: true,
-        };
-        let mut sink = CycleSink::new(1.0, plan, 1.0, 1e-9);
+        let mut sink = CycleSink::new(1.0, map_plan(), 1.0, 1e-9);
         let mut z = [3e-3, 0.0, 1e-3];
         let mut last = None;
         let mut n = 0;
