@@ -45,7 +45,8 @@
 //!
 //! Measured 2026-12-12 on the full paper grid against a run with rel_tol 1e-8, no extrapolation
 //! and rtol 1e-9: every converged row within 4e-6 (damper_assembly), 7e-7 (elasto_plastic),
-//! 7e-6 (friction_only), with 1.12 M cycles integrated (1.22 M before the round-off branch; the earlier one-mode
+//! 7e-6 (friction_only), with 0.81 M cycles integrated (1.22 M before the round-off branch and the jumps while a
+//! regularised slider slips; the earlier one-mode
 //! extrapolation, which needed 90 cycles of one real mode: 3.54 M; the old change-only test:
 //! 1 669 damper_assembly rows off by more than 1e-5, up to 3.5e-3).
 
