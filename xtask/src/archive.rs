@@ -12,9 +12,12 @@ fn output(cmd: &str, args: &[&str], dir: &std::path::Path) -> Option<String> {
 
 pub fn create_archive(ctx: &Context) -> anyhow::Result<()> {
     let plan = ctx.plan()?;
-    let rev = output("git", &["rev-parse", "HEAD"], &ctx.root).unwrap_or_else(|| "unknown".into());
-    let dirty = output("git", &["status", "--porcelain"], &ctx.root).is_some_and(|s| !s.is_empty());
-    let short: String = rev.chars().take(10).collect();
+    let git = pipeline::workspace::git_revision(Some(&ctx.root));
+    let dirty = git.dirty();
+    let (rev, short) = match &git {
+        pipeline::workspace::GitRevision::Known { rev, .. } => (rev.clone(), rev.chars().take(10).collect()),
+        unknown => (unknown.to_string(), "unknown".to_string()),
+    };
     let manifest = ArchiveManifest {
         created_utc: pipeline::time::now_utc(),
         git_revision: rev,

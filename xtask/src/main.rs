@@ -30,6 +30,10 @@ struct Cli {
     /// Where stage outputs go.
     #[arg(long, global = true, default_value = "results")]
     results: PathBuf,
+    /// The fdamp workspace (default: the one `cargo` runs in, else the nearest above the
+    /// current directory).
+    #[arg(long, global = true)]
+    workspace: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -70,7 +74,13 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let ctx = orchestrate::Context::new(cli.config, cli.results);
+    let ctx = match orchestrate::Context::new(cli.config, cli.results, cli.workspace.as_deref()) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            return ExitCode::FAILURE;
+        }
+    };
     let result = match cli.command {
         Command::Reproduce { force } => ctx.reproduce(force),
         Command::Stage { name, force } => ctx.stage(&name, force),

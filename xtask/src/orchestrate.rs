@@ -3,8 +3,7 @@
 
 use anyhow::{Context as _, bail};
 use pipeline::orchestrate::{run_stages, with_upstream};
-use pipeline::status::{Freshness, StageState, freshness};
-use pipeline::{Plan, Stage};
+use pipeline::{CodeSource, Plan, Stage};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
@@ -13,13 +12,25 @@ use std::time::Instant;
 pub struct Context {
     pub config: PathBuf,
     pub results: PathBuf,
+    /// The workspace, found at run time (`pipeline::workspace::locate`).
     pub root: PathBuf,
 }
 
 impl Context {
-    pub fn new(config: PathBuf, results: PathBuf) -> Self {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        Self { config, results, root }
+    /// The workspace is `explicit`, else the one `cargo run` names in `CARGO_MANIFEST_DIR` (the
+    /// `cargo xtask` alias runs through it), else the nearest above the current directory.
+    pub fn new(config: PathBuf, results: PathBuf, explicit: Option<&Path>) -> anyhow::Result<Self> {
+        let root = pipeline::workspace::locate(explicit, &[])?.context(
+            "no fdamp workspace here: run `cargo xtask` inside a clone (a directory whose Cargo.toml has \
+             [workspace] and crates/fdamp/), or pass --workspace DIR",
+        )?;
+        Ok(Self { config, results, root })
+    }
+
+    /// The source tree of the workspace, for the stages' code hashes.
+    pub fn code(&self) -> anyhow::Result<CodeSource> {
+        CodeSource::from_tree(&self.root)
+            .with_context(|| format!("reading the source under {}", self.root.display()))
     }
 
     pub fn plan(&self) -> anyhow::Result<Plan> {
@@ -34,7 +45,7 @@ impl Context {
             .current_dir(&self.root)
             .args(["build", "--release", "--quiet", "--package", "fdamp", "--bin", "fdamp"])
             .status()
-            .context("running cargo build")?;
+            .with_context(|| format!("running cargo build in {}", self.root.display()))?;
         if !status.success() {
             bail!("building fdamp failed");
         }
@@ -61,6 +72,8 @@ impl Context {
                 .arg(&self.config)
                 .arg("--results")
                 .arg(&self.results)
+                .arg("--workspace")
+                .arg(&self.root)
                 .status()
                 .map_err(|e| format!("running {}: {e}", fdamp.display()))?;
             if !status.success() {
@@ -69,10 +82,9 @@ impl Context {
             eprintln!("xtask: {stage:<18} done in {:.1} s", t.elapsed().as_secs_f64());
             Ok(())
         };
-        run_stages(&plan, &self.results, &self.root, stages, force, &mut runner, &mut |l| {
-            eprintln!("xtask: {l}")
-        })
-        .map_err(anyhow::Error::msg)?;
+        let code = self.code()?;
+        run_stages(&plan, &self.results, &code, stages, force, &mut runner, &mut |l| eprintln!("xtask: {l}"))
+            .map_err(anyhow::Error::msg)?;
         eprintln!(
             "xtask: finished in {:.1} s; results in {}",
             t0.elapsed().as_secs_f64(),
@@ -92,15 +104,15 @@ impl Context {
         self.run(&with_upstream(&[stage]), forced)
     }
 
+    /// What `reproduce` would run, and why: each stage fresh, dirty with its reason, or waiting
+    /// on upstream stages that will run.
     pub fn status(&self) -> anyhow::Result<()> {
         let plan = self.plan()?;
-        for stage in Stage::ALL {
-            let st = StageState::current(&plan, &self.results, stage, &self.root)
-                .with_context(|| format!("stage {stage}: reading inputs"))?;
-            match freshness(&self.results, stage, &st) {
-                Freshness::Fresh => println!("{stage:<18} fresh"),
-                Freshness::Dirty(why) => println!("{stage:<18} dirty: {why}"),
-            }
+        let pending = pipeline::status::pending(&plan, &self.results, &Stage::ALL, &self.code()?)
+            .map_err(|(stage, e)| anyhow::anyhow!("stage {stage}: {e}"))?;
+        println!("workspace {}; results {}", self.root.display(), self.results.display());
+        for (stage, p) in pending {
+            println!("{stage:<18} {p}");
         }
         Ok(())
     }

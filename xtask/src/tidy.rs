@@ -5,8 +5,10 @@
 mod tests {
     use std::path::{Path, PathBuf};
 
+    /// The workspace, from the environment `cargo test` runs the test in (never baked in).
     fn root() -> PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+        let dir = std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo test sets CARGO_MANIFEST_DIR");
+        PathBuf::from(dir).join("..")
     }
 
     fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {

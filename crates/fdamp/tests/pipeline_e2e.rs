@@ -8,8 +8,10 @@ use pipeline::{Plan, Stage};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The workspace, from the environment `cargo test` runs the test in (never baked in).
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    let dir = std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo test sets CARGO_MANIFEST_DIR");
+    PathBuf::from(dir).join("../..")
 }
 
 struct Study {
@@ -82,7 +84,8 @@ fn fdamp(s: &Study, stage: Stage, env: &[(&str, &str)]) -> Result<(), String> {
 fn reproduce(s: &Study) -> Vec<Stage> {
     let plan = Plan::load(&s.config).expect("config");
     let mut runner = |st: Stage| fdamp(s, st, &[]);
-    let actions = run_stages(&plan, &s.results, &root(), &Stage::ALL, &[], &mut runner, &mut |_| {})
+    let code = pipeline::CodeSource::from_tree(&root()).expect("source tree");
+    let actions = run_stages(&plan, &s.results, &code, &Stage::ALL, &[], &mut runner, &mut |_| {})
         .unwrap_or_else(|e| panic!("{e}"));
     actions.into_iter().filter(|(_, a)| matches!(a, Action::Ran(_))).map(|(st, _)| st).collect()
 }
@@ -156,6 +159,19 @@ fn the_study_runs_and_reruns_only_what_changed() {
     std::fs::write(&s.config, format!("# an edited comment\n{text}")).expect("write");
     assert!(reproduce(&s).is_empty(), "comments are not parameters");
     std::fs::write(&s.config, text.replace("tau = [0.04, 3.0]", "tau = [0.05, 3.0]")).expect("write");
+    // status says what reproduce will do: spectra runs for its own reason, report waits on it
+    let plan = Plan::load(&s.config).expect("config");
+    let code = pipeline::CodeSource::from_tree(&root()).expect("source tree");
+    let pending = pipeline::status::pending(&plan, &s.results, &Stage::ALL, &code).expect("status");
+    let shown: Vec<String> = pending.iter().map(|(st, p)| format!("{st} {p}")).collect();
+    use pipeline::status::{Dirty, Pending};
+    assert_eq!(pending[0].1, Pending::Fresh, "{shown:?}");
+    assert!(
+        matches!(&pending[3].1, Pending::Dirty(Dirty::ParamsChanged(k)) if k == &["spectra.tau"]),
+        "{shown:?}"
+    );
+    assert_eq!(pending[4].1, Pending::WaitsOn(vec![Stage::Spectra]), "{shown:?}");
+    assert!(shown[4].contains("waits on spectra"), "{shown:?}");
     assert_eq!(reproduce(&s), vec![Stage::Spectra, Stage::Report], "a [spectra] value");
     write_record(&s.base.join("gm/B.AT2"), 3, 0.2);
     assert_eq!(reproduce(&s), vec![Stage::Motions, Stage::Spectra, Stage::Report], "an input record");

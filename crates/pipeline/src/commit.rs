@@ -100,6 +100,7 @@ mod tests {
             outputs_digest: String::new(),
             synthetic: false,
             fdamp_version: "0".into(),
+            git_revision: "unknown: test".into(),
             started_utc: "now".into(),
             wall_s: 0.0,
             notes: vec![],

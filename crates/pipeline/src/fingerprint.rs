@@ -58,24 +58,109 @@ impl Fingerprinter {
     }
 }
 
-/// Hash of the source that computes `stage`: every file under [`Stage::code_paths`] (recursively,
-/// in sorted order, by path relative to `root` and contents). Missing paths hash as missing.
-pub fn code_hash(root: &Path, stage: Stage) -> std::io::Result<String> {
+/// One source file of the workspace: its path relative to the workspace root (`/`-separated)
+/// and the SHA-256 of its contents.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct SourceFile {
+    /// `crates/solvers/src/exact.rs`.
+    pub path: String,
+    /// SHA-256 of the contents, hex.
+    pub sha256: String,
+}
+
+/// A code path a stage names that the source does not have.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "stage {stage}: its code path {path} is not in {source_of} (is this an fdamp workspace of the same \
+     version? the list is Stage::code_paths in crates/pipeline/src/stage.rs)"
+)]
+pub struct MissingCodePath {
+    /// The stage.
+    pub stage: Stage,
+    /// The path it names.
+    pub path: &'static str,
+    /// Where it was looked for (a workspace, or "the code this binary was built from").
+    pub source_of: String,
+}
+
+/// The source files a code hash can cover, read from a workspace: `Cargo.lock` and every file
+/// under `crates/*/src`, sorted by path. `fdamp`'s build script embeds the same list, made the
+/// same way, for the code it is built from (`crates/fdamp/build.rs`; a test holds the two equal).
+pub fn source_files(root: &Path) -> std::io::Result<Vec<SourceFile>> {
+    let mut files = Vec::new();
+    let lock = root.join("Cargo.lock");
+    if lock.is_file() {
+        files.push(lock);
+    }
+    let crates = root.join("crates");
+    if crates.is_dir() {
+        for e in std::fs::read_dir(&crates)? {
+            collect(&e?.path().join("src"), &mut files)?;
+        }
+    }
+    let mut out = Vec::with_capacity(files.len());
+    for f in files {
+        let rel = f.strip_prefix(root).unwrap_or(&f);
+        let path = rel.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/");
+        out.push(SourceFile { path, sha256: sha256_file(&f)? });
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Hash of the source that computes `stage`: every file of `files` under one of
+/// [`Stage::code_paths`] (path and content hash, in sorted order). A code path with no file
+/// is an error naming it; `source_of` says where the files came from, for that message.
+pub fn code_hash(stage: Stage, files: &[SourceFile], source_of: &str) -> Result<String, MissingCodePath> {
     let mut fp = Fingerprinter::new();
     for rel in stage.code_paths() {
-        let path = root.join(rel);
-        let mut files = Vec::new();
-        collect(&path, &mut files)?;
-        if files.is_empty() {
-            fp.add(rel, b"<missing>");
+        let under = |f: &&SourceFile| {
+            f.path == rel || (f.path.starts_with(rel) && f.path.as_bytes().get(rel.len()) == Some(&b'/'))
+        };
+        let mut any = false;
+        for f in files.iter().filter(under) {
+            fp.add(&f.path, f.sha256.as_bytes());
+            any = true;
         }
-        files.sort();
-        for f in files {
-            let name = f.strip_prefix(root).unwrap_or(&f).to_string_lossy().replace('\\', "/");
-            fp.add(&name, &std::fs::read(&f)?);
+        if !any {
+            return Err(MissingCodePath { stage, path: rel, source_of: source_of.into() });
         }
     }
     Ok(fp.finish())
+}
+
+/// The source a code hash is computed over: a workspace's tree, or the code a binary was built
+/// from (embedded by its build script).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CodeSource {
+    /// The files, sorted by path.
+    pub files: Vec<SourceFile>,
+    /// Where they come from, for messages ("the workspace at /w").
+    pub described_as: String,
+}
+
+impl CodeSource {
+    /// The tree of the workspace at `root`.
+    pub fn from_tree(root: &Path) -> std::io::Result<Self> {
+        Ok(Self { files: source_files(root)?, described_as: format!("the workspace at {}", root.display()) })
+    }
+    /// The code hash of `stage` over these files.
+    pub fn stage_hash(&self, stage: Stage) -> Result<String, MissingCodePath> {
+        code_hash(stage, &self.files, &self.described_as)
+    }
+}
+
+/// The files of `files` that differ from `other` (changed, added or removed), by path.
+pub fn differing_files(files: &[SourceFile], other: &[SourceFile]) -> Vec<String> {
+    let mut out: Vec<String> = files
+        .iter()
+        .filter(|f| !other.contains(f))
+        .chain(other.iter().filter(|f| !files.contains(f)))
+        .map(|f| f.path.clone())
+        .collect();
+    out.sort();
+    out.dedup();
+    out
 }
 
 fn collect(path: &Path, out: &mut Vec<std::path::PathBuf>) -> std::io::Result<()> {
@@ -122,5 +207,24 @@ mod tests {
         let a = Fingerprinter::new().add("x", b"ab").add("y", b"c").finish();
         let b = Fingerprinter::new().add("x", b"a").add("y", b"bc").finish();
         assert_ne!(a, b, "parts must not run into each other");
+    }
+
+    #[test]
+    fn a_code_hash_covers_exactly_the_stage_paths_and_names_a_missing_one() {
+        let f = |p: &str, h: &str| SourceFile { path: p.into(), sha256: h.into() };
+        let mut files: Vec<SourceFile> =
+            Stage::Motions.code_paths().iter().map(|p| f(&format!("{p}/x.rs"), "1")).collect();
+        files.push(f("crates/report/src/lib.rs", "1"));
+        let a = code_hash(Stage::Motions, &files, "test").expect("every path present");
+        // a file of another crate does not change it; one of its own does
+        files.last_mut().expect("one").sha256 = "2".into();
+        assert_eq!(code_hash(Stage::Motions, &files, "test").expect("ok"), a);
+        files[1].sha256 = "2".into();
+        assert_ne!(code_hash(Stage::Motions, &files, "test").expect("ok"), a);
+        // a prefix that is not a path component does not count as under it
+        let lookalike = vec![f("Cargo.lock", "1"), f("crates/pipeline/srcx/a.rs", "1")];
+        let e = code_hash(Stage::Motions, &lookalike, "the tree at /w").expect_err("missing");
+        assert_eq!(e.path, "crates/pipeline/src");
+        assert!(e.to_string().contains("crates/pipeline/src") && e.to_string().contains("/w"), "{e}");
     }
 }

@@ -5,7 +5,7 @@
 //! names checked, errors naming the TOML key); the stage graph ([`Stage`]); stage fingerprints
 //! ([`fingerprint`]) that hash a stage's resolved table, its input files' contents, its
 //! upstream stages' output hashes and the source of the code that computes it — never mtimes
-//! or absolute paths; stage manifests ([`Manifest`]); and the atomic commit of a stage's
+//! or absolute paths; finding the workspace and its git revision at run time ([`workspace`]); stage manifests ([`Manifest`]); and the atomic commit of a stage's
 //! outputs ([`StageCommit`]: clear the manifest, write to a staging directory, rename, write the
 //! manifest last).
 //!
@@ -23,13 +23,17 @@ pub mod orchestrate;
 mod stage;
 pub mod status;
 pub mod time;
+pub mod workspace;
 
 pub use commit::{StageCommit, atomic_write};
 pub use config::{
     ConfigError, FrequencyPlan, MotionsPlan, Physics, Plan, RawConfig, ReportPlan, SpectraPlan, SteadyPlan,
     ValidationPlan, steady_rtol_for,
 };
-pub use fingerprint::{Fingerprinter, code_hash, sha256_file, sha256_hex};
+pub use fingerprint::{
+    CodeSource, Fingerprinter, MissingCodePath, SourceFile, code_hash, differing_files, sha256_file,
+    sha256_hex, source_files,
+};
 pub use grid::Spacing;
 pub use manifest::{FileEntry, Manifest, ManifestError, UpstreamEntry};
 pub use stage::Stage;

@@ -49,6 +49,9 @@ pub struct Manifest {
     pub synthetic: bool,
     /// Version of the fdamp binary.
     pub fdamp_version: String,
+    /// Git revision of the workspace the stage ran in (`unknown: <why>` outside a checkout).
+    #[serde(default)]
+    pub git_revision: String,
     /// Start time, UTC, ISO 8601.
     pub started_utc: String,
     /// Wall time of the stage, s.

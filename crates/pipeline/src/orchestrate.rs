@@ -3,6 +3,7 @@
 //! release `fdamp` binary, or the test build) is the caller's `runner`.
 
 use crate::config::Plan;
+use crate::fingerprint::CodeSource;
 use crate::stage::Stage;
 use crate::status::{Freshness, StageState, freshness};
 use std::path::Path;
@@ -32,28 +33,42 @@ pub fn with_upstream(stages: &[Stage]) -> Vec<Stage> {
 }
 
 /// Run each of `stages` (in the order given) that is stale or in `force`, calling `runner`;
-/// stop at the first failure. `log` hears one line per stage.
+/// stop at the first failure. `log` hears one line per stage. Code hashes are taken over
+/// `code` (the workspace's tree: the runner builds the binary from it).
 pub fn run_stages(
     plan: &Plan,
     results: &Path,
-    root: &Path,
+    code: &CodeSource,
     stages: &[Stage],
     force: &[Stage],
     runner: &mut dyn FnMut(Stage) -> Result<(), String>,
     log: &mut dyn FnMut(&str),
 ) -> Result<Vec<(Stage, Action)>, String> {
-    let mut out = Vec::new();
+    let mut out: Vec<(Stage, Action)> = Vec::new();
     for &stage in stages {
         let state =
-            StageState::current(plan, results, stage, root).map_err(|e| format!("stage {stage}: {e}"))?;
+            StageState::current(plan, results, stage, code).map_err(|e| format!("stage {stage}: {e}"))?;
         let why = match freshness(results, stage, &state) {
             Freshness::Fresh if !force.contains(&stage) => {
-                log(&format!("{stage:<18} fresh"));
+                let reran: Vec<&str> = stage
+                    .upstream()
+                    .iter()
+                    .filter(|up| out.iter().any(|(s, a)| s == *up && matches!(a, Action::Ran(_))))
+                    .map(|s| s.name())
+                    .collect();
+                if reran.is_empty() {
+                    log(&format!("{stage:<18} fresh"));
+                } else {
+                    log(&format!(
+                        "{stage:<18} fresh: {} re-ran with identical outputs (early cut-off)",
+                        reran.join(", ")
+                    ));
+                }
                 out.push((stage, Action::Fresh));
                 continue;
             }
             Freshness::Fresh => "forced".to_string(),
-            Freshness::Dirty(why) => why,
+            Freshness::Dirty(why) => why.to_string(),
         };
         log(&format!("{stage:<18} running: {why}"));
         runner(stage).map_err(|e| format!("stage {stage} failed: {e}"))?;

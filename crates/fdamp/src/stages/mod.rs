@@ -14,7 +14,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 use pipeline::status::StageState;
 use pipeline::{Manifest, Plan, Stage, StageCommit};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -30,6 +30,11 @@ pub struct StageArgs {
     /// Where stage outputs go (one directory per stage).
     #[arg(long, default_value = "results")]
     results: PathBuf,
+    /// The fdamp workspace (for the git revision, and the check that its source is the code
+    /// this binary was built from). Default: the one `cargo run` names, else the nearest above
+    /// the config file, else above the current directory; none outside a workspace.
+    #[arg(long)]
+    workspace: Option<PathBuf>,
 }
 
 fn parse_stage(s: &str) -> Result<Stage, String> {
@@ -46,11 +51,6 @@ pub struct Outcome {
     pub summary: serde_json::Value,
 }
 
-/// The workspace this binary was built from (for the code hash of the fingerprint).
-pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 /// Environment variable naming a stage to abort just before its commit (for the tests of
 /// interrupted runs).
 const ABORT_HOOK: &str = "FDAMP_TEST_ABORT_BEFORE_COMMIT";
@@ -58,7 +58,8 @@ const ABORT_HOOK: &str = "FDAMP_TEST_ABORT_BEFORE_COMMIT";
 pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
     let plan = Plan::load(&args.config)?;
     let stage = args.name;
-    let state = StageState::current(&plan, &args.results, stage, &workspace_root())
+    let prov = crate::provenance::establish(args.workspace.as_deref(), &args.config, &[stage])?;
+    let state = StageState::current(&plan, &args.results, stage, &prov.code)
         .with_context(|| format!("stage {stage}: reading its inputs"))?;
     if let Some(e) = &state.missing_upstream {
         bail!("stage {stage}: {e}");
@@ -72,7 +73,7 @@ pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
         Stage::Validation => validation::run(&plan, commit.dir()),
         Stage::FrequencyResponse => frequency_response::run(&plan, commit.dir()),
         Stage::Spectra => spectra::run(&plan, &args.results, commit.dir()),
-        Stage::Report => report::run(&plan, &args.results, commit.dir()),
+        Stage::Report => report::run(&plan, &args.results, commit.dir(), &prov.git),
     }
     .with_context(|| format!("stage {stage}"))?;
     if std::env::var(ABORT_HOOK).is_ok_and(|s| s == stage.name()) {
@@ -91,6 +92,7 @@ pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
         outputs_digest: String::new(),
         synthetic: outcome.synthetic,
         fdamp_version: env!("CARGO_PKG_VERSION").into(),
+        git_revision: prov.git.to_string(),
         started_utc,
         wall_s,
         notes: outcome.notes.clone(),

@@ -6,6 +6,7 @@
 use super::Outcome;
 use anyhow::{Context, Result};
 use models::DamperKind;
+use pipeline::workspace::GitRevision;
 use pipeline::{Manifest, Plan, Stage};
 use report::data::{FrequencyResponse, Motions, Spectra, Validation};
 use report::figures::{self, Figure};
@@ -13,31 +14,13 @@ use report::page::{self, PageInput, Provenance, StageInfo};
 use serde_json::json;
 use solvers::Integrator;
 use std::path::Path;
-use std::process::Command;
 
 /// `friction_only rodas4, damper_assembly rodas4, …`
 fn integrators(models: &[(DamperKind, Integrator)]) -> String {
     models.iter().map(|(k, i)| format!("{} {}", k.as_str(), i.name())).collect::<Vec<_>>().join(", ")
 }
 
-/// `git rev-parse --short HEAD` and `git status --porcelain` in the workspace, best effort.
-fn git(root: &Path) -> (String, Vec<String>) {
-    let run = |args: &[&str]| {
-        Command::new("git")
-            .arg("-C")
-            .arg(root)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).into_owned())
-    };
-    let rev = run(&["rev-parse", "--short", "HEAD"]).map(|s| s.trim().to_string()).filter(|s| !s.is_empty());
-    let status = run(&["status", "--porcelain"]).map(|s| s.lines().map(str::to_string).collect());
-    (rev.unwrap_or_else(|| "unknown".into()), status.unwrap_or_else(|| vec!["unknown".into()]))
-}
-
-pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
+pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result<Outcome> {
     let dir = |s: Stage| results.join(s.name());
     let read_err = |s: Stage| format!("reading the output of stage {s}");
     let motions = Motions::read(&dir(Stage::Motions)).with_context(|| read_err(Stage::Motions))?;
@@ -104,9 +87,12 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let synthetic = stages.iter().any(|s| s.synthetic) || motions.synthetic() || spectra.synthetic();
 
     let params = plan.all_params();
-    let (git_revision, git_status) = git(&super::workspace_root());
+    let git_status = match git {
+        GitRevision::Known { changes, .. } => changes.clone(),
+        GitRevision::Unknown(_) => vec!["unknown".into()],
+    };
     let provenance = Provenance {
-        git_revision,
+        git_revision: git.to_string(),
         git_status,
         config_path: plan.config_path.display().to_string(),
         config_hash: pipeline::sha256_hex(params.to_string().as_bytes()),
