@@ -25,7 +25,7 @@ const CONFIG: &str = r#"
 # a small study for the end-to-end tests
 [motions]
 dir = "gm"
-records = ["A.AT2", "B.AT2", "MISSING.AT2"]
+records = ["A.AT2", "B.AT2"]
 
 [validation]
 t_end_s = 30.0
@@ -106,8 +106,6 @@ fn the_study_runs_and_reruns_only_what_changed() {
     for col in ["npts", "dt_s", "duration_s", "pga_g", "scale_factor", "sha256", "source_file"] {
         assert!(summary.names().iter().any(|n| n == col), "summary.parquet lacks {col}");
     }
-    let m = pipeline::Manifest::read(&s.results, Stage::Motions).expect("readable").expect("present");
-    assert!(m.notes.iter().any(|n| n.contains("MISSING.AT2")), "the missing record is named: {:?}", m.notes);
     let h = table(&s, "validation", "histories.parquet");
     for col in ["model", "t_s", "disp_m", "vel_mps", "damper_force_n", "slip_disp_m"] {
         h.f64s(col).map(|_| ()).or_else(|_| h.strs(col).map(|_| ())).unwrap_or_else(|e| panic!("{e}"));

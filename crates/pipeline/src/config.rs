@@ -4,7 +4,7 @@
 use crate::grid::expand;
 use crate::stage::Stage;
 use models::DamperKind;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value as Json, json};
 use solvers::Integrator;
 use solvers::spectrum::PeakReading;
@@ -69,22 +69,38 @@ impl Default for RawPhysics {
 pub struct RawMotions {
     /// Directory of the AT2 files, relative to the config file.
     pub dir: String,
-    /// File names of the records.
-    pub records: Vec<String>,
+    /// The records: a list of file names, or one pattern matched against the names in `dir`
+    /// (`"*.AT2"`; `*` and `?` wildcards, case-sensitive), taken in name order.
+    pub records: RecordSelection,
+    /// Run on the synthetic stand-in set when none of the records is present. Without it a
+    /// listed record that is missing is an error. A file that changes `records` or `dir` does
+    /// not inherit it from its `base`.
+    pub synthetic_fallback: bool,
     /// Target peak ground acceleration, g.
     pub target_pga_g: f64,
+}
+
+/// `records = [...]` or `records = "*.AT2"`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum RecordSelection {
+    /// File names, in this order.
+    List(Vec<String>),
+    /// Every file of the directory whose name matches, in name order.
+    Pattern(String),
 }
 
 impl Default for RawMotions {
     fn default() -> Self {
         Self {
             dir: "ground_motions".into(),
-            records: vec![
+            records: RecordSelection::List(vec![
                 "RSN77_SFERN_PUL164.AT2".into(),
                 "RSN1050_NORTHR_PAC175.AT2".into(),
                 "RSN825_CAPEMEND_CPM000.AT2".into(),
                 "RSN1601_DUZCE_ARE000.AT2".into(),
-            ],
+            ]),
+            synthetic_fallback: false,
             target_pga_g: 0.36,
         }
     }
@@ -267,6 +283,9 @@ pub struct RawReport {
     pub fig06_gamma2: Vec<f64>,
     /// τ values of Fig. 6.
     pub fig06_tau: Vec<f64>,
+    /// Records drawn in the figures with one panel row per record (Figs 7–11): the first this
+    /// many, in table order; the tables keep every record.
+    pub figure_records: usize,
     /// γ² of Figs 8, 9, 10, 11 (one figure each).
     pub spectra_gamma2: Vec<f64>,
 }
@@ -278,6 +297,7 @@ impl Default for RawReport {
             fig06_gamma2: vec![0.5, 1.0, 2.0],
             fig06_tau: vec![0.04, 0.10],
             spectra_gamma2: vec![0.25, 0.5, 1.0, 2.0],
+            figure_records: 4,
         }
     }
 }
@@ -323,8 +343,12 @@ pub struct MotionsPlan {
     pub dir_as_written: String,
     /// The directory, joined to the config file's directory.
     pub dir: PathBuf,
-    /// File names.
+    /// The selection as written (what the fingerprint records: the files themselves are inputs).
+    pub selection: RecordSelection,
+    /// File names: the list, or the pattern's matches in `dir` in name order.
     pub records: Vec<String>,
+    /// Run on the synthetic set when no record is present (else a missing record is an error).
+    pub synthetic_fallback: bool,
     /// g.
     pub target_pga_g: f64,
 }
@@ -412,6 +436,8 @@ pub struct ReportPlan {
     pub fig06_tau: Vec<f64>,
     /// γ² of Figs 8–11.
     pub spectra_gamma2: Vec<f64>,
+    /// Records drawn in Figs 7–11 (the first this many).
+    pub figure_records: usize,
 }
 
 /// The validated study.
@@ -445,6 +471,23 @@ fn merge(base: &mut toml::Table, over: toml::Table) {
     }
 }
 
+/// The names of the files in `dir` that match `pattern`, in name order (empty if `dir` is absent).
+fn matching_files(dir: &Path, pattern: &str) -> Result<Vec<String>, String> {
+    if pattern.contains('/') || pattern.contains('\\') {
+        return Err(format!("\"{pattern}\" is matched against file names in `dir`: no directory separators"));
+    }
+    let p = glob::Pattern::new(pattern).map_err(|e| format!("\"{pattern}\" is not a valid pattern: {e}"))?;
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(Vec::new()) };
+    let mut names: Vec<String> = entries
+        .flatten()
+        .filter(|e| e.path().is_file())
+        .filter_map(|e| e.file_name().to_str().map(str::to_string))
+        .filter(|n| p.matches(n))
+        .collect();
+    names.sort();
+    Ok(names)
+}
+
 fn load_table(path: &Path, depth: u32) -> Result<toml::Table, ConfigError> {
     let text =
         std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.into(), source })?;
@@ -467,6 +510,14 @@ fn load_table(path: &Path, depth: u32) -> Result<toml::Table, ConfigError> {
         }
         let base_path = path.parent().unwrap_or(Path::new(".")).join(b);
         let mut merged = load_table(&base_path, depth + 1)?;
+        // The synthetic fallback belongs to the record list it was written beside: a file that
+        // names its own records (or directory) must opt in itself.
+        if let Some(toml::Value::Table(m)) = table.get_mut("motions")
+            && (m.contains_key("records") || m.contains_key("dir"))
+            && !m.contains_key("synthetic_fallback")
+        {
+            m.insert("synthetic_fallback".into(), toml::Value::Boolean(false));
+        }
         merge(&mut merged, table);
         table = merged;
     }
@@ -506,14 +557,21 @@ impl RawConfig {
             alpha_s_per_m: positive("physics.alpha_s_per_m", p.alpha_s_per_m)?,
         };
         let m = &self.motions;
-        if m.records.is_empty() {
-            return Err(bad("motions.records", "the list is empty; name at least one AT2 file".into()));
-        }
         let config_dir = path.parent().unwrap_or(Path::new("."));
+        let dir = config_dir.join(&m.dir);
+        let records = match &m.records {
+            RecordSelection::List(l) if l.is_empty() => {
+                return Err(bad("motions.records", "the list is empty; name at least one AT2 file".into()));
+            }
+            RecordSelection::List(l) => l.clone(),
+            RecordSelection::Pattern(p) => matching_files(&dir, p).map_err(|e| bad("motions.records", e))?,
+        };
         let motions = MotionsPlan {
             dir_as_written: m.dir.clone(),
-            dir: config_dir.join(&m.dir),
-            records: m.records.clone(),
+            dir,
+            selection: m.records.clone(),
+            records,
+            synthetic_fallback: m.synthetic_fallback,
             target_pga_g: positive("motions.target_pga_g", m.target_pga_g)?,
         };
         let grid = |key: &str, v: &toml::Value| -> Result<Vec<f64>, ConfigError> {
@@ -628,6 +686,11 @@ impl RawConfig {
             fig06_gamma2: r.fig06_gamma2.clone(),
             fig06_tau: r.fig06_tau.clone(),
             spectra_gamma2: r.spectra_gamma2.clone(),
+            figure_records: if r.figure_records > 0 {
+                r.figure_records
+            } else {
+                return Err(bad("report.figure_records", "must be at least 1".into()));
+            },
         };
         Ok(Plan {
             config_path: path.into(),
@@ -687,7 +750,8 @@ impl Plan {
             }
             "motions" => {
                 let m = &self.motions;
-                json!({ "dir": m.dir_as_written, "records": m.records, "target_pga_g": m.target_pga_g })
+                json!({ "dir": m.dir_as_written, "records": m.selection, "synthetic_fallback": m.synthetic_fallback,
+                        "target_pga_g": m.target_pga_g })
             }
             "validation" => {
                 let v = &self.validation;
@@ -712,7 +776,7 @@ impl Plan {
             "report" => {
                 let r = &self.report;
                 json!({ "fig05_gamma2": r.fig05_gamma2, "fig06_gamma2": r.fig06_gamma2, "fig06_tau": r.fig06_tau,
-                        "spectra_gamma2": r.spectra_gamma2 })
+                        "spectra_gamma2": r.spectra_gamma2, "figure_records": r.figure_records })
             }
             _ => Json::Null,
         }
@@ -805,6 +869,41 @@ mod tests {
     }
 
     #[test]
+    fn records_may_be_a_pattern_over_the_directory_in_name_order() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::create_dir_all(dir.path().join("gm")).expect("mkdir");
+        for f in ["b.AT2", "a.AT2", "c.at2", "notes.txt"] {
+            std::fs::write(dir.path().join("gm").join(f), "x").expect("write");
+        }
+        let cfg = dir.path().join("c.toml");
+        std::fs::write(&cfg, "[motions]\ndir = \"gm\"\nrecords = \"*.AT2\"\n").expect("write");
+        let p = Plan::load(&cfg).expect("valid");
+        assert_eq!(p.motions.records, ["a.AT2", "b.AT2"], "name order, case-sensitive");
+        assert_eq!(p.stage_params(Stage::Motions)["motions"]["records"], json!("*.AT2"));
+        std::fs::write(&cfg, "[motions]\ndir = \"gm\"\nrecords = \"gm/*.AT2\"\n").expect("write");
+        let e = Plan::load(&cfg).expect_err("a path").to_string();
+        assert!(e.contains("motions.records") && e.contains("separators"), "{e}");
+    }
+
+    #[test]
+    fn a_config_with_its_own_records_does_not_inherit_the_synthetic_fallback() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::write(dir.path().join("a.toml"), "[motions]\nsynthetic_fallback = true\n").expect("write");
+        let write = |name: &str, body: &str| {
+            std::fs::write(dir.path().join(name), format!("base = \"a.toml\"\n{body}")).expect("write")
+        };
+        write("same.toml", "[physics]\nxi = 0.03\n");
+        write("own.toml", "[motions]\nrecords = [\"mine.AT2\"]\n");
+        write("own_dir.toml", "[motions]\ndir = \"elsewhere\"\n");
+        write("opted.toml", "[motions]\nrecords = [\"mine.AT2\"]\nsynthetic_fallback = true\n");
+        let fallback = |f: &str| Plan::load(&dir.path().join(f)).expect("valid").motions.synthetic_fallback;
+        assert!(fallback("same.toml"), "the base's record list, the base's fallback");
+        assert!(!fallback("own.toml") && !fallback("own_dir.toml"), "own records: no inherited fallback");
+        assert!(fallback("opted.toml"));
+        assert!(!RawConfig::default().motions.synthetic_fallback, "off unless asked for");
+    }
+
+    #[test]
     fn base_files_are_overridden_key_by_key() {
         let dir = tempfile::tempdir().expect("tempdir");
         std::fs::write(dir.path().join("a.toml"), "[physics]\nxi = 0.02\nmass_kg = 3.0\n").expect("write");
@@ -829,13 +928,18 @@ mod shipped {
         // pipeline.toml documents every key; it must say exactly what the code defaults to.
         let path = workspace().join("pipeline.toml");
         let shipped = Plan::load(&path).expect("pipeline.toml resolves");
-        let defaults = RawConfig::default().resolve(&path).expect("defaults resolve");
+        let mut defaults = RawConfig::default().resolve(&path).expect("defaults resolve");
+        // except the one key the shipped file sets on purpose: its own record list may fall back
+        // to the synthetic set (a user's config must opt in)
+        assert!(shipped.motions.synthetic_fallback && !defaults.motions.synthetic_fallback);
+        defaults.motions.synthetic_fallback = true;
         assert_eq!(shipped, defaults);
     }
 
     #[test]
     fn the_shared_records_config_resolves() {
         let p = Plan::load(&workspace().join("configs/shared_records.toml")).expect("resolves");
+        assert!(!p.motions.synthetic_fallback, "a missing shared record must be an error");
         assert_eq!(p.motions.records.len(), 4);
         assert!(p.motions.dir.ends_with("shared/ground_motions"));
         assert_eq!(p.spectra.periods_s.len(), 100, "the rest comes from the base file");

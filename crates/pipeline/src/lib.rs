@@ -27,8 +27,8 @@ pub mod workspace;
 
 pub use commit::{StageCommit, atomic_write};
 pub use config::{
-    ConfigError, FrequencyPlan, MotionsPlan, Physics, Plan, RawConfig, ReportPlan, SpectraPlan, SteadyPlan,
-    ValidationPlan, steady_rtol_for,
+    ConfigError, FrequencyPlan, MotionsPlan, Physics, Plan, RawConfig, RecordSelection, ReportPlan,
+    SpectraPlan, SteadyPlan, ValidationPlan, steady_rtol_for,
 };
 pub use fingerprint::{
     CodeSource, Fingerprinter, MissingCodePath, SourceFile, code_hash, differing_files, sha256_file,

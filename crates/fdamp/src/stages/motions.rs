@@ -1,11 +1,12 @@
-//! Stage `motions`: read the listed AT2 records (or, when none is present, synthesise the
-//! stand-in set), scale each to the target PGA, and write `summary.parquet` and
-//! `records.parquet`. Missing records are named; nothing is substituted silently.
+//! Stage `motions`: read the listed AT2 records, scale each to the target PGA, and write
+//! `summary.parquet` and `records.parquet`. A missing record is an error naming it; only a
+//! config that opts in (`synthetic_fallback = true`, as the shipped one does) runs on the
+//! synthetic stand-in set, and only when none of its records is present.
 
 use super::Outcome;
-use anyhow::Context;
+use anyhow::{Context, bail};
 use motion::{Record, SyntheticSpec};
-use pipeline::Plan;
+use pipeline::{Plan, RecordSelection};
 use serde_json::json;
 use std::path::Path;
 use tables::{Column, Table, write_parquet};
@@ -36,22 +37,43 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
             sha256: motion::sha256_hex(&bytes),
         });
     }
-    if !missing.is_empty() {
-        notes.push(format!(
-            "{} of {} listed records are not in {}: {} (see ground_motions/README.md for where to get them)",
+    let config = plan.config_path.display();
+    if let RecordSelection::Pattern(p) = &m.selection
+        && m.records.is_empty()
+        && !m.synthetic_fallback
+    {
+        bail!(
+            "{config}: [motions] records = \"{p}\" matches no file in {} (dir = \"{}\"): put the AT2 files \
+             there or correct the pattern (it is matched against file names, case-sensitively)",
+            m.dir.display(),
+            m.dir_as_written
+        );
+    }
+    if !missing.is_empty() && (!m.synthetic_fallback || !inputs.is_empty()) {
+        bail!(
+            "{config}: [motions] records: {} of {} are not in {} (dir = \"{}\"): {}. Put them there \
+             (ground_motions/README.md says where PEER's records come from), or correct the names{}",
             missing.len(),
             m.records.len(),
             m.dir.display(),
-            missing.join(", ")
-        ));
+            m.dir_as_written,
+            missing.join(", "),
+            if m.synthetic_fallback {
+                " (the synthetic fallback applies only when none of the records is present)"
+            } else {
+                "; to run on the synthetic stand-in set when none is present, set synthetic_fallback = true"
+            }
+        );
     }
     let synthetic = inputs.is_empty();
     if synthetic {
-        notes.push(
-            "no listed record is present: every result is computed from the SYNTHETIC stand-in set \
-             (motion::SyntheticSpec::preset_set), not from the paper's records"
-                .into(),
-        );
+        notes.push(format!(
+            "none of the {} records of [motions] is in {} (synthetic_fallback = true): every result is \
+             computed from the SYNTHETIC stand-in set (motion::SyntheticSpec::preset_set), not from the \
+             paper's records; ground_motions/README.md says where to get them",
+            m.records.len(),
+            m.dir.display()
+        ));
         for spec in SyntheticSpec::preset_set() {
             let record = motion::try_synthesize(&spec)?;
             let text = motion::write_at2(&record);

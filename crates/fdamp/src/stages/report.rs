@@ -20,6 +20,26 @@ fn integrators(models: &[(DamperKind, Integrator)]) -> String {
     models.iter().map(|(k, i)| format!("{} {}", k.as_str(), i.name())).collect::<Vec<_>>().join(", ")
 }
 
+/// The first `n` records (in the motions table's order) for the figures with a row per record,
+/// and the line the figures' setup gains when that is not all of them.
+fn first_records(motions: &Motions, spectra: &Spectra, n: usize) -> (Motions, Spectra, String) {
+    let total = motions.records.len();
+    if total <= n {
+        return (motions.clone(), spectra.clone(), String::new());
+    }
+    let keep: Vec<&str> = motions.records.iter().take(n).map(|r| r.record.as_str()).collect();
+    let m = Motions { records: motions.records.iter().take(n).cloned().collect() };
+    let s = Spectra {
+        rows: spectra.rows.iter().filter(|r| keep.contains(&r.record.as_str())).cloned().collect(),
+        failures: spectra.failures.clone(),
+    };
+    let line = format!(
+        "; records 1–{n} of {total} drawn ([report] figure_records), every record is in the tables \
+         (motions/summary.parquet, spectra/spectra.parquet)"
+    );
+    (m, s, line)
+}
+
 pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result<Outcome> {
     let dir = |s: Stage| results.join(s.name());
     let read_err = |s: Stage| format!("reading the output of stage {s}");
@@ -29,6 +49,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
     let frequency = FrequencyResponse::read(&dir(Stage::FrequencyResponse))
         .with_context(|| read_err(Stage::FrequencyResponse))?;
     let spectra = Spectra::read(&dir(Stage::Spectra)).with_context(|| read_err(Stage::Spectra))?;
+    let (drawn_motions, drawn_spectra, shown) = first_records(&motions, &spectra, plan.report.figure_records);
 
     let ph = &plan.physics;
     let v = &plan.validation;
@@ -48,21 +69,21 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
         integrators(&fr.models)
     );
     let spectra_setup = format!(
-        "records scaled to {} g PGA; {physics}, f_s = τ m g; {}",
+        "records scaled to {} g PGA; {physics}, f_s = τ m g; {}{shown}",
         plan.motions.target_pga_g,
         integrators(&sp.models)
     );
-    let motions_setup = format!("every record scaled to PGA = {} g", plan.motions.target_pga_g);
+    let motions_setup = format!("every record scaled to PGA = {} g{shown}", plan.motions.target_pga_g);
 
     let mut figs: Vec<Figure> = vec![
         figures::validation_histories(&validation, &validation_setup, out)?,
         figures::hysteresis(&validation, &validation_setup, out)?,
         figures::freq_response_tau(&frequency, rp.fig05_gamma2, &frequency_setup, out)?,
         figures::freq_response_models(&frequency, &rp.fig06_gamma2, &rp.fig06_tau, &frequency_setup, out)?,
-        figures::ground_motions(&motions, &motions_setup, out)?,
+        figures::ground_motions(&drawn_motions, &motions_setup, out)?,
     ];
     for (i, &g) in rp.spectra_gamma2.iter().enumerate() {
-        figs.push(figures::spectra(&spectra, i, g, &spectra_setup, out)?);
+        figs.push(figures::spectra(&drawn_spectra, i, g, &spectra_setup, out)?);
     }
 
     let mut notes: Vec<String> = Vec::new();
