@@ -132,6 +132,10 @@ fn the_study_runs_and_reruns_only_what_changed() {
     assert!(models.iter().any(|m| m == "friction_only"));
     let sp = table(&s, "spectra", "spectra.parquet");
     assert_eq!(sp.rows(), 2 * 2 * 2 * 2, "records x models x tau x periods (one gamma2)");
+    let (pi, vel) = (sp.f64s("pi_alpha").expect("col"), sp.f64s("bare_peak_vel_mps").expect("col"));
+    for i in 0..sp.rows() {
+        assert!(vel[i] > 0.0 && (pi[i] / (100.0 * vel[i]) - 1.0).abs() < 1e-12, "pi_alpha = alpha v_bare");
+    }
     let (tau, slips, norm) = (
         sp.f64s("tau").expect("col"),
         sp.i64s("slip_count").expect("col"),

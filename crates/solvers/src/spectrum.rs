@@ -78,7 +78,28 @@ const HALF: usize = 4;
 /// Each period is computed independently of the others: its result does not depend on which
 /// periods are asked for with it.
 pub fn elastic_peaks(periods_s: &[f64], dt_s: f64, accel_mps2: &[f64], opts: &SpectrumOptions) -> Vec<f64> {
-    let mut out = vec![0.0; periods_s.len()];
+    elastic_spectrum(periods_s, dt_s, accel_mps2, opts).iter().map(|p| p.disp_m).collect()
+}
+
+/// The bare frame's peaks at one period.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ElasticPeaks {
+    /// Peak |u|, m, read as [`SpectrumOptions::peak`] says.
+    pub disp_m: f64,
+    /// Peak |u̇|, m/s, at the (sub-)step instants (a velocity scale, e.g. for Π_α; it is not
+    /// refined between them).
+    pub vel_mps: f64,
+}
+
+/// [`elastic_peaks`] with the peak relative velocity beside each peak displacement (the same
+/// run: the velocity costs nothing extra).
+pub fn elastic_spectrum(
+    periods_s: &[f64],
+    dt_s: f64,
+    accel_mps2: &[f64],
+    opts: &SpectrumOptions,
+) -> Vec<ElasticPeaks> {
+    let mut out = vec![ElasticPeaks::default(); periods_s.len()];
     if accel_mps2.len() < 2 {
         return out;
     }
@@ -90,15 +111,17 @@ pub fn elastic_peaks(periods_s: &[f64], dt_s: f64, accel_mps2: &[f64], opts: &Sp
         let n_sub = n_sub_of(periods_s[chunk[0]]);
         for lanes in chunk.chunks(LANES) {
             let omega = |l: usize| 2.0 * std::f64::consts::PI / periods_s[lanes[l.min(lanes.len() - 1)]];
-            let peaks: Vec<f64> = if lanes.len() <= HALF {
+            let (disp, vel): (Vec<f64>, Vec<f64>) = if lanes.len() <= HALF {
                 let omegas = std::array::from_fn(omega);
-                dispatch::<HALF>(&omegas, n_sub, dt_s, accel_mps2, opts).to_vec()
+                let (d, v) = dispatch::<HALF>(&omegas, n_sub, dt_s, accel_mps2, opts);
+                (d.to_vec(), v.to_vec())
             } else {
                 let omegas = std::array::from_fn(omega);
-                dispatch::<LANES>(&omegas, n_sub, dt_s, accel_mps2, opts).to_vec()
+                let (d, v) = dispatch::<LANES>(&omegas, n_sub, dt_s, accel_mps2, opts);
+                (d.to_vec(), v.to_vec())
             };
             for (l, &i) in lanes.iter().enumerate() {
-                out[i] = peaks[l];
+                out[i] = ElasticPeaks { disp_m: disp[l], vel_mps: vel[l] };
             }
         }
     }
@@ -111,7 +134,7 @@ fn dispatch<const L: usize>(
     dt: f64,
     acc: &[f64],
     opts: &SpectrumOptions,
-) -> [f64; L] {
+) -> ([f64; L], [f64; L]) {
     match opts.peak {
         PeakReading::Samples => run_lanes::<L, false>(omegas, opts.xi, n_sub, dt, acc),
         PeakReading::Continuous => run_lanes::<L, true>(omegas, opts.xi, n_sub, dt, acc),
@@ -202,7 +225,8 @@ impl<const L: usize> Kernel<L> {
     }
 }
 
-/// Peaks of `L` oscillators over the record, on sub-steps `h = dt / n_sub`.
+/// Peaks of `L` oscillators over the record, on sub-steps `h = dt / n_sub`: |u| (read as
+/// `CONTINUOUS` says) and |u̇| at the sub-step instants.
 ///
 /// The continuous reading refines a step in which u̇ changes sign and whose extremum could
 /// exceed the peak, bounded by |u| at its ends plus h/2 times the larger |u̇| at its ends, by
@@ -220,18 +244,19 @@ fn run_lanes<const L: usize, const CONTINUOUS: bool>(
     n_sub: usize,
     dt: f64,
     acc: &[f64],
-) -> [f64; L] {
+) -> ([f64; L], [f64; L]) {
     let h = dt / n_sub as f64;
     let k = Kernel { c: Coefficients::new(omegas, xi, h), n_sub, inv: 1.0 / n_sub as f64 };
     let segments = acc.len() - 1;
-    let (mut x, mut v, mut peak) = ([0.0; L], [0.0; L], [0.0f64; L]);
+    let (mut x, mut v, mut peak, mut vpeak) = ([0.0; L], [0.0; L], [0.0f64; L], [0.0f64; L]);
     if !CONTINUOUS {
-        k.advance(acc, (0, segments), &mut x, &mut v, |_, _, _, _, _, _, x1, _| {
+        k.advance(acc, (0, segments), &mut x, &mut v, |_, _, _, _, _, _, x1, v1| {
             for l in 0..L {
                 peak[l] = larger(x1[l].abs(), peak[l]);
+                vpeak[l] = larger(v1[l].abs(), vpeak[l]);
             }
         });
-        return peak;
+        return (peak, vpeak);
     }
     let half_h = 0.5 * h;
     let blocks = segments.div_ceil(BLOCK);
@@ -252,6 +277,9 @@ fn run_lanes<const L: usize, const CONTINUOUS: bool>(
             }
         });
         reach.push(std::array::from_fn::<f64, L, _>(|l| bx[l] + half_h * bv[l]));
+        for l in 0..L {
+            vpeak[l] = larger(bv[l], vpeak[l]);
+        }
     }
     // second pass: the blocks where an interior extremum could exceed the sampled peak
     for b in 0..blocks {
@@ -270,7 +298,7 @@ fn run_lanes<const L: usize, const CONTINUOUS: bool>(
             }
         });
     }
-    peak
+    (peak, vpeak)
 }
 
 /// |u| at the velocity zero inside a step (u̇ changes sign between (x0, v0) at `t0` and
@@ -370,12 +398,13 @@ mod tests {
     /// recurrence and of the sub-steps): the sampled peak (at the sub-step instants), the largest
     /// |u| on a grid of `points` per sub-step, and how far that can fall short of the true
     /// maximum, max|ü| Δ²/8 for a grid spacing Δ (u is within ½|ü|(Δ/2)² of its extremum at the
-    /// nearest grid point, since u̇ = 0 there).
-    fn brute_force(period: f64, xi: f64, dt: f64, acc: &[f64], n_sub: usize, points: usize) -> [f64; 3] {
+    /// nearest grid point, since u̇ = 0 there); and the sampled peak |u̇|.
+    fn brute_force(period: f64, xi: f64, dt: f64, acc: &[f64], n_sub: usize, points: usize) -> [f64; 4] {
         let w = std::f64::consts::TAU / period;
         let osc = Oscillator::new(1.0, 2.0 * xi * w, w * w);
         let grid = dt / (n_sub * points) as f64;
         let (mut x, mut v, mut sampled, mut fine, mut max_acc) = (0.0, 0.0, 0.0f64, 0.0f64, 0.0f64);
+        let mut sampled_vel = 0.0f64;
         for (i, g) in acc.windows(2).enumerate() {
             let t0 = i as f64 * dt;
             let forcing = Forcing::Ramp { t0, p0: -g[0], slope: -(g[1] - g[0]) / dt };
@@ -387,11 +416,12 @@ mod tests {
                 max_acc = max_acc.max(osc.accel(forcing.value(t), 0.0, u, du).abs());
                 if k % points == 0 {
                     sampled = sampled.max(u.abs());
+                    sampled_vel = sampled_vel.max(du.abs());
                 }
             }
             (x, v) = tr.at(t0 + dt);
         }
-        [sampled, fine, max_acc * grid * grid / 8.0]
+        [sampled, fine, max_acc * grid * grid / 8.0, sampled_vel]
     }
 
     #[test]
@@ -403,10 +433,17 @@ mod tests {
             let opts = |peak| SpectrumOptions { xi, max_step_fraction: 0.1, peak };
             let cont = elastic_peaks(&periods, dt, &acc, &opts(PeakReading::Continuous));
             let samp = elastic_peaks(&periods, dt, &acc, &opts(PeakReading::Samples));
+            let vel =
+                |peak| elastic_spectrum(&periods, dt, &acc, &opts(peak)).iter().map(|p| p.vel_mps).collect();
+            let (vel_cont, vel_samp): (Vec<f64>, Vec<f64>) =
+                (vel(PeakReading::Continuous), vel(PeakReading::Samples));
             for (k, &t) in periods.iter().enumerate() {
                 let n_sub = (dt / (0.1 * t)).ceil() as usize;
-                let [sampled, fine, shortfall] = brute_force(t, xi, dt, &acc, n_sub, 400);
+                let [sampled, fine, shortfall, sampled_vel] = brute_force(t, xi, dt, &acc, n_sub, 400);
                 let what = format!("T = {t} s, ξ = {xi}, {n_sub} sub-steps");
+                for v in [vel_cont[k], vel_samp[k]] {
+                    assert!((v / sampled_vel - 1.0).abs() < 1e-10, "{what}: velocity {v} vs {sampled_vel}");
+                }
                 assert!((samp[k] / sampled - 1.0).abs() < 1e-10, "{what}: samples {} vs {sampled}", samp[k]);
                 let (lo, hi) = (fine * (1.0 - 1e-12), fine + shortfall + 1e-12 * fine);
                 assert!(

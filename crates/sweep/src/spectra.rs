@@ -13,7 +13,7 @@ use crate::par::{SweepReport, par_map_grouped};
 use crate::studies::{damper_at, slip_tolerance};
 use models::{DamperKind, Frame, GroundMotion};
 use pipeline::{Physics, SpectraPlan};
-use solvers::spectrum::{SpectrumOptions, elastic_peaks};
+use solvers::spectrum::{ElasticPeaks, SpectrumOptions, elastic_spectrum};
 use solvers::{Case, Excitation, Integrator, PeakSink, RunStats};
 
 /// A scaled record as the study needs it.
@@ -60,6 +60,12 @@ pub struct SpectrumRow {
     pub dissipated_energy_j: f64,
     /// Relative energy residual.
     pub energy_residual: f64,
+    /// The bare frame's peak |u̇| at this period (at the sub-step instants), m/s.
+    pub bare_peak_vel_mps: f64,
+    /// Π_α = α × the bare frame's peak |u̇| at this period: how sharp the regularised slider is
+    /// on this record's velocity scale (the spectra's analogue of the frequency response's
+    /// α A λ / k; large is Coulomb-like).
+    pub pi_alpha: f64,
 }
 
 /// Cases run together by the interleaving kernel.
@@ -75,10 +81,15 @@ struct SpecCase {
     period: usize,
 }
 
-/// The bare frame's peak displacement per record and period (the normaliser), m.
-pub fn bare_spectra(plan: &SpectraPlan, physics: &Physics, records: &[RecordInput<'_>]) -> Vec<Vec<f64>> {
+/// The bare frame's peaks per record and period: the displacement is the normaliser, the
+/// velocity the scale of Π_α.
+pub fn bare_spectra(
+    plan: &SpectraPlan,
+    physics: &Physics,
+    records: &[RecordInput<'_>],
+) -> Vec<Vec<ElasticPeaks>> {
     let opts = SpectrumOptions { xi: physics.xi, max_step_fraction: plan.max_step_fraction, peak: plan.peak };
-    records.iter().map(|r| elastic_peaks(&plan.periods_s, r.dt_s, r.accel_mps2, &opts)).collect()
+    records.iter().map(|r| elastic_spectrum(&plan.periods_s, r.dt_s, r.accel_mps2, &opts)).collect()
 }
 
 /// The spectra over the plan's grid, in the order record, model, γ², τ, period.
@@ -117,7 +128,7 @@ pub fn spectra(
         Ok((case, PeakSink::new(damper.slip_force_n, slip_tolerance(c.model))))
     };
     let row = |c: &SpecCase, peaks: &PeakSink, stats: RunStats| {
-        let bare_peak = bare[c.record][c.period];
+        let bare_peak = bare[c.record][c.period].disp_m;
         SpectrumRow {
             record: c.record,
             model: c.model,
@@ -133,6 +144,8 @@ pub fn spectra(
             max_damper_force_n: peaks.max_damper_force,
             dissipated_energy_j: stats.energy.damper,
             energy_residual: stats.energy.relative_residual(),
+            bare_peak_vel_mps: bare[c.record][c.period].vel_mps,
+            pi_alpha: physics.alpha_s_per_m * bare[c.record][c.period].vel_mps,
         }
     };
     // cases LANES at a time: neighbouring periods of one record, model, γ² and τ, which the

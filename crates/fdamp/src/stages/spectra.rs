@@ -68,7 +68,9 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         .with("slip_count", i64s(rows, |r| r.slip_count as i64))?
         .with("max_damper_force_n", f64s(rows, |r| r.max_damper_force_n))?
         .with("dissipated_energy_j", f64s(rows, |r| r.dissipated_energy_j))?
-        .with("energy_residual", f64s(rows, |r| r.energy_residual))?;
+        .with("energy_residual", f64s(rows, |r| r.energy_residual))?
+        .with("bare_peak_vel_mps", f64s(rows, |r| r.bare_peak_vel_mps))?
+        .with("pi_alpha", f64s(rows, |r| r.pi_alpha))?;
     write_parquet(&t, &out.join("spectra.parquet"))?;
     write_failures(out, &report.failures)?;
     eprintln!("{}", report.summary_line("spectra"));
