@@ -22,7 +22,7 @@ pub fn create_archive(ctx: &Context) -> anyhow::Result<()> {
         created_utc: pipeline::time::now_utc(),
         git_revision: rev,
         git_dirty: dirty,
-        config: plan.all_params(),
+        config: pipeline::all_params(&plan),
         tools: json!({
             "rustc": output("rustc", &["--version"], &ctx.root),
             "cargo": output("cargo", &["--version"], &ctx.root),

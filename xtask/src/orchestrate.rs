@@ -34,7 +34,7 @@ impl Context {
     }
 
     pub fn plan(&self) -> anyhow::Result<Plan> {
-        Ok(Plan::load(&self.config)?)
+        Ok(pipeline::load_plan(&self.config)?)
     }
 
     /// Build the release `fdamp` (incremental; the first build compiles polars, several minutes).

@@ -83,4 +83,87 @@ mod tests {
             .collect();
         assert!(bad.is_empty(), "record files tracked by git: {bad:?}");
     }
+
+    /// The "Crate graph" table of ARCHITECTURE.md: crate → the workspace crates it may use.
+    fn allowed_graph() -> std::collections::BTreeMap<String, Vec<String>> {
+        let arch = std::fs::read_to_string(root().join("ARCHITECTURE.md")).expect("ARCHITECTURE.md");
+        let section =
+            arch.split("### Crate graph").nth(1).expect("ARCHITECTURE.md has a \"### Crate graph\" section");
+        let mut out = std::collections::BTreeMap::new();
+        for line in section.lines().skip_while(|l| !l.starts_with("| crate")).skip(2) {
+            if !line.starts_with('|') {
+                break;
+            }
+            let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+            let names = |c: &str| -> Vec<String> {
+                c.split(',')
+                    .map(|n| n.trim().trim_matches('`').to_string())
+                    .filter(|n| !n.is_empty() && n != "—")
+                    .collect()
+            };
+            out.insert(cells[1].trim_matches('`').to_string(), names(cells[2]));
+        }
+        out
+    }
+
+    fn metadata() -> serde_json::Value {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let out = std::process::Command::new(cargo)
+            .args(["metadata", "--format-version", "1"])
+            .current_dir(root())
+            .output()
+            .expect("cargo metadata runs");
+        assert!(out.status.success(), "cargo metadata: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).expect("cargo metadata prints JSON")
+    }
+
+    #[test]
+    fn the_crate_graph_is_the_one_architecture_md_draws() {
+        let allowed = allowed_graph();
+        let meta = metadata();
+        let members: Vec<&str> = meta["packages"]
+            .as_array()
+            .expect("packages")
+            .iter()
+            .filter(|p| p["source"].is_null())
+            .map(|p| p["name"].as_str().expect("name"))
+            .collect();
+        let mut problems = Vec::new();
+        for p in meta["packages"].as_array().expect("packages").iter().filter(|p| p["source"].is_null()) {
+            let name = p["name"].as_str().expect("name");
+            let Some(may) = allowed.get(name) else {
+                problems.push(format!("{name} is not in ARCHITECTURE.md's crate graph"));
+                continue;
+            };
+            for d in p["dependencies"].as_array().expect("dependencies") {
+                let dep = d["name"].as_str().expect("name");
+                let normal = d["kind"].is_null() || d["kind"] == "build";
+                if normal && members.contains(&dep) && !may.iter().any(|m| m == dep) {
+                    problems.push(format!("{name} depends on {dep}, which ARCHITECTURE.md does not allow"));
+                }
+            }
+        }
+        assert!(problems.is_empty(), "{problems:#?}");
+    }
+
+    #[test]
+    fn xtask_builds_neither_polars_plotters_rayon_nor_the_kernels() {
+        // `cargo tree -p xtask` resolves features for xtask alone, as `cargo xtask` builds it
+        // (`cargo metadata` unifies them over the workspace: polars turns on indexmap's rayon)
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let out = std::process::Command::new(cargo)
+            .args(["tree", "-p", "xtask", "-e", "normal", "--prefix", "none", "--format", "{p}"])
+            .current_dir(root())
+            .output()
+            .expect("cargo tree runs");
+        assert!(out.status.success(), "cargo tree: {}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8_lossy(&out.stdout);
+        let names: Vec<&str> = text.lines().filter_map(|l| l.split_whitespace().next()).collect();
+        assert!(names.contains(&"pipeline"), "the graph is xtask's: {names:?}");
+        for banned in
+            ["polars", "plotters", "rayon", "models", "solvers", "sweep", "tables", "report", "faer"]
+        {
+            assert!(!names.contains(&banned), "xtask's graph contains {banned}: {names:?}");
+        }
+    }
 }

@@ -126,9 +126,9 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     damper.validate().context("damper parameters")?;
     let integrator = match &a.integrator {
         Some(name) => Integrator::from_parts(name, a.dt, a.rtol, a.max_step).map_err(anyhow::Error::msg)?,
-        None => match Integrator::default_for(a.model) {
+        None => match solvers::default_integrator(a.model) {
             Integrator::Exact { .. } => Integrator::Exact { max_step_s: a.max_step },
-            // default_for gives exact or RODAS4 only
+            // the default is exact or RODAS4 only
             Integrator::Rodas4 { rtol } => Integrator::Rodas4 { rtol: a.rtol.unwrap_or(rtol) },
             other => other,
         },

@@ -3,8 +3,8 @@
 //! physically known values, incremental re-runs, recovery from an interrupted stage, thread-count
 //! independence, and archives.
 
+use pipeline::Stage;
 use pipeline::orchestrate::{Action, run_stages};
-use pipeline::{Plan, Stage};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -82,7 +82,7 @@ fn fdamp(s: &Study, stage: Stage, env: &[(&str, &str)]) -> Result<(), String> {
 
 /// `cargo xtask reproduce`, with the test build of fdamp: which stages ran.
 fn reproduce(s: &Study) -> Vec<Stage> {
-    let plan = Plan::load(&s.config).expect("config");
+    let plan = pipeline::load_plan(&s.config).expect("config");
     let mut runner = |st: Stage| fdamp(s, st, &[]);
     let code = pipeline::CodeSource::from_tree(&root()).expect("source tree");
     let actions = run_stages(&plan, &s.results, &code, &Stage::ALL, &[], &mut runner, &mut |_| {})
@@ -162,7 +162,7 @@ fn the_study_runs_and_reruns_only_what_changed() {
     assert!(reproduce(&s).is_empty(), "comments are not parameters");
     std::fs::write(&s.config, text.replace("tau = [0.04, 3.0]", "tau = [0.05, 3.0]")).expect("write");
     // status says what reproduce will do: spectra runs for its own reason, report waits on it
-    let plan = Plan::load(&s.config).expect("config");
+    let plan = pipeline::load_plan(&s.config).expect("config");
     let code = pipeline::CodeSource::from_tree(&root()).expect("source tree");
     let pending = pipeline::status::pending(&plan, &s.results, &Stage::ALL, &code).expect("status");
     let shown: Vec<String> = pending.iter().map(|(st, p)| format!("{st} {p}")).collect();
@@ -208,7 +208,7 @@ fn the_study_runs_and_reruns_only_what_changed() {
         created_utc: pipeline::time::now_utc(),
         git_revision: "test".into(),
         git_dirty: false,
-        config: Plan::load(&s.config).expect("config").all_params(),
+        config: pipeline::all_params(&pipeline::load_plan(&s.config).expect("config")),
         tools: serde_json::json!({}),
         synthetic: false,
         files: vec![],

@@ -1,8 +1,6 @@
 //! The SDOF frame and the damper parameters, validated once at construction.
 
 use crate::error::{ModelError, check};
-use std::fmt;
-use std::str::FromStr;
 
 /// The linear frame: mass `m` (kg), natural circular frequency `ω` (rad/s) and viscous damping
 /// ratio `ξ` (−). Stiffness `k = m ω²` (N/m) and damping coefficient `c = 2 ξ m ω` (N·s/m) are
@@ -87,68 +85,7 @@ impl SlipLoad {
     }
 }
 
-/// Which damper law. The names are the ones used in files and on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum DamperKind {
-    /// No damper: the bare frame, the normaliser of every result.
-    Elastic,
-    /// Eq. 1–3: a rigidly attached regularised slider, f_d = f_s (2/π) atan(α u̇).
-    FrictionOnly,
-    /// The α → ∞ limit of friction_only: exact Coulomb stick/slip.
-    Coulomb,
-    /// Eq. 4–6: staging spring k_b in series with the regularised slider.
-    DamperAssembly,
-    /// Eq. 7–8: staging spring k_b whose force is capped at ±f_s (α → ∞ of damper_assembly).
-    ElastoPlastic,
-}
-
-impl DamperKind {
-    /// Every kind, in the order tables list them.
-    pub const ALL: [DamperKind; 5] = [
-        DamperKind::Elastic,
-        DamperKind::FrictionOnly,
-        DamperKind::Coulomb,
-        DamperKind::DamperAssembly,
-        DamperKind::ElastoPlastic,
-    ];
-
-    /// The name used in files and on the command line.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            DamperKind::Elastic => "elastic",
-            DamperKind::FrictionOnly => "friction_only",
-            DamperKind::Coulomb => "coulomb",
-            DamperKind::DamperAssembly => "damper_assembly",
-            DamperKind::ElastoPlastic => "elasto_plastic",
-        }
-    }
-
-    /// Does the law have a staging spring (and so use γ²)?
-    pub fn has_staging(self) -> bool {
-        matches!(self, DamperKind::DamperAssembly | DamperKind::ElastoPlastic)
-    }
-
-    /// Does the law use the regularisation parameter α?
-    pub fn is_regularised(self) -> bool {
-        matches!(self, DamperKind::FrictionOnly | DamperKind::DamperAssembly)
-    }
-}
-
-impl fmt::Display for DamperKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.pad(self.as_str())
-    }
-}
-
-impl FromStr for DamperKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        DamperKind::ALL.into_iter().find(|k| k.as_str() == s).ok_or_else(|| {
-            let names: Vec<_> = DamperKind::ALL.iter().map(|k| k.as_str()).collect();
-            format!("unknown model \"{s}\": expected one of {}", names.join(", "))
-        })
-    }
-}
+pub use study::DamperKind;
 
 /// A damper: its law and the parameters the law uses (the others are ignored).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -2,11 +2,11 @@
 //! that `cargo xtask` and the end-to-end tests use the same code; how a stage is run (the
 //! release `fdamp` binary, or the test build) is the caller's `runner`.
 
-use crate::config::Plan;
 use crate::fingerprint::CodeSource;
 use crate::stage::Stage;
 use crate::status::{Freshness, StageState, freshness};
 use std::path::Path;
+use study::Plan;
 
 /// What happened to a stage.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -1,12 +1,12 @@
 //! Is a stage fresh? The same computation `fdamp` uses to fingerprint what it writes and
 //! `xtask` uses to decide what to run, so the two can never disagree.
 
-use crate::config::Plan;
 use crate::fingerprint::{CodeSource, MissingCodePath, fingerprint, sha256_file};
 use crate::manifest::{FileEntry, Manifest, UpstreamEntry};
 use crate::stage::Stage;
 use std::fmt;
 use std::path::Path;
+use study::Plan;
 
 /// The input files of a stage, by path as the config names them. For `motions`: the listed
 /// records that exist (missing ones are the stage's business: it reports them).
@@ -77,7 +77,7 @@ pub enum StateError {
 impl StageState {
     /// Gather the current state of `stage`, its code hash over `code`.
     pub fn current(plan: &Plan, results: &Path, stage: Stage, code: &CodeSource) -> Result<Self, StateError> {
-        let params = plan.stage_params(stage);
+        let params = crate::params::stage_params(plan, stage);
         let inputs = stage_inputs(plan, stage)?;
         let (upstream, missing_upstream) = match upstream_entries(results, stage) {
             Ok(u) => (u, None),

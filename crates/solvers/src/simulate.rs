@@ -10,133 +10,18 @@ use models::ode::{
     AssemblyOde, AssemblySlipRateOde, ElasticOde, ElastoPlasticOde, FrictionOnlyOde, OdeModel,
 };
 use models::{DamperKind, DamperSpec, EnergyAccount, Frame, GroundMotion, Harmonic};
-use std::fmt;
-use std::str::FromStr;
 
-/// An integrator and its settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Integrator {
-    /// Classical RK4 with fixed step `dt_s` (the paper's method; damper_assembly in the paper's
-    /// Eq. 6 form, with its tan pole).
-    Rk4 {
-        /// Step, s.
-        dt_s: f64,
-    },
-    /// Adaptive Dormand–Prince 5(4); damper_assembly in the slip-rate form.
-    Dopri5 {
-        /// Relative tolerance.
-        rtol: f64,
-    },
-    /// Adaptive L-stable Rosenbrock RODAS4 (order 4); damper_assembly in the slip-rate form.
-    Rodas4 {
-        /// Relative tolerance.
-        rtol: f64,
-    },
-    /// Adaptive L-stable Rosenbrock RODAS3 (order 3, cheaper steps); damper_assembly in the
-    /// slip-rate form.
-    Rodas3 {
-        /// Relative tolerance.
-        rtol: f64,
-    },
-    /// Adaptive L-stable Rosenbrock ROS3 (order 3, two force evaluations a step);
-    /// damper_assembly in the slip-rate form.
-    Ros3 {
-        /// Relative tolerance.
-        rtol: f64,
-    },
-    /// Adaptive with automatic stiffness switching: Dormand–Prince 5(4) where the problem is
-    /// not stiff, RODAS4 where it is; damper_assembly in the slip-rate form.
-    Auto {
-        /// Relative tolerance.
-        rtol: f64,
-    },
-    /// Piecewise-exact event-driven (elastic, elasto_plastic, coulomb).
-    Exact {
-        /// Longest grid step, s (`None`: a tenth of the shortest period in play).
-        max_step_s: Option<f64>,
-    },
-    /// Newmark average acceleration with return mapping (elastic, elasto_plastic).
-    Newmark {
-        /// Step, s.
-        dt_s: f64,
-    },
-}
+pub use study::Integrator;
 
-impl Integrator {
-    /// Every integrator name.
-    pub const NAMES: [&'static str; 8] =
-        ["rk4", "dopri5", "ros3", "rodas3", "rodas4", "auto", "exact", "newmark"];
-
-    /// The name used in files and on the command line.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Integrator::Rk4 { .. } => "rk4",
-            Integrator::Dopri5 { .. } => "dopri5",
-            Integrator::Rodas4 { .. } => "rodas4",
-            Integrator::Rodas3 { .. } => "rodas3",
-            Integrator::Ros3 { .. } => "ros3",
-            Integrator::Auto { .. } => "auto",
-            Integrator::Exact { .. } => "exact",
-            Integrator::Newmark { .. } => "newmark",
+/// The accurate default for a model: exact where the model is piecewise linear; RODAS4 at
+/// rtol 1e-4 (relative to each state's running maximum: peak errors of 1e-5 to 1e-4) for the
+/// regularised ones. `docs/performance.md` has the measurements and the alternatives tried.
+pub fn default_integrator(kind: DamperKind) -> Integrator {
+    match kind {
+        DamperKind::Elastic | DamperKind::ElastoPlastic | DamperKind::Coulomb => {
+            Integrator::Exact { max_step_s: None }
         }
-    }
-
-    /// The accurate default for a model: exact where the model is piecewise linear, RODAS4 for
-    /// the regularised ones. Its rtol 1e-4 is relative to each state's running maximum, which
-    /// puts peak errors between 1e-5 and 1e-4 (measured 1.9e-5 on RSN77 at T = 0.5 s, 7e-7 on
-    /// the validation case, `tests/efficiency.rs`; at most 1.3e-4 over 360 spectrum cases:
-    /// the four synthetic records × 10 periods 0.05–5 s × γ² 0.25, 1, 5 × τ 0.02, 0.08, 0.14,
-    /// against rtol 1e-9), at little more cost than the record's kinks impose anyway. Neither
-    /// ROS3 nor `auto` pays over a spectrum (measured 2026-12 on that sample): ROS3 takes
-    /// 1.44 ms a case against RODAS4's 1.49 ms (cheaper steps, but more of them at short
-    /// periods); `auto` takes 5–15 % fewer steps with 2–5× larger peak errors.
-    pub fn default_for(kind: DamperKind) -> Integrator {
-        match kind {
-            DamperKind::Elastic | DamperKind::ElastoPlastic | DamperKind::Coulomb => {
-                Integrator::Exact { max_step_s: None }
-            }
-            DamperKind::FrictionOnly | DamperKind::DamperAssembly => Integrator::Rodas4 { rtol: 1e-4 },
-        }
-    }
-
-    /// Build from a name and the settings that name uses (`dt_s` for fixed-step methods, `rtol`
-    /// for adaptive ones, `max_step_s` for exact); missing settings take defaults
-    /// (dt 1e-3 s, rtol 1e-6).
-    pub fn from_parts(
-        name: &str,
-        dt_s: Option<f64>,
-        rtol: Option<f64>,
-        max_step_s: Option<f64>,
-    ) -> Result<Self, String> {
-        Ok(match name {
-            "rk4" => Integrator::Rk4 { dt_s: dt_s.unwrap_or(1e-3) },
-            "dopri5" => Integrator::Dopri5 { rtol: rtol.unwrap_or(1e-6) },
-            "rodas4" => Integrator::Rodas4 { rtol: rtol.unwrap_or(1e-6) },
-            "rodas3" => Integrator::Rodas3 { rtol: rtol.unwrap_or(1e-6) },
-            "ros3" => Integrator::Ros3 { rtol: rtol.unwrap_or(1e-6) },
-            "auto" => Integrator::Auto { rtol: rtol.unwrap_or(1e-6) },
-            "exact" => Integrator::Exact { max_step_s },
-            "newmark" => Integrator::Newmark { dt_s: dt_s.unwrap_or(1e-3) },
-            other => {
-                return Err(format!(
-                    "unknown integrator \"{other}\": expected one of {}",
-                    Self::NAMES.join(", ")
-                ));
-            }
-        })
-    }
-}
-
-impl fmt::Display for Integrator {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.pad(self.name())
-    }
-}
-
-impl FromStr for Integrator {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Self::from_parts(s, None, None, None)
+        DamperKind::FrictionOnly | DamperKind::DamperAssembly => Integrator::Rodas4 { rtol: 1e-4 },
     }
 }
 

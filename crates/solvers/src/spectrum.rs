@@ -20,14 +20,7 @@
 use crate::phase::{Forcing, Oscillator, Trajectory};
 use crate::sink::hermite_extremum;
 
-/// How the peak |u| is read.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PeakReading {
-    /// The largest |u| at the (sub-)step instants.
-    Samples,
-    /// The largest |u| of the continuous solution (interior extrema located exactly).
-    Continuous,
-}
+pub use study::PeakReading;
 
 /// Options of [`elastic_peaks`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -542,7 +542,7 @@ fn validation_case_is_converged_by_two_independent_integrators_per_model() {
         DamperKind::Coulomb,
     ]
     .iter()
-    .map(|&k| peak(&validation(k, Integrator::default_for(k))).0.peak_disp)
+    .map(|&k| peak(&validation(k, solvers::default_integrator(k))).0.peak_disp)
     .collect();
     let (lo, hi) = all.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
     assert!(hi / lo < 1.04, "{all:?}");

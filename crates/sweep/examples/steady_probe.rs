@@ -4,9 +4,9 @@
 //!
 //! `cargo run --release -p sweep --example steady_probe -- MODEL BETA GAMMA2 TAU [EXTRAPOLATE 0|1] [INTEGRATOR]`
 use models::{DamperKind, DamperSpec, Frame, Harmonic};
-use pipeline::SteadyPlan;
 use solvers::{Case, Excitation, Integrator};
 use std::time::Instant;
+use study::SteadyPlan;
 
 fn arg<T: std::str::FromStr>(args: &[String], i: usize, what: &str) -> T {
     args.get(i).and_then(|s| s.parse().ok()).unwrap_or_else(|| {
@@ -28,14 +28,13 @@ fn main() {
     let plan = SteadyPlan { rel_tol, window_cycles: 3, min_cycles: 6, max_cycles: 10_000, extrapolate };
     let integrator = match args.get(6) {
         Some(name) => {
-            Integrator::from_parts(name, None, Some(pipeline::steady_rtol_for(kind, rel_tol)), None)
+            Integrator::from_parts(name, None, Some(sweep::steady::steady_rtol(kind, rel_tol)), None)
                 .unwrap_or_else(|e| {
                     eprintln!("{e}");
                     std::process::exit(2)
                 })
         }
-        None if kind.is_regularised() => Integrator::Auto { rtol: pipeline::steady_rtol_for(kind, rel_tol) },
-        None => Integrator::default_for(kind),
+        None => sweep::steady::default_integrator(kind, rel_tol),
     };
     let lambda = 10.0;
     let case = Case {

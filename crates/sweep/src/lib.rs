@@ -1,6 +1,8 @@
 //! The paper's three studies as grids of cases, run in parallel.
 //!
-//! **For**: expanding a resolved [`pipeline::Plan`] table into cases, running them on rayon
+//! **For**: expanding a resolved [`study::Plan`] table into cases (with the
+//! integrators the config left to the defaults: [`solvers::default_integrator`], and for steady
+//! states [`steady::default_integrator`]), running them on rayon
 //! ([`par_map`]: results in case order whatever the thread count, a failing or panicking case
 //! becomes a [`Failure`] and the sweep goes on, a progress bar on a terminal), steady-state
 //! detection for the harmonic study ([`steady`]), and normalisation by the bare frame.

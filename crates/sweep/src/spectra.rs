@@ -12,9 +12,9 @@
 use crate::par::{SweepReport, par_map_grouped};
 use crate::studies::{damper_at, slip_tolerance};
 use models::{DamperKind, Frame, GroundMotion};
-use pipeline::{Physics, SpectraPlan};
 use solvers::spectrum::{ElasticPeaks, SpectrumOptions, elastic_spectrum};
 use solvers::{Case, Excitation, Integrator, PeakSink, RunStats};
+use study::{Physics, SpectraPlan};
 
 /// A scaled record as the study needs it.
 #[derive(Clone, Debug)]
@@ -101,7 +101,8 @@ pub fn spectra(
     let bare = bare_spectra(plan, physics, records);
     let mut cases = Vec::new();
     for record in 0..records.len() {
-        for &(model, integrator) in &plan.models {
+        for &(model, choice) in &plan.models {
+            let integrator = choice.unwrap_or_else(|| solvers::default_integrator(model));
             for &gamma2 in &plan.gamma2 {
                 for &tau in &plan.tau {
                     for period in 0..plan.periods_s.len() {

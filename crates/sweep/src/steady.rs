@@ -50,9 +50,9 @@
 //! extrapolation, which needed 90 cycles of one real mode: 3.54 M; the old change-only test:
 //! 1 669 damper_assembly rows off by more than 1e-5, up to 3.5e-3).
 
-use models::Observation;
-use pipeline::SteadyPlan;
-use solvers::{Case, Excitation, PeakSink, RunStats, Sink, SolveError};
+use models::{DamperKind, Observation};
+use solvers::{Case, Excitation, Integrator, PeakSink, RunStats, Sink, SolveError};
+use study::SteadyPlan;
 
 /// Instants a forcing cycle on which adaptive steps must end: every cycle is then sampled the
 /// same way, so the numerical steady state is periodic and the envelope does not jitter at the
@@ -489,6 +489,25 @@ impl Sink for CycleSink {
     }
 }
 
+/// The integrator of a steady-state run when the config names none: for the regularised
+/// models DOPRI5/RODAS4 switching (stiff only while slipping; most cycles are smooth) at
+/// [`steady_rtol`], else the model's accurate default.
+pub fn default_integrator(kind: DamperKind, rel_tol: f64) -> Integrator {
+    if kind.is_regularised() {
+        Integrator::Auto { rtol: steady_rtol(kind, rel_tol) }
+    } else {
+        solvers::default_integrator(kind)
+    }
+}
+
+/// The integrator tolerance of a regularised model's steady-state runs for the test tolerance
+/// `rel_tol`: the integrator's error must sit below what the test measures (it extrapolates
+/// from the changes per window). friction_only near resonance needs a tenth of it, the
+/// assembly a third (`docs/performance.md` has the measurements).
+pub fn steady_rtol(kind: DamperKind, rel_tol: f64) -> f64 {
+    if kind == DamperKind::FrictionOnly { rel_tol / 10.0 } else { rel_tol / 3.0 }
+}
+
 /// A steady state (or the best estimate when the cap was hit).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Steady {
@@ -551,6 +570,15 @@ pub fn steady_state(case: &Case<'_>, plan: &SteadyPlan, slip_tol: f64) -> Result
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn steady_runs_default_to_switching_at_a_fraction_of_the_test_tolerance() {
+        use models::DamperKind as K;
+        assert_eq!(default_integrator(K::FrictionOnly, 1e-6), Integrator::Auto { rtol: 1e-7 });
+        assert_eq!(default_integrator(K::DamperAssembly, 1e-6), Integrator::Auto { rtol: 1e-6 / 3.0 });
+        assert_eq!(default_integrator(K::ElastoPlastic, 1e-6), solvers::default_integrator(K::ElastoPlastic));
+    }
+
     use super::*;
     use models::linear::steady_amplitude;
     use models::{DamperSpec, Frame, Harmonic};

@@ -4,8 +4,8 @@ use crate::par::{SweepReport, par_map};
 use crate::steady::steady_state;
 use models::linear::steady_amplitude;
 use models::{DamperKind, DamperSpec, Frame, Harmonic, Observation};
-use pipeline::{FrequencyPlan, Physics, ValidationPlan};
 use solvers::{Case, Excitation, HistorySink, Integrator, PeakSink, RunStats, Sink};
+use study::{FrequencyPlan, Physics, ValidationPlan};
 
 /// Relative distance to f_s that counts as slipping: exact for the rate-independent models; the
 /// regularised slider's force only tends to f_s, so 5 % there.
@@ -51,9 +51,11 @@ impl Sink for Both<'_> {
 
 /// The validation case for each model of the plan.
 pub fn validation(plan: &ValidationPlan, physics: &Physics) -> SweepReport<ValidationRun> {
+    let models: Vec<(DamperKind, Integrator)> =
+        plan.models.iter().map(|&(k, i)| (k, i.unwrap_or_else(|| solvers::default_integrator(k)))).collect();
     par_map(
         "validation",
-        &plan.models,
+        &models,
         |(k, i)| format!("model {k}, integrator {i}"),
         |&(model, integrator)| {
             let frame =
@@ -133,7 +135,9 @@ struct FreqCase {
 pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepReport<FrequencyRow> {
     // friction_only does not depend on γ²: compute it once and repeat its rows
     let mut cases = Vec::new();
-    for &(model, integrator) in &plan.models {
+    for &(model, choice) in &plan.models {
+        let integrator =
+            choice.unwrap_or_else(|| crate::steady::default_integrator(model, plan.steady.rel_tol));
         let gammas: &[f64] = if model.has_staging() { &plan.gamma2 } else { &plan.gamma2[..1] };
         for &gamma2 in gammas {
             for &tau in &plan.tau {

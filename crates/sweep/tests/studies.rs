@@ -4,9 +4,9 @@
 
 use models::linear::steady_amplitude;
 use models::{DamperKind, Frame};
-use pipeline::{FrequencyPlan, Physics, SpectraPlan, SteadyPlan};
 use solvers::Integrator;
 use solvers::spectrum::{PeakReading, SpectrumOptions, elastic_peaks};
+use study::{FrequencyPlan, Physics, SpectraPlan, SteadyPlan};
 use sweep::spectra::{RecordInput, spectra};
 use sweep::studies::frequency_response;
 
@@ -21,7 +21,7 @@ fn freq_plan(beta: Vec<f64>, gamma2: Vec<f64>, tau: Vec<f64>, models: &[DamperKi
         beta,
         gamma2,
         tau,
-        models: models.iter().map(|&k| (k, Integrator::default_for(k))).collect(),
+        models: models.iter().map(|&k| (k, Some(solvers::default_integrator(k)))).collect(),
         steady: SteadyPlan {
             rel_tol: 1e-7,
             window_cycles: 3,
@@ -111,7 +111,7 @@ fn spectra_rows_that_never_slipped_are_the_stiffened_frame_and_tau_to_zero_is_ba
         periods_s: vec![0.1, 0.5, 2.0, 4.0],
         gamma2: vec![0.25, 2.0],
         tau: vec![1e-7, 0.06, 2.0],
-        models: vec![(DamperKind::ElastoPlastic, Integrator::Exact { max_step_s: None })],
+        models: vec![(DamperKind::ElastoPlastic, Some(Integrator::Exact { max_step_s: None }))],
         max_step_fraction: 0.1,
         peak: PeakReading::Continuous,
     };

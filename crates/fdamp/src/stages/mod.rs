@@ -13,7 +13,7 @@ mod validation;
 use anyhow::{Context, bail};
 use clap::Args;
 use pipeline::status::StageState;
-use pipeline::{Manifest, Plan, Stage, StageCommit};
+use pipeline::{Manifest, Stage, StageCommit};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -56,7 +56,7 @@ pub struct Outcome {
 const ABORT_HOOK: &str = "FDAMP_TEST_ABORT_BEFORE_COMMIT";
 
 pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
-    let plan = Plan::load(&args.config)?;
+    let plan = pipeline::load_plan(&args.config)?;
     let stage = args.name;
     let prov = crate::provenance::establish(args.workspace.as_deref(), &args.config, &[stage])?;
     let state = StageState::current(&plan, &args.results, stage, &prov.code)

@@ -5,19 +5,25 @@
 
 use super::Outcome;
 use anyhow::{Context, Result};
-use models::DamperKind;
 use pipeline::workspace::GitRevision;
 use pipeline::{Manifest, Plan, Stage};
 use report::data::{FrequencyResponse, Motions, Spectra, Validation};
 use report::figures::{self, Figure};
 use report::page::{self, PageInput, Provenance, StageInfo};
 use serde_json::json;
-use solvers::Integrator;
 use std::path::Path;
 
-/// `friction_only rodas4, damper_assembly rodas4, …`
-fn integrators(models: &[(DamperKind, Integrator)]) -> String {
-    models.iter().map(|(k, i)| format!("{} {}", k.as_str(), i.name())).collect::<Vec<_>>().join(", ")
+/// `friction_only rodas4, damper_assembly rodas4, …`: the pairs the table's rows name, in
+/// order of first appearance (the stage's defaults are the numerics' policy; the rows say
+/// what ran).
+fn integrators<'a>(pairs: impl Iterator<Item = (&'a str, &'a str)>) -> String {
+    let mut seen: Vec<(&str, &str)> = Vec::new();
+    for p in pairs {
+        if !seen.contains(&p) {
+            seen.push(p);
+        }
+    }
+    seen.iter().map(|(m, i)| format!("{m} {i}")).collect::<Vec<_>>().join(", ")
 }
 
 /// The first `n` records (in the motions table's order) for the figures with a row per record,
@@ -54,7 +60,6 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
     let ph = &plan.physics;
     let v = &plan.validation;
     let fr = &plan.frequency_response;
-    let sp = &plan.spectra;
     let rp = &plan.report;
     let physics = format!("m = {} kg, ξ = {}, α = {} s/m", ph.mass_kg, ph.xi, ph.alpha_s_per_m);
     let validation_setup = format!(
@@ -66,12 +71,12 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
         fr.force_amplitude_n,
         fr.forcing_rad_s,
         ph.g_mps2,
-        integrators(&fr.models)
+        integrators(frequency.rows.iter().map(|r| (r.model.as_str(), r.integrator.as_str())))
     );
     let spectra_setup = format!(
         "records scaled to {} g PGA; {physics}, f_s = τ m g; {}{shown}",
         plan.motions.target_pga_g,
-        integrators(&sp.models)
+        integrators(spectra.rows.iter().map(|r| (r.model.as_str(), r.integrator.as_str())))
     );
     let motions_setup = format!("every record scaled to PGA = {} g{shown}", plan.motions.target_pga_g);
 
@@ -107,7 +112,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
     }
     let synthetic = stages.iter().any(|s| s.synthetic) || motions.synthetic() || spectra.synthetic();
 
-    let params = plan.all_params();
+    let params = pipeline::all_params(&plan);
     let git_status = match git {
         GitRevision::Known { changes, .. } => changes.clone(),
         GitRevision::Unknown(_) => vec!["unknown".into()],

@@ -1,0 +1,395 @@
+//! Resolving a raw config into a validated [`Plan`]: `base` files merged key by key, grids
+//! expanded, record patterns matched, names parsed, and every error naming the file and the
+//! TOML key.
+
+use crate::grid::expand;
+use crate::schema::{ConfigError, RawConfig, RawIntegrator};
+use std::collections::BTreeMap;
+use std::path::Path;
+use study::{
+    DamperKind, FrequencyPlan, Integrator, ModelChoice, MotionsPlan, PeakReading, Physics, Plan,
+    RecordSelection, ReportPlan, SpectraPlan, SteadyPlan, ValidationPlan,
+};
+
+/// Read and resolve a config file (following `base`).
+pub fn load_plan(path: &Path) -> Result<Plan, ConfigError> {
+    RawConfig::load(path)?.resolve(path)
+}
+
+/// Merge `over` into `base`, key by key (tables recursively; other values replaced).
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+/// The names of the files in `dir` that match `pattern`, in name order (empty if `dir` is absent).
+fn matching_files(dir: &Path, pattern: &str) -> Result<Vec<String>, String> {
+    if pattern.contains('/') || pattern.contains('\\') {
+        return Err(format!("\"{pattern}\" is matched against file names in `dir`: no directory separators"));
+    }
+    let p = glob::Pattern::new(pattern).map_err(|e| format!("\"{pattern}\" is not a valid pattern: {e}"))?;
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(Vec::new()) };
+    let mut names: Vec<String> = entries
+        .flatten()
+        .filter(|e| e.path().is_file())
+        .filter_map(|e| e.file_name().to_str().map(str::to_string))
+        .filter(|n| p.matches(n))
+        .collect();
+    names.sort();
+    Ok(names)
+}
+
+fn load_table(path: &Path, depth: u32) -> Result<toml::Table, ConfigError> {
+    let text =
+        std::fs::read_to_string(path).map_err(|source| ConfigError::Read { path: path.into(), source })?;
+    let mut table: toml::Table = toml::from_str(&text)
+        .map_err(|e| ConfigError::Parse { path: path.into(), message: e.to_string() })?;
+    if let Some(base) = table.remove("base") {
+        let Some(b) = base.as_str() else {
+            return Err(ConfigError::Invalid {
+                path: path.into(),
+                key: "base".into(),
+                problem: "expected a file name".into(),
+            });
+        };
+        if depth > 8 {
+            return Err(ConfigError::Invalid {
+                path: path.into(),
+                key: "base".into(),
+                problem: "more than 8 levels of base files (a cycle?)".into(),
+            });
+        }
+        let base_path = path.parent().unwrap_or(Path::new(".")).join(b);
+        let mut merged = load_table(&base_path, depth + 1)?;
+        // The synthetic fallback belongs to the record list it was written beside: a file that
+        // names its own records (or directory) must opt in itself.
+        if let Some(toml::Value::Table(m)) = table.get_mut("motions")
+            && (m.contains_key("records") || m.contains_key("dir"))
+            && !m.contains_key("synthetic_fallback")
+        {
+            m.insert("synthetic_fallback".into(), toml::Value::Boolean(false));
+        }
+        merge(&mut merged, table);
+        table = merged;
+    }
+    Ok(table)
+}
+
+impl RawConfig {
+    /// Read `path` (following `base`), with the paper's values for everything not given.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let table = load_table(path, 0)?;
+        let raw: RawConfig = toml::Table::try_into(table)
+            .map_err(|e| ConfigError::Parse { path: path.into(), message: e.to_string() })?;
+        Ok(raw)
+    }
+
+    /// Validate and expand. `path` is the file this came from: relative directories are joined
+    /// to its directory, and every error names it with the offending key.
+    pub fn resolve(&self, path: &Path) -> Result<Plan, ConfigError> {
+        let bad =
+            |key: &str, problem: String| ConfigError::Invalid { path: path.into(), key: key.into(), problem };
+        let positive = |key: &str, v: f64| {
+            if v > 0.0 && v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(key, format!("{v} must be a finite number > 0")))
+            }
+        };
+        let p = &self.physics;
+        let physics = Physics {
+            mass_kg: positive("physics.mass_kg", p.mass_kg)?,
+            g_mps2: positive("physics.g_mps2", p.g_mps2)?,
+            xi: if (0.0..1.0).contains(&p.xi) {
+                p.xi
+            } else {
+                return Err(bad("physics.xi", format!("{} must be in [0, 1)", p.xi)));
+            },
+            alpha_s_per_m: positive("physics.alpha_s_per_m", p.alpha_s_per_m)?,
+        };
+        let m = &self.motions;
+        let config_dir = path.parent().unwrap_or(Path::new("."));
+        let dir = config_dir.join(&m.dir);
+        let records = match &m.records {
+            RecordSelection::List(l) if l.is_empty() => {
+                return Err(bad("motions.records", "the list is empty; name at least one AT2 file".into()));
+            }
+            RecordSelection::List(l) => l.clone(),
+            RecordSelection::Pattern(p) => matching_files(&dir, p).map_err(|e| bad("motions.records", e))?,
+        };
+        let motions = MotionsPlan {
+            dir_as_written: m.dir.clone(),
+            dir,
+            selection: m.records.clone(),
+            records,
+            synthetic_fallback: m.synthetic_fallback,
+            target_pga_g: positive("motions.target_pga_g", m.target_pga_g)?,
+        };
+        let grid = |key: &str, v: &toml::Value| -> Result<Vec<f64>, ConfigError> {
+            let g = expand(v).map_err(|e| bad(key, e))?;
+            if let Some(x) = g.iter().find(|x| !(**x > 0.0 && x.is_finite())) {
+                return Err(bad(key, format!("{x} is not a finite number > 0")));
+            }
+            Ok(g)
+        };
+        let models = |key: &str, names: &[String], settings: &BTreeMap<String, RawIntegrator>| {
+            let mut out: Vec<ModelChoice> = Vec::new();
+            if names.is_empty() {
+                return Err(bad(key, "no models: name at least one".into()));
+            }
+            for (i, n) in names.iter().enumerate() {
+                let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
+                out.push((kind, None));
+            }
+            let ikey = key.replace("models", "integrators");
+            for (name, raw) in settings {
+                let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
+                let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
+                    .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
+                for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)] {
+                    if let Some(v) = v {
+                        positive(&format!("{ikey}.{name}.{key_s}"), v)?;
+                    }
+                }
+                for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
+                    slot.1 = Some(integ);
+                }
+            }
+            Ok(out)
+        };
+        let v = &self.validation;
+        let validation = ValidationPlan {
+            omega_rad_s: positive("validation.omega_rad_s", v.omega_rad_s)?,
+            slip_force_n: positive("validation.slip_force_n", v.slip_force_n)?,
+            gamma2: positive("validation.gamma2", v.gamma2)?,
+            force_amplitude_n: positive("validation.force_amplitude_n", v.force_amplitude_n)?,
+            forcing_rad_s: positive("validation.forcing_rad_s", v.forcing_rad_s)?,
+            t_end_s: positive("validation.t_end_s", v.t_end_s)?,
+            models: models("validation.models", &v.models, &v.integrators)?,
+            output_interval_s: if v.output_interval_s >= 0.0 {
+                v.output_interval_s
+            } else {
+                return Err(bad("validation.output_interval_s", "must be >= 0".into()));
+            },
+        };
+        let f = &self.frequency_response;
+        let st = &f.steady;
+        if !(st.rel_tol >= 1e-12 && st.rel_tol < 1.0) {
+            return Err(bad(
+                "frequency_response.steady.rel_tol",
+                format!("{} is outside [1e-12, 1): the integrators run at a tenth of it", st.rel_tol),
+            ));
+        }
+        if st.max_cycles < st.min_cycles || st.window_cycles == 0 {
+            return Err(bad(
+                "frequency_response.steady",
+                "need window_cycles >= 1 and max_cycles >= min_cycles".into(),
+            ));
+        }
+        let frequency_response = FrequencyPlan {
+            force_amplitude_n: positive("frequency_response.force_amplitude_n", f.force_amplitude_n)?,
+            forcing_rad_s: positive("frequency_response.forcing_rad_s", f.forcing_rad_s)?,
+            beta: grid("frequency_response.beta", &f.beta)?,
+            gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
+            tau: grid("frequency_response.tau", &f.tau)?,
+            models: models("frequency_response.models", &f.models, &f.integrators)?,
+            steady: SteadyPlan {
+                rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
+                window_cycles: st.window_cycles,
+                min_cycles: st.min_cycles,
+                max_cycles: st.max_cycles,
+                extrapolate: st.extrapolate,
+            },
+        };
+        let s = &self.spectra;
+        let spectra = SpectraPlan {
+            periods_s: grid("spectra.periods_s", &s.periods_s)?,
+            gamma2: grid("spectra.gamma2", &s.gamma2)?,
+            tau: grid("spectra.tau", &s.tau)?,
+            models: models("spectra.models", &s.models, &s.integrators)?,
+            max_step_fraction: match s.max_step_fraction {
+                x if x > 0.0 && x <= 0.5 => x,
+                x => return Err(bad("spectra.max_step_fraction", format!("{x} must be in (0, 0.5]"))),
+            },
+            peak: match s.peak.as_str() {
+                "continuous" => PeakReading::Continuous,
+                "samples" => PeakReading::Samples,
+                other => {
+                    return Err(bad(
+                        "spectra.peak",
+                        format!("\"{other}\": expected \"continuous\" or \"samples\""),
+                    ));
+                }
+            },
+        };
+        let r = &self.report;
+        let report = ReportPlan {
+            fig05_gamma2: r.fig05_gamma2,
+            fig06_gamma2: r.fig06_gamma2.clone(),
+            fig06_tau: r.fig06_tau.clone(),
+            spectra_gamma2: r.spectra_gamma2.clone(),
+            figure_records: if r.figure_records > 0 {
+                r.figure_records
+            } else {
+                return Err(bad("report.figure_records", "must be at least 1".into()));
+            },
+        };
+        Ok(Plan {
+            config_path: path.into(),
+            physics,
+            motions,
+            validation,
+            frequency_response,
+            spectra,
+            report,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::stage_params;
+    use crate::schema::RawConfig;
+    use crate::stage::Stage;
+
+    fn resolve(text: &str) -> Result<Plan, ConfigError> {
+        let raw: RawConfig = toml::from_str(text)
+            .map_err(|e| ConfigError::Parse { path: "t.toml".into(), message: e.to_string() })?;
+        raw.resolve(Path::new("dir/t.toml"))
+    }
+
+    #[test]
+    fn an_empty_file_is_the_papers_study() {
+        let p = resolve("").expect("defaults are valid");
+        assert_eq!(p.frequency_response.beta.len(), 200);
+        assert_eq!(p.spectra.periods_s.len(), 100);
+        assert_eq!(p.spectra.gamma2, crate::schema::PAPER_GAMMA2.to_vec());
+        assert_eq!(p.motions.dir, Path::new("dir/ground_motions"));
+        assert_eq!(p.validation.models.len(), 4);
+        // integrators not chosen: the stages' defaults (sweep's and solvers' policy)
+        assert_eq!(p.frequency_response.models[0], (DamperKind::FrictionOnly, None));
+        assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, None));
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let e = resolve("[spectra]\ntau = [0.1, -2]\n").expect_err("negative tau").to_string();
+        assert!(e.contains("`spectra.tau`") && e.contains("-2"), "{e}");
+        let e = resolve("[spectra]\nmodels = [\"maxwell\"]\n").expect_err("bad model").to_string();
+        assert!(e.contains("spectra.models[0]") && e.contains("elasto_plastic"), "{e}");
+        let e = resolve("[spectra.integrators.damper_assembly]\nmethod = \"euler\"\n")
+            .expect_err("bad")
+            .to_string();
+        assert!(e.contains("spectra.integrators.damper_assembly.method") && e.contains("rodas4"), "{e}");
+        let e = resolve("[physics]\nxi = 1.5\n").expect_err("xi").to_string();
+        assert!(e.contains("physics.xi"), "{e}");
+        let e = resolve("[physics]\nmass = 1.0\n").expect_err("unknown key").to_string();
+        assert!(e.contains("mass") && e.contains("mass_kg"), "{e}");
+        let e = resolve("[frequency_response]\nbeta = { min = 0, max = 1, count = 5, spacing = \"log\" }\n")
+            .expect_err("log from 0")
+            .to_string();
+        assert!(e.contains("frequency_response.beta") && e.contains("min > 0"), "{e}");
+    }
+
+    #[test]
+    fn integrators_can_be_chosen_per_model() {
+        let p =
+            resolve("[spectra.integrators.damper_assembly]\nmethod = \"rk4\"\ndt_s = 1e-4\n").expect("valid");
+        assert_eq!(p.spectra.models[0], (DamperKind::DamperAssembly, Some(Integrator::Rk4 { dt_s: 1e-4 })));
+        assert_eq!(p.spectra.models[1].1, None, "not chosen: the stage's default");
+    }
+
+    #[test]
+    fn stage_params_ignore_other_tables() {
+        let a = resolve("").expect("valid");
+        let b = resolve("[spectra]\ntau = [0.5]\n").expect("valid");
+        assert_eq!(stage_params(&a, Stage::Validation), stage_params(&b, Stage::Validation));
+        assert_ne!(stage_params(&a, Stage::Spectra), stage_params(&b, Stage::Spectra));
+    }
+
+    #[test]
+    fn records_may_be_a_pattern_over_the_directory_in_name_order() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::create_dir_all(dir.path().join("gm")).expect("mkdir");
+        for f in ["b.AT2", "a.AT2", "c.at2", "notes.txt"] {
+            std::fs::write(dir.path().join("gm").join(f), "x").expect("write");
+        }
+        let cfg = dir.path().join("c.toml");
+        std::fs::write(&cfg, "[motions]\ndir = \"gm\"\nrecords = \"*.AT2\"\n").expect("write");
+        let p = load_plan(&cfg).expect("valid");
+        assert_eq!(p.motions.records, ["a.AT2", "b.AT2"], "name order, case-sensitive");
+        assert_eq!(stage_params(&p, Stage::Motions)["motions"]["records"], serde_json::json!("*.AT2"));
+        std::fs::write(&cfg, "[motions]\ndir = \"gm\"\nrecords = \"gm/*.AT2\"\n").expect("write");
+        let e = load_plan(&cfg).expect_err("a path").to_string();
+        assert!(e.contains("motions.records") && e.contains("separators"), "{e}");
+    }
+
+    #[test]
+    fn a_config_with_its_own_records_does_not_inherit_the_synthetic_fallback() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::write(dir.path().join("a.toml"), "[motions]\nsynthetic_fallback = true\n").expect("write");
+        let write = |name: &str, body: &str| {
+            std::fs::write(dir.path().join(name), format!("base = \"a.toml\"\n{body}")).expect("write")
+        };
+        write("same.toml", "[physics]\nxi = 0.03\n");
+        write("own.toml", "[motions]\nrecords = [\"mine.AT2\"]\n");
+        write("own_dir.toml", "[motions]\ndir = \"elsewhere\"\n");
+        write("opted.toml", "[motions]\nrecords = [\"mine.AT2\"]\nsynthetic_fallback = true\n");
+        let fallback = |f: &str| load_plan(&dir.path().join(f)).expect("valid").motions.synthetic_fallback;
+        assert!(fallback("same.toml"), "the base's record list, the base's fallback");
+        assert!(!fallback("own.toml") && !fallback("own_dir.toml"), "own records: no inherited fallback");
+        assert!(fallback("opted.toml"));
+        assert!(!RawConfig::default().motions.synthetic_fallback, "off unless asked for");
+    }
+
+    #[test]
+    fn base_files_are_overridden_key_by_key() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        std::fs::write(dir.path().join("a.toml"), "[physics]\nxi = 0.02\nmass_kg = 3.0\n").expect("write");
+        std::fs::write(dir.path().join("b.toml"), "base = \"a.toml\"\n[physics]\nxi = 0.03\n")
+            .expect("write");
+        let p = load_plan(&dir.path().join("b.toml")).expect("valid");
+        assert_eq!((p.physics.xi, p.physics.mass_kg), (0.03, 3.0));
+    }
+}
+
+#[cfg(test)]
+mod shipped {
+    use super::*;
+    use crate::schema::RawConfig;
+    use std::path::PathBuf;
+
+    fn workspace() -> PathBuf {
+        let dir = std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo test sets CARGO_MANIFEST_DIR");
+        PathBuf::from(dir).join("../..")
+    }
+
+    #[test]
+    fn the_shipped_pipeline_toml_states_the_defaults() {
+        // pipeline.toml documents every key; it must say exactly what the code defaults to.
+        let path = workspace().join("pipeline.toml");
+        let shipped = load_plan(&path).expect("pipeline.toml resolves");
+        let mut defaults = RawConfig::default().resolve(&path).expect("defaults resolve");
+        // except the one key the shipped file sets on purpose: its own record list may fall back
+        // to the synthetic set (a user's config must opt in)
+        assert!(shipped.motions.synthetic_fallback && !defaults.motions.synthetic_fallback);
+        defaults.motions.synthetic_fallback = true;
+        assert_eq!(shipped, defaults);
+    }
+
+    #[test]
+    fn the_shared_records_config_resolves() {
+        let p = load_plan(&workspace().join("configs/shared_records.toml")).expect("resolves");
+        assert!(!p.motions.synthetic_fallback, "a missing shared record must be an error");
+        assert_eq!(p.motions.records.len(), 4);
+        assert!(p.motions.dir.ends_with("shared/ground_motions"));
+        assert_eq!(p.spectra.periods_s.len(), 100, "the rest comes from the base file");
+    }
+}
