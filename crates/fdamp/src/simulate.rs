@@ -4,7 +4,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 use models::{DamperKind, DamperSpec, Frame, GroundMotion, Harmonic, Observation, SlipLoad};
 use serde_json::json;
-use solvers::{Case, Excitation, HistorySink, Integrator, PeakSink, Sink};
+use solvers::{Case, Excitation, HistorySink, Integrator, Pair, PeakSink};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -75,9 +75,13 @@ pub struct SimulateArgs {
     #[arg(long)]
     max_step: Option<f64>,
     /// Write the time history (t_s, disp_m, vel_mps, damper_force_n, slip_disp_m,
-    /// dissipated_energy_j) to this .parquet or .csv file.
+    /// slip_vel_mps, dissipated_energy_j) to this .parquet or .csv file.
     #[arg(long)]
     history: Option<PathBuf>,
+    /// Sample the history every this many seconds (from the closed form or the integrator's
+    /// interpolant, plus every event); 0: every step end and event as integrated.
+    #[arg(long, default_value_t = 0.0)]
+    output_interval: f64,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -91,19 +95,6 @@ fn parse_pair(s: &str) -> Result<(f64, f64), String> {
     let (a, b) = s.split_once(',').ok_or_else(|| format!("\"{s}\": expected AMP,FREQ such as 1.0,0.4"))?;
     let p = |x: &str| x.trim().parse::<f64>().map_err(|e| format!("\"{x}\": {e}"));
     Ok((p(a)?, p(b)?))
-}
-
-struct Both<'a>(&'a mut PeakSink, Option<&'a mut HistorySink>);
-impl Sink for Both<'_> {
-    fn record(&mut self, o: &Observation) {
-        self.0.record(o);
-        if let Some(h) = self.1.as_mut() {
-            h.record(o);
-        }
-    }
-    fn extremum(&mut self, t: f64, u: f64) {
-        self.0.extremum(t, u);
-    }
 }
 
 pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
@@ -150,8 +141,11 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     let case = Case { frame, damper, excitation, t_end_s: a.t_end.unwrap_or(default_t_end), integrator };
     let tol = if a.model.is_regularised() { 0.05 } else { 1e-9 };
     let mut peak = PeakSink::new(slip, tol);
-    let mut hist = a.history.as_ref().map(|_| HistorySink::new(0.0));
-    let stats = solvers::simulate(&case, &mut Both(&mut peak, hist.as_mut()))?;
+    let mut hist = a.history.as_ref().map(|_| HistorySink::new(a.output_interval));
+    let stats = match hist.as_mut() {
+        Some(h) => solvers::simulate(&case, &mut Pair(h, &mut peak))?,
+        None => solvers::simulate(&case, &mut peak)?,
+    };
     if let (Some(path), Some(h)) = (&a.history, hist) {
         write_history(path, &h.finish())?;
     }
@@ -196,13 +190,15 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
 
 fn write_history(path: &std::path::Path, pts: &[Observation]) -> anyhow::Result<()> {
     let col = |f: fn(&Observation) -> f64| pts.iter().map(f).collect::<Vec<f64>>();
-    let names = ["t_s", "disp_m", "vel_mps", "damper_force_n", "slip_disp_m", "dissipated_energy_j"];
+    let names =
+        ["t_s", "disp_m", "vel_mps", "damper_force_n", "slip_disp_m", "slip_vel_mps", "dissipated_energy_j"];
     let cols = [
         col(|o| o.t),
         col(|o| o.disp),
         col(|o| o.vel),
         col(|o| o.damper_force),
         col(|o| o.slip),
+        col(|o| o.slip_vel),
         col(|o| o.dissipated),
     ];
     match path.extension().and_then(|e| e.to_str()) {

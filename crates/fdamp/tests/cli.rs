@@ -104,7 +104,9 @@ fn simulate_writes_a_history_and_runs_a_record() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&hist).expect("history written");
-    assert!(text.starts_with("t_s,disp_m,vel_mps,damper_force_n,slip_disp_m,dissipated_energy_j\n"));
+    assert!(
+        text.starts_with("t_s,disp_m,vel_mps,damper_force_n,slip_disp_m,slip_vel_mps,dissipated_energy_j\n")
+    );
     assert!(text.lines().count() > 600, "at least one row per record sample");
 }
 

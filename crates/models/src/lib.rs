@@ -42,6 +42,8 @@ pub struct Observation {
     pub damper_force: f64,
     /// Slip (plastic) displacement of the slider u_p, m (for friction_only/coulomb: u itself).
     pub slip: f64,
+    /// Slip velocity u̇_p, m/s (0 while the slider sticks; for friction_only/coulomb: u̇).
+    pub slip_vel: f64,
     /// Energy dissipated by the slider since t = 0, J.
     pub dissipated: f64,
 }

@@ -199,6 +199,7 @@ impl OdeModel<2> for FrictionOnlyOde {
             vel: y[1],
             damper_force: self.friction(y[1]),
             slip: y[0],
+            slip_vel: y[1],
             dissipated: 0.0,
         }
     }
@@ -211,7 +212,7 @@ impl OdeModel<2> for FrictionOnlyOde {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (u, v) = (y[0], y[1]);
         let fd = self.friction(v);
-        let obs = Observation { t, disp: u, vel: v, damper_force: fd, slip: u, dissipated: 0.0 };
+        let obs = Observation { t, disp: u, vel: v, damper_force: fd, slip: u, slip_vel: v, dissipated: 0.0 };
         let a = (f - c * v - k * u - fd) * inv_m;
         ([v, a], self.fr.frame_powers(v, f, self.damper_power(v, fd, a)), obs)
     }
@@ -256,8 +257,16 @@ impl Staging {
         self.kb * (y[0] - y[2])
     }
     /// Observation of a state (u, u̇, u_p).
-    fn observe_up(&self, t: f64, y: &[f64; 3]) -> Observation {
-        Observation { t, disp: y[0], vel: y[1], damper_force: self.spring(y), slip: y[2], dissipated: 0.0 }
+    fn observe_up(&self, t: f64, y: &[f64; 3], slip_vel: f64) -> Observation {
+        Observation {
+            t,
+            disp: y[0],
+            vel: y[1],
+            damper_force: self.spring(y),
+            slip: y[2],
+            slip_vel,
+            dissipated: 0.0,
+        }
     }
     /// (kinetic, strain) of a state (u, u̇, u_p).
     fn stored_up(&self, fr: &FrameConsts, y: &[f64; 3]) -> (f64, f64) {
@@ -311,7 +320,7 @@ impl OdeModel<3> for AssemblyOde {
         [0.0, self.fr.inv_m, 0.0]
     }
     fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
-        self.st.observe_up(t, y)
+        self.st.observe_up(t, y, self.slip_rate(self.st.spring(y)))
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
@@ -399,6 +408,7 @@ impl OdeModel<3> for AssemblySlipRateOde {
             vel: y[1],
             damper_force: fd,
             slip: y[0] - fd / self.st.kb,
+            slip_vel: y[2] * self.st.inv_alpha,
             dissipated: 0.0,
         }
     }
@@ -413,8 +423,15 @@ impl OdeModel<3> for AssemblySlipRateOde {
         let fd = self.force(s);
         let rhs =
             [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)];
-        let obs =
-            Observation { t, disp: u, vel: v, damper_force: fd, slip: u - fd / self.st.kb, dissipated: 0.0 };
+        let obs = Observation {
+            t,
+            disp: u,
+            vel: v,
+            damper_force: fd,
+            slip: u - fd / self.st.kb,
+            slip_vel: s * self.st.inv_alpha,
+            dissipated: 0.0,
+        };
         (rhs, self.fr.frame_powers(v, f, self.damper_power(s, fd, rhs[2])), obs)
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
@@ -472,7 +489,8 @@ impl OdeModel<3> for ElastoPlasticOde {
         [0.0, self.fr.inv_m, 0.0]
     }
     fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
-        self.st.observe_up(t, y)
+        let fd = self.st.spring(y);
+        self.st.observe_up(t, y, if self.plastic(fd, y[1]) { y[1] } else { 0.0 })
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {

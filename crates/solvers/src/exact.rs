@@ -28,11 +28,17 @@
 //! Interior extrema of u (velocity zeros inside a step) are located too, so the peak is the
 //! continuous one, not the largest sample.
 //!
-//! Energy: the damper's dissipation is exact (f_s × accumulated slip); the input and viscous
-//! integrals use Simpson's rule with a Hermite mid-step velocity (error O(h⁴)).
+//! Energy: every term is exact to round-off. The damper's dissipation is f_s × accumulated
+//! slip; the input and viscous work of each step are integrated in closed form along the
+//! phase's motion ([`Oscillator::work`]), independently of the stored energies, so the
+//! residual of the account checks the motion.
+//!
+//! A history sink gets the motion at the instants it asks for from the closed form, and the
+//! state before and after every event; every slip phase entered is reported to the sink
+//! ([`Sink::slip_started`]).
 
 pub use crate::phase::Forcing;
-use crate::phase::{Oscillator, Trajectory, find_root, find_root_newton};
+use crate::phase::{Oscillator, Trajectory, WorkCoeffs, find_root, find_root_newton};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
 use models::{EnergyAccount, Frame, GroundMotion, Harmonic, Load, Observation};
@@ -119,17 +125,6 @@ struct Integrals {
     damper: f64,
 }
 
-impl Integrals {
-    /// Add [t0, t1] with end values (p, u, v, a): Simpson with the Hermite mid-step velocity.
-    #[inline]
-    fn add(&mut self, c: f64, h: f64, p: [f64; 3], v0: f64, a0: f64, v1: f64, a1: f64) {
-        let vm = 0.5 * (v0 + v1) + 0.125 * h * (a0 - a1);
-        let w = h / 6.0;
-        self.input += w * (p[0] * v0 + 4.0 * p[1] * vm + p[2] * v1);
-        self.viscous += w * c * (v0 * v0 + 4.0 * vm * vm + v1 * v1);
-    }
-}
-
 /// Shared state of the rate-independent drivers.
 struct Driver<'o> {
     stiff: &'o Oscillator,
@@ -145,6 +140,8 @@ struct Driver<'o> {
     work: Work,
     /// Φ(τ) of the stiff and soft oscillators for the last τ asked (almost always the grid step)
     cache: [(f64, [[f64; 2]; 2]); 2],
+    /// the work integrals' factors of the stiff and soft oscillators for the last step asked
+    work_cache: [WorkCoeffs; 2],
     /// where the last event-free step ended, on which motion, with the particular solution and
     /// the forcing there: the next step starts from them (a sine forcing costs trig calls)
     step_end: Option<StepEnd>,
@@ -203,6 +200,24 @@ impl Driver<'_> {
         }
     }
 
+    /// The work factors for a step of length `h` under `forcing`, from the cache when `h` is
+    /// the cached one to within 1e-13 relative (as for Φ).
+    #[inline]
+    fn work_coeffs(&mut self, h: f64, forcing: &Forcing) -> WorkCoeffs {
+        let slot = usize::from(self.phase != Phase::Elastic);
+        let lambda = match *forcing {
+            Forcing::Sine { lambda, .. } => lambda,
+            Forcing::Ramp { .. } => 0.0,
+        };
+        let wc = self.work_cache[slot];
+        if (h - wc.h).abs() <= 1e-13 * wc.h && wc.lambda == lambda {
+            return wc;
+        }
+        let wc = self.osc().work_coeffs(h, lambda);
+        self.work_cache[slot] = wc;
+        wc
+    }
+
     fn offset(&self) -> f64 {
         match self.phase {
             Phase::Elastic => self.kb * self.up,
@@ -226,7 +241,36 @@ impl Driver<'_> {
             vel: self.v,
             damper_force: self.damper_force(p),
             slip: self.up,
+            slip_vel: if matches!(self.phase, Phase::Slip(_)) { self.v } else { 0.0 },
             dissipated: self.sums.damper,
+        }
+    }
+
+    /// Pass the sink the motion at each instant it asks for up to `t1`, along `tr` (no event
+    /// before `t1`; the state is still at the step's start).
+    #[inline]
+    fn samples<S: Sink>(&self, tr: &Trajectory<'_>, t1: f64, sink: &mut S) {
+        while sink.next_sample() <= t1 {
+            let ts = sink.next_sample().max(self.t);
+            let (u, v) = if self.phase == Phase::Stick { (self.u, 0.0) } else { tr.at(ts) };
+            let p = tr.forcing.value(ts);
+            let (fd, up, vp, dissipated) = match self.phase {
+                Phase::Elastic => (self.kb * (u - self.up), self.up, 0.0, self.sums.damper),
+                Phase::Stick => (p - self.soft.k * u, self.up, 0.0, self.sums.damper),
+                Phase::Slip(d) => {
+                    let up = if self.kb > 0.0 { u - d * self.f_s / self.kb } else { u };
+                    (d * self.f_s, up, v, self.sums.damper + self.f_s * (u - self.u).abs())
+                }
+            };
+            sink.sample(&Observation {
+                t: ts,
+                disp: u,
+                vel: v,
+                damper_force: fd,
+                slip: up,
+                slip_vel: vp,
+                dissipated,
+            });
         }
     }
 
@@ -266,18 +310,23 @@ impl Driver<'_> {
         (self.u, self.v, self.up) = (y[0], y[1], y[2]);
     }
 
-    /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy.
-    /// `p0`, `p1`: the forcing at the two ends.
+    /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy
+    /// and passing the sink the samples it asks for. `p0`: the forcing at the start.
     #[inline]
-    fn advance(&mut self, tr: &Trajectory<'_>, (t1, u1, v1): (f64, f64, f64), (p0, p1): (f64, f64)) {
-        let (osc, f0) = (self.osc(), self.offset());
+    fn advance<S: Sink>(
+        &mut self,
+        tr: &Trajectory<'_>,
+        (t1, u1, v1): (f64, f64, f64),
+        p0: f64,
+        sink: &mut S,
+    ) {
+        self.samples(tr, t1, sink);
         let h = t1 - self.t;
         if h > 0.0 && self.phase != Phase::Stick {
-            let f = &tr.forcing;
-            let p = [p0, f.value(self.t + 0.5 * h), p1];
-            let a0 = osc.accel(p[0], f0, self.u, self.v);
-            let a1 = osc.accel(p[2], f0, u1, v1);
-            self.sums.add(osc.c, h, p, self.v, a0, v1, a1);
+            let wc = self.work_coeffs(h, &tr.forcing);
+            let (input, viscous) = self.osc().work(tr, p0, &wc);
+            self.sums.input += input;
+            self.sums.viscous += viscous;
             if let Phase::Slip(_) = self.phase {
                 self.sums.damper += self.f_s * (u1 - self.u).abs();
             }
@@ -343,7 +392,7 @@ impl Driver<'_> {
             match event {
                 None => {
                     let p1 = forcing.value(tb);
-                    self.advance(&tr, (tb, u1, v1), (p0, p1));
+                    self.advance(&tr, (tb, u1, v1), p0, sink);
                     self.work.steps += 1;
                     self.step_end = Some(StepEnd { t: tb, slot, f0, forcing, particular, p: p1 });
                     sink.record(&self.observe(p1));
@@ -351,12 +400,15 @@ impl Driver<'_> {
                 Some(te) => {
                     let (ue, ve) = tr.at(te);
                     let pe = forcing.value(te);
-                    self.advance(&tr, (te, ue, ve), (p0, pe));
-                    self.switch(forcing);
+                    self.advance(&tr, (te, ue, ve), p0, sink);
+                    sink.before_event(&self.observe(pe));
+                    if self.switch(forcing) {
+                        sink.slip_started(te);
+                    }
                     self.work.events += 1;
                     events_here += 1;
                     self.step_end = None;
-                    sink.record(&self.observe(pe));
+                    sink.event(&self.observe(pe));
                 }
             }
         }
@@ -513,8 +565,10 @@ impl Driver<'_> {
         Some(find_root_newton(dg, (t_lo, tb), (g_lo, d * v1), secant(t_lo, tb, g_lo, d * v1)))
     }
 
-    /// Decide the phase after an event at the current state.
-    fn switch(&mut self, forcing: Forcing) {
+    /// Decide the phase after an event at the current state; true if a slip started (a slip
+    /// phase entered from another phase, or reversed).
+    fn switch(&mut self, forcing: Forcing) -> bool {
+        let before = self.phase;
         let p = forcing.value(self.t);
         match self.phase {
             Phase::Elastic => {
@@ -549,6 +603,7 @@ impl Driver<'_> {
                 self.phase = Phase::Slip(q.signum());
             }
         }
+        matches!(self.phase, Phase::Slip(_)) && self.phase != before
     }
 
     /// Coulomb stick over [t, tb]: true if the slider broke away inside (state moved to the
@@ -568,8 +623,11 @@ impl Driver<'_> {
             }
         }
         self.work.rhs_evals += 2;
+        // a stuck slider's motion needs no trajectory: `samples` holds u and reads the forcing
+        let tr = Trajectory::start_from(self.soft, forcing, 0.0, self.t, (u, 0.0), (u, 0.0));
         match t_hi {
             None => {
+                self.samples(&tr, tb, sink);
                 self.t = tb;
                 self.work.steps += 1;
                 sink.record(&self.observe(forcing.value(tb)));
@@ -578,10 +636,15 @@ impl Driver<'_> {
             Some(t_hi) => {
                 let g0 = g(self.t).min(0.0);
                 let te = find_root(g, self.t, t_hi, g0, g(t_hi));
+                self.samples(&tr, te, sink);
                 self.t = te;
-                self.switch(forcing);
+                let pe = forcing.value(te);
+                sink.before_event(&self.observe(pe));
+                if self.switch(forcing) {
+                    sink.slip_started(te);
+                }
                 self.work.events += 1;
-                sink.record(&self.observe(forcing.value(te)));
+                sink.event(&self.observe(pe));
                 true
             }
         }
@@ -639,9 +702,14 @@ fn run<L: ExactLoad, S: Sink>(
         sums: Integrals::default(),
         work: Work::default(),
         cache: [(f64::NAN, [[0.0; 2]; 2]); 2],
+        work_cache: [WorkCoeffs::NONE; 2],
         step_end: None,
     };
+    sink.slips_reported();
     sink.record(&dr.observe(p0));
+    if let Phase::Slip(_) = phase {
+        sink.slip_started(0.0);
+    }
     'segments: for i in 0..load.segment_count() {
         let (s0, s1, forcing) = load.segment(i);
         if s0 >= t_end {

@@ -33,5 +33,5 @@ mod work;
 pub use error::SolveError;
 pub use ode::{AdaptiveConfig, OdeRun, auto_switching, dopri5, rk4, rodas3, rodas4, rodas4_lanes, ros3};
 pub use simulate::{Case, Excitation, Integrator, RunStats, simulate, simulate_lanes};
-pub use sink::{HistorySink, NullSink, PeakSink, Sink, hermite_extremum};
+pub use sink::{HistorySink, NullSink, Pair, PeakSink, Sink, hermite, hermite_extremum};
 pub use work::Work;

@@ -3,7 +3,7 @@
 //! elastic–perfectly-plastic material), kept as a familiar cross-check of the exact integrator.
 //! Second order in the step away from yield events, first order across them.
 
-use crate::sink::{Sink, hermite_extremum};
+use crate::sink::{Sink, hermite, hermite_extremum};
 use crate::{SolveError, Work};
 use models::{EnergyAccount, Frame, Load, Observation};
 
@@ -56,7 +56,19 @@ pub fn elasto_plastic<L: Load, S: Sink>(
     let mut a = (p - c * v - k * u - fd) / m;
     let mut work = Work::default();
     let (mut e_in, mut e_visc, mut e_damp) = (0.0, 0.0, 0.0);
-    sink.record(&Observation { t, disp: u, vel: v, damper_force: fd, slip: up, dissipated: e_damp });
+    sink.record(&Observation {
+        t,
+        disp: u,
+        vel: v,
+        damper_force: fd,
+        slip: up,
+        slip_vel: 0.0,
+        dissipated: e_damp,
+    });
+    // the direction of the last step's slip (0: none): a slip starts on a step that slips
+    // after one that did not, or the other way
+    let mut slipping = 0.0;
+    sink.slips_reported();
     let n = (t_end / dt - 1e-9).ceil().max(0.0) as u64;
     let scale = if f_s.is_finite() && kb > 0.0 { f_s / kb } else { 1e-3 };
     for i in 0..n {
@@ -101,8 +113,37 @@ pub fn elasto_plastic<L: Load, S: Sink>(
             sink.extremum(te, ue);
         }
         work.steps += 1;
+        let slip_vel = (up1 - up) / h;
+        let dir = if up1 != up { slip_vel.signum() } else { 0.0 };
+        if dir != 0.0 && dir != slipping {
+            sink.slip_started(t);
+        }
+        slipping = dir;
+        while sink.next_sample() <= t1 {
+            let ts = sink.next_sample().max(t);
+            let th = (ts - t) / h;
+            let [us, vs] = hermite([u, v], [v, a], [u1, v1], [v1, a1], h, th);
+            let ups = up + th * (up1 - up);
+            sink.sample(&Observation {
+                t: ts,
+                disp: us,
+                vel: vs,
+                damper_force: kb * (us - ups),
+                slip: ups,
+                slip_vel,
+                dissipated: e_damp,
+            });
+        }
         (t, u, v, a, p, fd, up) = (t1, u1, v1, a1, p1, fd1, up1);
-        sink.record(&Observation { t, disp: u, vel: v, damper_force: fd, slip: up, dissipated: e_damp });
+        sink.record(&Observation {
+            t,
+            disp: u,
+            vel: v,
+            damper_force: fd,
+            slip: up,
+            slip_vel,
+            dissipated: e_damp,
+        });
         if sink.done() {
             break;
         }

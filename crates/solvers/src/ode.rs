@@ -3,16 +3,17 @@
 //! and RODAS4 with an analytic Jacobian for the stiff damper-assembly model, and
 //! [`auto_switching`] between Dormand–Prince and RODAS4 by a stiffness estimate.
 //!
-//! All push every accepted step into the sink, and the interior extremum of u inside a step
-//! (velocity zero) as located by their interpolant: cubic Hermite for RK4 and the Rosenbrock
-//! methods, the 4th-order dense output for Dormand–Prince.
+//! All push every accepted step into the sink, the interior extremum of u inside a step
+//! (velocity zero), and the motion at the instants the sink asks for ([`Sink::next_sample`]),
+//! from their interpolant: cubic Hermite for RK4 and the Rosenbrock methods, the 4th-order
+//! dense output for Dormand–Prince.
 //!
 //! The energy account is integrated alongside by Simpson's rule on the model's [`Powers`] at
 //! the step's ends and at a cubic-Hermite mid-step state (built from the right-hand sides the
 //! methods evaluate anyway), so its residual reflects the integrator's error.
 
 use crate::linalg::Inverse;
-use crate::sink::{Sink, hermite_extremum};
+use crate::sink::{Sink, hermite, hermite_extremum};
 use crate::{SolveError, Work};
 use models::ode::{OdeModel, Powers};
 use models::{EnergyAccount, Load, Observation};
@@ -93,6 +94,23 @@ fn observe<const N: usize, M: OdeModel<N>>(model: &M, t: f64, y: &[f64; N], e: &
 #[inline]
 fn with_dissipation(o: Observation, e: &EnergySum) -> Observation {
     Observation { dissipated: e.damper, ..o }
+}
+
+/// Pass the sink the motion at each instant it asks for in the accepted step [t0, t1], from
+/// the interpolant `at`; the dissipation, (d0, d1) at the ends, is interpolated linearly.
+#[inline]
+fn samples<const N: usize, M: OdeModel<N>, S: Sink>(
+    model: &M,
+    sink: &mut S,
+    (t0, t1): (f64, f64),
+    (d0, d1): (f64, f64),
+    at: impl Fn(f64) -> [f64; N],
+) {
+    while sink.next_sample() <= t1 {
+        let ts = sink.next_sample().max(t0);
+        let th = (ts - t0) / (t1 - t0);
+        sink.sample(&Observation { dissipated: d0 + th * (d1 - d0), ..model.observe(ts, &at(ts)) });
+    }
 }
 
 /// Error control of the adaptive integrators.
@@ -206,10 +224,12 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         let (f1, pw1, ob1) = model.at_step_end(t1, &y1, p1); // f1: the next step's k1
         work.rhs_evals += 4;
         work.steps += 1;
+        let d0 = e.damper;
         e.add(model, h, (&y, &k1, p), (&y1, &f1, pw1), pm);
         if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
             sink.extremum(te, ue);
         }
+        samples(model, sink, (t, t1), (d0, e.damper), |ts| hermite(y, k1, y1, f1, h, (ts - t) / h));
         (y, t, p, k1) = (y1, t1, p1, f1);
         sink.record(&with_dissipation(ob1, &e));
         offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
@@ -507,7 +527,12 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 sink.extremum(tz, dense.at(tz)[0]);
             }
             let p1 = a.p1;
+            let d0 = e.damper;
             e.add(model, t1 - t, (&y, &k1, p), (&y1, &k7, a.end.0), load.force(0.5 * (t + t1)));
+            if sink.next_sample() <= t1 {
+                let dense = a.dense(t, hh, &y, &k1);
+                samples(model, sink, (t, t1), (d0, e.damper), |ts| dense.at(ts));
+            }
             ctl.accept(&y1);
             work.steps += 1;
             (t, y, p, k1) = (t1, y1, p1, k7);
@@ -790,7 +815,8 @@ fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], hh: f64, gamma: f64) ->
 }
 
 /// Bookkeeping of an accepted step shared by the Rosenbrock and switching drivers: energy,
-/// interior extremum, running scales, sink.
+/// interior extremum, running scales, sink; samples from `dense` (a Dormand–Prince step's) or
+/// the cubic Hermite interpolant.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn finish_step<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
@@ -799,12 +825,21 @@ fn finish_step<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     (t, y, fy0, p0): (f64, &[f64; N], &[f64; N], f64),
     (t1, y1, fy1): (f64, &[f64; N], &[f64; N]),
     (pw1, ob1): (Powers, Observation),
+    dense: Option<&DenseStep<N>>,
     e: &mut EnergySum,
     sink: &mut S,
 ) {
+    let d0 = e.damper;
     e.add(model, t1 - t, (y, fy0, p0), (y1, fy1, pw1), load.force(0.5 * (t + t1)));
     if let Some((te, ue)) = hermite_extremum(t, y[0], y[1], t1, y1[0], y1[1]) {
         sink.extremum(te, ue);
+    }
+    let h = t1 - t;
+    match dense {
+        Some(d) => samples(model, sink, (t, t1), (d0, e.damper), |ts| d.at(ts)),
+        None => {
+            samples(model, sink, (t, t1), (d0, e.damper), |ts| hermite(*y, *fy0, *y1, *fy1, h, (ts - t) / h))
+        }
     }
     sink.record(&with_dissipation(ob1, e));
 }
@@ -982,6 +1017,7 @@ fn rosenbrock_lanes<
                     (t, &lane.y, &lane.fy0, lane.p0),
                     (t1, &y1, &fy1),
                     (pw1, ob1),
+                    None,
                     &mut lane.e,
                     sink,
                 );
@@ -1112,6 +1148,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 return Err(SolveError::StepUnderflow { t, h: hh });
             }
             let t1 = if lands { stop } else { t + hh };
+            let mut dense = None;
             let (y1, fy1, end, en) = if let Some((jac, dfdt)) = &jac_dfdt {
                 work.lu_decompositions += 1;
                 let Some(lu) = iteration_matrix(jac, hh, RODAS4.gamma) else {
@@ -1152,6 +1189,9 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 } else {
                     f64::INFINITY
                 };
+                if en <= 1.0 && sink.next_sample() <= t1 {
+                    dense = Some(a.dense(t, hh, &y, &fy0));
+                }
                 if a.h_lambda(hh) > TO_STIFF {
                     // limited by stability: the next attempt is a Rosenbrock one
                     stiff = true;
@@ -1164,7 +1204,16 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 return Err(SolveError::Diverged { t, what: "step size" });
             }
             if let (true, Some((pw1, ob1, p1))) = (en <= 1.0, end) {
-                finish_step(model, load, (t, &y, &fy0, p0), (t1, &y1, &fy1), (pw1, ob1), &mut e, sink);
+                finish_step(
+                    model,
+                    load,
+                    (t, &y, &fy0, p0),
+                    (t1, &y1, &fy1),
+                    (pw1, ob1),
+                    dense.as_ref(),
+                    &mut e,
+                    sink,
+                );
                 ctl_dp.accept(&y1);
                 ctl_ro.accept(&y1);
                 work.steps += 1;

@@ -131,6 +131,72 @@ impl Oscillator {
         (w3r + pu, self.w2 * self.w2 * r + pv)
     }
 
+    /// The factors [`Oscillator::work`] needs for steps of length `h` under a ramp
+    /// (`lambda = 0`) or a sine of frequency `lambda`.
+    pub(crate) fn work_coeffs(&self, h: f64, lambda: f64) -> WorkCoeffs {
+        let zh = Cx::new(-self.sigma * h, self.wd * h);
+        let e = (-self.sigma * h).exp();
+        let (s, c) = (self.wd * h).sin_cos();
+        let ez = Cx::new(e * c, e * s);
+        let (z1, zpsi) = phi1_psi(zh, ez);
+        let z2 = phi1_psi(zh.scale(2.0), ez.mul(ez)).0;
+        let r = phi1_psi(Cx::new(-2.0 * self.sigma * h, 0.0), Cx::new(e * e, 0.0)).0.re;
+        let (mut l2, mut lp, mut lm) = (Cx::new(0.0, 0.0), Cx::new(0.0, 0.0), Cx::new(0.0, 0.0));
+        if lambda != 0.0 {
+            let (sl, cl) = (lambda * h).sin_cos();
+            let el = Cx::new(cl, sl);
+            let lh = Cx::new(0.0, lambda * h);
+            l2 = phi1_psi(lh.scale(2.0), el.mul(el)).0;
+            lp = phi1_psi(lh.add(zh), el.mul(ez)).0;
+            lm = phi1_psi(lh.add(zh.conj()), el.mul(ez.conj())).0;
+        }
+        WorkCoeffs { h, lambda, z1, zpsi, z2, r, l2, lp, lm }
+    }
+
+    /// The work of the load, ∫ p u̇ dt, and of the viscous force, ∫ c u̇² dt, along `tr` over
+    /// [t0, t0 + h] (`p0`: the load at t0), in closed form: u̇ is the particular solution's
+    /// velocity (a constant for a ramp, a sinusoid for a sine) plus Re(W e^{zτ}), so every
+    /// product is a sum of terms τʲ e^{wτ} with j ≤ 1 and known integrals.
+    #[inline]
+    pub(crate) fn work(&self, tr: &Trajectory<'_>, p0: f64, wc: &WorkCoeffs) -> (f64, f64) {
+        let h = wc.h;
+        let [y, yd] = tr.y0;
+        let w = Cx::new(yd, (self.w2 * y + self.sigma * yd) / self.wd);
+        let free_sq = 0.5 * (w.norm2() * wc.r + w.mul(w).mul(wc.z2).re);
+        match tr.forcing {
+            Forcing::Ramp { slope, .. } => {
+                let vp = slope * self.inv_k;
+                let input = h
+                    * (vp * (p0 + 0.5 * slope * h) + w.mul(wc.z1.scale(p0).add(wc.zpsi.scale(slope * h))).re);
+                let viscous = self.c * h * (vp * vp + 2.0 * vp * w.mul(wc.z1).re + free_sq);
+                (input, viscous)
+            }
+            Forcing::Sine { amp, lambda } => {
+                let re = self.k - self.m * lambda * lambda;
+                let im = self.c * lambda;
+                let d = amp / (re * re + im * im);
+                let (s0, c0) = (lambda * tr.t0).sin_cos();
+                let eit = Cx::new(c0, s0);
+                // p = Re(P e^{iλτ}), particular u̇ = Re(Q e^{iλτ})
+                let pc = Cx::new(0.0, -amp).mul(eit);
+                let q = Cx::new(lambda * re * d, -lambda * im * d).mul(eit);
+                let input = 0.5
+                    * h
+                    * (pc.mul(q).mul(wc.l2).re
+                        + pc.mul(q.conj()).re
+                        + pc.mul(w).mul(wc.lp).re
+                        + pc.mul(w.conj()).mul(wc.lm).re);
+                let viscous = self.c
+                    * h
+                    * (0.5 * (q.norm2() + q.mul(q).mul(wc.l2).re)
+                        + q.mul(w).mul(wc.lp).re
+                        + q.mul(w.conj()).mul(wc.lm).re
+                        + free_sq);
+                (input, viscous)
+            }
+        }
+    }
+
     /// Half the damped period π/ω_d, s: the spacing of the acceleration's zeros in free motion.
     pub(crate) fn half_period(&self) -> f64 {
         std::f64::consts::PI / self.wd
@@ -141,6 +207,112 @@ impl Oscillator {
     pub(crate) fn accel(&self, p: f64, f0: f64, u: f64, v: f64) -> f64 {
         (p + f0 - self.c * v - self.k * u) * self.inv_m
     }
+}
+
+/// A complex number, for the closed-form work integrals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Cx {
+    re: f64,
+    im: f64,
+}
+
+impl Cx {
+    #[inline]
+    fn new(re: f64, im: f64) -> Self {
+        Self { re, im }
+    }
+    #[inline]
+    fn mul(self, o: Cx) -> Cx {
+        Cx::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+    }
+    #[inline]
+    fn scale(self, a: f64) -> Cx {
+        Cx::new(self.re * a, self.im * a)
+    }
+    #[inline]
+    fn add(self, o: Cx) -> Cx {
+        Cx::new(self.re + o.re, self.im + o.im)
+    }
+    #[inline]
+    fn conj(self) -> Cx {
+        Cx::new(self.re, -self.im)
+    }
+    #[inline]
+    fn norm2(self) -> f64 {
+        self.re * self.re + self.im * self.im
+    }
+    #[inline]
+    fn div(self, o: Cx) -> Cx {
+        let d = 1.0 / o.norm2();
+        self.mul(o.conj()).scale(d)
+    }
+}
+
+const SERIES: usize = 16;
+/// (1/(j+1)!, 1/(j! (j+2))), j = 0..SERIES
+const SERIES_COEFFS: [(f64, f64); SERIES] = {
+    let mut c = [(0.0, 0.0); SERIES];
+    let mut fact = 1.0;
+    let mut j = 0;
+    while j < SERIES {
+        if j > 0 {
+            fact *= j as f64;
+        }
+        c[j] = (1.0 / (fact * (j + 1) as f64), 1.0 / (fact * (j + 2) as f64));
+        j += 1;
+    }
+    c
+};
+
+/// (∫₀¹ e^{xs} ds, ∫₀¹ s e^{xs} ds) = ((eˣ − 1)/x, (eˣ − φ₁)/x), given eˣ; by their Taylor
+/// series (to 1e-18) where |x| < 1/2 and the differences would cancel.
+#[inline]
+fn phi1_psi(x: Cx, ex: Cx) -> (Cx, Cx) {
+    if x.norm2() < 0.25 {
+        // φ₁ = Σ xʲ/(j+1)!, ψ = Σ xʲ/(j! (j+2)), j = 0..15, by Horner
+        let (mut p, mut q) = (Cx::new(0.0, 0.0), Cx::new(0.0, 0.0));
+        for j in (0..SERIES).rev() {
+            p = p.mul(x).add(Cx::new(SERIES_COEFFS[j].0, 0.0));
+            q = q.mul(x).add(Cx::new(SERIES_COEFFS[j].1, 0.0));
+        }
+        (p, q)
+    } else {
+        let phi = Cx::new(ex.re - 1.0, ex.im).div(x);
+        (phi, Cx::new(ex.re - phi.re, ex.im - phi.im).div(x))
+    }
+}
+
+/// The step-length-dependent factors of [`Oscillator::work`] for steps of length `h` (and a
+/// sine of frequency `lambda`; 0 for ramps): ∫₀ʰ e^{wτ} dτ / h for the exponents w the
+/// products of the free motion (z = −σ + iω_d) and the forcing (iλ) make.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WorkCoeffs {
+    pub h: f64,
+    pub lambda: f64,
+    /// φ₁(zh), ψ(zh), φ₁(2zh), φ₁(−2σh)
+    z1: Cx,
+    zpsi: Cx,
+    z2: Cx,
+    r: f64,
+    /// φ₁(2iλh), φ₁((iλ + z)h), φ₁((iλ + z̄)h)
+    l2: Cx,
+    lp: Cx,
+    lm: Cx,
+}
+
+impl WorkCoeffs {
+    /// Coefficients for no step yet (never matching a step length).
+    pub(crate) const NONE: WorkCoeffs = WorkCoeffs {
+        h: f64::NAN,
+        lambda: 0.0,
+        z1: Cx { re: 0.0, im: 0.0 },
+        zpsi: Cx { re: 0.0, im: 0.0 },
+        z2: Cx { re: 0.0, im: 0.0 },
+        r: 0.0,
+        l2: Cx { re: 0.0, im: 0.0 },
+        lp: Cx { re: 0.0, im: 0.0 },
+        lm: Cx { re: 0.0, im: 0.0 },
+    };
 }
 
 /// The motion from a known state, evaluable at any time of the phase.

@@ -1,5 +1,7 @@
 //! Where a run's results go. Kernels push observations into a [`Sink`] instead of building
-//! histories: sweeps use [`PeakSink`] (O(1) memory per case), plotted runs [`HistorySink`].
+//! histories: sweeps use [`PeakSink`] (O(1) memory per case), plotted runs [`HistorySink`],
+//! which asks for the motion at regular instants ([`Sink::next_sample`]) so that a history is
+//! the motion, not the integrator's step points.
 
 use models::Observation;
 
@@ -7,6 +9,31 @@ use models::Observation;
 pub trait Sink {
     /// The state at t = 0, at every accepted step end, and at every located event.
     fn record(&mut self, obs: &Observation);
+    /// The state just after a located event (a yield, slip end, stick or breakaway of the
+    /// exact integrators). Default: [`Sink::record`].
+    fn event(&mut self, obs: &Observation) {
+        self.record(obs);
+    }
+    /// The state just before a located event, at the same instant as the [`Sink::event`] that
+    /// follows (where the damper force jumps, the two differ). Default: ignored.
+    fn before_event(&mut self, _obs: &Observation) {}
+    /// The next instant at which the sink wants the motion (∞: none). After each accepted
+    /// step the integrators pass every instant up to the step's end to [`Sink::sample`], in
+    /// order, evaluated from the closed form (exact) or their interpolant (the others); the
+    /// sink must then move this on. Default: none, so sinks that keep no history pay nothing.
+    #[inline]
+    fn next_sample(&self) -> f64 {
+        f64::INFINITY
+    }
+    /// The motion at the instant [`Sink::next_sample`] asked for. Default: ignored.
+    fn sample(&mut self, _obs: &Observation) {}
+    /// The integrator reports every slip through [`Sink::slip_started`] (the exact
+    /// integrators and Newmark, which know their phases); called once at the start of such a
+    /// run. Default: ignored.
+    fn slips_reported(&mut self) {}
+    /// A slip began at `t`: a slip phase started from stick or from an elastic phase, or
+    /// reversed direction. Default: ignored.
+    fn slip_started(&mut self, _t: f64) {}
     /// An extremum of the displacement strictly between two records, located by the
     /// integrator (velocity zero inside a step). Default: ignored.
     fn extremum(&mut self, _t: f64, _disp: f64) {}
@@ -52,9 +79,15 @@ pub struct PeakSink {
     pub max_damper_force: f64,
     /// Σ |Δu_p| over records, m.
     pub accumulated_slip: f64,
-    /// Entries into slip: |f_d| rising to within `slip_tolerance` of f_s (re-armed below
-    /// 90 % of f_s). 0 when no slip force is given.
+    /// The number of slips. Where the integrator reports them ([`Sink::slips_reported`]: the
+    /// exact integrators and Newmark) every slip phase it enters counts, from stick or an
+    /// elastic phase or by a reversal (exact, and independent of the grid). Otherwise (the
+    /// regularised sliders, whose force only approaches f_s) it is inferred from the force at
+    /// the integrator's accepted step ends (never from a history's output instants): a slip
+    /// begins where |f_d| reaches (1 − `slip_tolerance`) f_s after having been below
+    /// 0.9 f_s (0 when no slip force is given).
     pub slip_count: u64,
+    reported: bool,
     slip_force: f64,
     slip_tolerance: f64,
     armed: bool,
@@ -72,6 +105,7 @@ impl PeakSink {
             max_damper_force: 0.0,
             accumulated_slip: 0.0,
             slip_count: 0,
+            reported: false,
             slip_force,
             slip_tolerance,
             armed: true,
@@ -103,7 +137,7 @@ impl Sink for PeakSink {
             self.accumulated_slip += (o.slip - prev).abs();
         }
         self.last_slip = Some(o.slip);
-        if self.slip_force > 0.0 {
+        if self.slip_force > 0.0 && !self.reported {
             if self.armed && f >= self.slip_force * (1.0 - self.slip_tolerance) {
                 self.slip_count += 1;
                 self.armed = false;
@@ -116,6 +150,13 @@ impl Sink for PeakSink {
     fn extremum(&mut self, t: f64, disp: f64) {
         self.disp(t, disp);
     }
+    fn slips_reported(&mut self) {
+        self.reported = true;
+    }
+    #[inline]
+    fn slip_started(&mut self, _t: f64) {
+        self.slip_count += 1;
+    }
     /// Only extrema that may reach the peak so far (1 % margin, far above the error of the
     /// estimates integrators pass).
     #[inline]
@@ -124,26 +165,33 @@ impl Sink for PeakSink {
     }
 }
 
-/// Keeps the records (thinned to at most one per `min_interval` seconds; events and the last
-/// record are always kept) for plotting and the `--history` output.
+/// Keeps a history for plotting and the `--history` output: with an interval Δ > 0, the
+/// motion at t = 0, Δ, 2Δ, … (from the integrator's closed form or interpolant), every event
+/// (before and after it, so that a jump of the damper force is drawn as a jump) and the last
+/// step's end; with Δ = 0, every record and event as the integrator made them.
 #[derive(Clone, Debug, Default)]
 pub struct HistorySink {
     /// Kept observations in time order.
     pub points: Vec<Observation>,
-    min_interval: f64,
-    next_t: f64,
-    pending: Option<Observation>,
+    interval: f64,
+    next: f64,
+    count: u64,
+    last: Option<Observation>,
 }
 
 impl HistorySink {
-    /// Keep every record (`min_interval = 0`) or thin them.
-    pub fn new(min_interval: f64) -> Self {
-        Self { points: Vec::new(), min_interval, next_t: f64::NEG_INFINITY, pending: None }
+    /// Sample every `interval` seconds (`interval = 0`: keep every record).
+    pub fn new(interval: f64) -> Self {
+        let interval = if interval > 0.0 && interval.is_finite() { interval } else { 0.0 };
+        let next = if interval > 0.0 { interval } else { f64::INFINITY };
+        Self { points: Vec::new(), interval, next, count: 1, last: None }
     }
 
-    /// Flush the last record (call once the run is over).
+    /// Add the last record (call once the run is over).
     pub fn finish(mut self) -> Vec<Observation> {
-        if let Some(p) = self.pending.take() {
+        if let Some(p) = self.last.take()
+            && self.points.last().is_none_or(|q| p.t > q.t)
+        {
             self.points.push(p);
         }
         self.points
@@ -152,14 +200,87 @@ impl HistorySink {
 
 impl Sink for HistorySink {
     fn record(&mut self, o: &Observation) {
-        if o.t >= self.next_t {
+        if self.interval == 0.0 || self.points.is_empty() {
             self.points.push(*o);
-            self.next_t = o.t + self.min_interval;
-            self.pending = None;
         } else {
-            self.pending = Some(*o);
+            self.last = Some(*o);
         }
     }
+    fn event(&mut self, o: &Observation) {
+        self.points.push(*o);
+    }
+    fn before_event(&mut self, o: &Observation) {
+        self.points.push(*o);
+    }
+    fn next_sample(&self) -> f64 {
+        self.next
+    }
+    fn sample(&mut self, o: &Observation) {
+        self.points.push(*o);
+        self.count += 1;
+        self.next = self.count as f64 * self.interval;
+    }
+}
+
+/// Two sinks fed by one run: everything goes to both (`done` if either is) except samples,
+/// which the first asks for and gets.
+#[derive(Debug)]
+pub struct Pair<'a, A, B>(pub &'a mut A, pub &'a mut B);
+
+impl<A: Sink, B: Sink> Sink for Pair<'_, A, B> {
+    fn record(&mut self, o: &Observation) {
+        self.0.record(o);
+        self.1.record(o);
+    }
+    fn event(&mut self, o: &Observation) {
+        self.0.event(o);
+        self.1.event(o);
+    }
+    fn before_event(&mut self, o: &Observation) {
+        self.0.before_event(o);
+        self.1.before_event(o);
+    }
+    fn extremum(&mut self, t: f64, u: f64) {
+        self.0.extremum(t, u);
+        self.1.extremum(t, u);
+    }
+    fn needs_extremum(&self, approx_disp: f64) -> bool {
+        self.0.needs_extremum(approx_disp) || self.1.needs_extremum(approx_disp)
+    }
+    fn done(&self) -> bool {
+        self.0.done() || self.1.done()
+    }
+    fn next_sample(&self) -> f64 {
+        self.0.next_sample()
+    }
+    fn sample(&mut self, o: &Observation) {
+        self.0.sample(o);
+    }
+    fn slips_reported(&mut self) {
+        self.0.slips_reported();
+        self.1.slips_reported();
+    }
+    fn slip_started(&mut self, t: f64) {
+        self.0.slip_started(t);
+        self.1.slip_started(t);
+    }
+}
+
+/// The cubic Hermite interpolant at θ ∈ [0, 1] of a step of length `h` with end states `y0`,
+/// `y1` and their derivatives `f0`, `f1`.
+#[inline]
+pub fn hermite<const N: usize>(
+    y0: [f64; N],
+    f0: [f64; N],
+    y1: [f64; N],
+    f1: [f64; N],
+    h: f64,
+    theta: f64,
+) -> [f64; N] {
+    let (t2, t3) = (theta * theta, theta * theta * theta);
+    let (h00, h10, h01, h11) =
+        (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + theta, -2.0 * t3 + 3.0 * t2, t3 - t2);
+    std::array::from_fn(|i| h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i])
 }
 
 /// The interior extremum of the cubic Hermite interpolant of u over a step with end values

@@ -422,13 +422,13 @@ impl Sink for MonotoneDissipation {
 fn energy_balance_closes_and_dissipation_never_decreases() {
     // (model, integrator, bound on |residual| / input)
     let cases = [
-        (DamperKind::Elastic, EXACT, 2e-4),
-        (DamperKind::Elastic, Integrator::Exact { max_step_s: Some(0.01) }, 1e-9),
-        (DamperKind::ElastoPlastic, EXACT, 5e-6),
+        (DamperKind::Elastic, EXACT, 1e-10),
+        (DamperKind::Elastic, Integrator::Exact { max_step_s: Some(0.01) }, 1e-10),
+        (DamperKind::ElastoPlastic, EXACT, 1e-10),
         (DamperKind::ElastoPlastic, Integrator::Newmark { dt_s: 1e-3 }, 1e-7),
         // the paper's Eq. 8 right-hand side jumps at yield: quadrature and RK4 are 1st order there
         (DamperKind::ElastoPlastic, Integrator::Rk4 { dt_s: 1e-3 }, 2e-5),
-        (DamperKind::Coulomb, Integrator::Exact { max_step_s: Some(0.05) }, 1e-7),
+        (DamperKind::Coulomb, Integrator::Exact { max_step_s: Some(0.05) }, 1e-10),
         (DamperKind::FrictionOnly, Integrator::Rk4 { dt_s: 1e-3 }, 1e-10),
         // Dormand–Prince takes long steps; the energy quadrature (order 4) then dominates
         (DamperKind::FrictionOnly, Integrator::Dopri5 { rtol: 1e-8 }, 1e-6),
@@ -651,6 +651,12 @@ impl Sink for EveryExtremum {
     fn extremum(&mut self, t: f64, u: f64) {
         self.0.extremum(t, u);
     }
+    fn slips_reported(&mut self) {
+        self.0.slips_reported();
+    }
+    fn slip_started(&mut self, t: f64) {
+        self.0.slip_started(t);
+    }
 }
 
 #[test]
@@ -720,8 +726,7 @@ fn a_jump_offered_by_the_sink_is_taken_and_booked_in_the_energy_account() {
     for integ in [Integrator::Exact { max_step_s: Some(0.05) }, Integrator::Rodas4 { rtol: 1e-11 }] {
         let mut case = harmonic(frame, d, 1.0, lambda, 20.0, integ);
         case.excitation = Excitation::Harmonic(Harmonic::new(1.0, lambda).expect("valid").with_step_grid(32));
-        let blank =
-            Observation { t: 0.0, disp: 0.0, vel: 0.0, damper_force: 0.0, slip: 0.0, dissipated: 0.0 };
+        let blank = Observation::default();
         let mut sink = JumpOnce { at: 5.0 - 1e-9, done: false, last: blank, jumped_to: None };
         let stats = simulate(&case, &mut sink).unwrap_or_else(|e| panic!("{integ:?}: {e}"));
         assert!(sink.jumped_to.is_some(), "{integ:?} never offered the state");

@@ -487,6 +487,12 @@ impl Sink for CycleSink {
     fn done(&self) -> bool {
         self.converged
     }
+    fn slips_reported(&mut self) {
+        self.peaks.slips_reported();
+    }
+    fn slip_started(&mut self, t: f64) {
+        self.peaks.slip_started(t);
+    }
 }
 
 /// A steady state (or the best estimate when the cap was hit).
@@ -585,7 +591,7 @@ mod tests {
 
     /// An observation of displacement `u` at `t` (nothing else matters to the cycle sink here).
     fn obs(t: f64, u: f64) -> Observation {
-        Observation { t, disp: u, vel: 0.0, damper_force: 0.0, slip: 0.0, dissipated: 0.0 }
+        Observation { t, disp: u, ..Observation::default() }
     }
 
     /// Feed the sink one cycle with envelope (a, −b).

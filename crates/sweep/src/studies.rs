@@ -5,7 +5,7 @@ use crate::steady::steady_state;
 use models::linear::steady_amplitude;
 use models::{DamperKind, DamperSpec, Frame, Harmonic, Observation};
 use pipeline::{FrequencyPlan, Physics, ValidationPlan};
-use solvers::{Case, Excitation, HistorySink, Integrator, PeakSink, RunStats, Sink};
+use solvers::{Case, Excitation, HistorySink, Integrator, Pair, PeakSink, RunStats};
 
 /// Relative distance to f_s that counts as slipping: exact for the rate-independent models; the
 /// regularised slider's force only tends to f_s, so 5 % there.
@@ -38,17 +38,6 @@ pub struct ValidationRun {
     pub stats: RunStats,
 }
 
-struct Both<'a>(&'a mut HistorySink, &'a mut PeakSink);
-impl Sink for Both<'_> {
-    fn record(&mut self, o: &Observation) {
-        self.0.record(o);
-        self.1.record(o);
-    }
-    fn extremum(&mut self, t: f64, u: f64) {
-        self.1.extremum(t, u);
-    }
-}
-
 /// The validation case for each model of the plan.
 pub fn validation(plan: &ValidationPlan, physics: &Physics) -> SweepReport<ValidationRun> {
     par_map(
@@ -75,7 +64,7 @@ pub fn validation(plan: &ValidationPlan, physics: &Physics) -> SweepReport<Valid
             let mut hist = HistorySink::new(plan.output_interval_s);
             let mut peaks = PeakSink::new(plan.slip_force_n, slip_tolerance(model));
             let stats =
-                solvers::simulate(&case, &mut Both(&mut hist, &mut peaks)).map_err(|e| e.to_string())?;
+                solvers::simulate(&case, &mut Pair(&mut hist, &mut peaks)).map_err(|e| e.to_string())?;
             Ok(ValidationRun { model, integrator, points: hist.finish(), peaks, stats })
         },
     )
