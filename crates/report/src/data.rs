@@ -173,6 +173,8 @@ pub struct History {
     pub damper_force_n: Vec<f64>,
     /// Slip displacement, m.
     pub slip_disp_m: Vec<f64>,
+    /// Slip velocity u̇_p, m/s.
+    pub slip_vel_mps: Vec<f64>,
     /// Energy dissipated by the damper, J.
     pub dissipated_energy_j: Vec<f64>,
 }
@@ -252,6 +254,7 @@ impl Validation {
             h.f64s("vel_mps")?,
             h.f64s("damper_force_n")?,
             h.f64s("slip_disp_m")?,
+            h.f64s("slip_vel_mps")?,
             h.f64s("dissipated_energy_j")?,
         ];
         for k in 0..h.rows() {
@@ -267,6 +270,7 @@ impl Validation {
                 &mut hh.vel_mps,
                 &mut hh.damper_force_n,
                 &mut hh.slip_disp_m,
+                &mut hh.slip_vel_mps,
                 &mut hh.dissipated_energy_j,
             ]
             .into_iter()

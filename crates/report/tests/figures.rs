@@ -100,7 +100,14 @@ fn fig04_has_a_hysteresis_and_a_force_velocity_panel_per_model() {
         assert!(legend_labels(*p)[0].contains("5000 samples"));
         let t = texts(*p);
         assert!(t.iter().any(|s| s == "damper force (N)"));
-        let x = if row == 0 { "displacement u (m)" } else { "velocity u̇ (m/s)" };
+        // the staged models' force against the slider's slip velocity (the paper's Coulomb-like
+        // curve), the others' against u̇, which is their slip velocity
+        let staged = matches!(VALIDATION_MODELS[col], "damper_assembly" | "elasto_plastic");
+        let x = match (row, staged) {
+            (0, _) => "displacement u (m)",
+            (_, true) => "slip velocity u̇_p (m/s)",
+            (_, false) => "velocity u̇ (m/s)",
+        };
         assert!(t.iter().any(|s| s == x), "{t:?}");
     }
 }

@@ -16,13 +16,14 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
     for (_, r) in &report.rows {
         for o in &r.points {
             model.push(r.model.as_str().to_string());
-            for (col, v) in h.iter_mut().zip([o.t, o.disp, o.vel, o.damper_force, o.slip, o.dissipated, 0.0])
+            for (col, v) in
+                h.iter_mut().zip([o.t, o.disp, o.vel, o.damper_force, o.slip, o.slip_vel, o.dissipated])
             {
                 col.push(v);
             }
         }
     }
-    let [t, u, v, f, s, e, _] = h;
+    let [t, u, v, f, s, sv, e] = h;
     let hist = Table::new()
         .with("model", Column::Str(model))?
         .with("t_s", Column::F64(t))?
@@ -30,6 +31,7 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
         .with("vel_mps", Column::F64(v))?
         .with("damper_force_n", Column::F64(f))?
         .with("slip_disp_m", Column::F64(s))?
+        .with("slip_vel_mps", Column::F64(sv))?
         .with("dissipated_energy_j", Column::F64(e))?;
     write_parquet(&hist, &out.join("histories.parquet"))?;
     let rows = &report.rows;

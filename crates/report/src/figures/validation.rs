@@ -88,21 +88,28 @@ pub fn validation_histories(v: &Validation, setup: &str, dir: &Path) -> Result<F
     Figure { file: FIG03.into(), title: title.into(), caption, svg, notes }.write(dir, setup)
 }
 
-/// Fig. 4: damper force against displacement (top row) and against velocity (bottom row), one
-/// column per model.
+/// Fig. 4: damper force against displacement (top row) and against the slider's slip velocity
+/// (bottom row: u̇_p for the staged models, where it is the paper's Coulomb-like curve; u̇
+/// for friction_only and coulomb, where the two are one), one column per model.
 pub fn hysteresis(v: &Validation, setup: &str, dir: &Path) -> Result<Figure, ReportError> {
     let all = |f: HistoryColumn| -> Vec<f64> { v.models.iter().flat_map(|m| f(m).iter().copied()).collect() };
     let u_range = panel::span(all(|m| &m.history.disp_m), 0.06, (-1.0, 1.0));
-    let v_range = panel::span(all(|m| &m.history.vel_mps), 0.06, (-1.0, 1.0));
+    let v_range = panel::span(all(|m| &m.history.slip_vel_mps), 0.06, (-1.0, 1.0));
     let f_range = panel::span(all(|m| &m.history.damper_force_n), 0.08, (-1.0, 1.0));
     let mut panels = Vec::new();
+    let staged = |m: &ValidationModel| matches!(m.model.as_str(), "damper_assembly" | "elasto_plastic");
     let rows: [(&str, &str, HistoryColumn, (f64, f64)); 2] = [
         ("hysteresis", "displacement u (m)", |m| &m.history.disp_m, u_range),
-        ("force vs velocity", "velocity u̇ (m/s)", |m| &m.history.vel_mps, v_range),
+        ("force vs velocity", "velocity u̇ (m/s)", |m| &m.history.slip_vel_mps, v_range),
     ];
     let failed = failed_models(v);
-    for (what, xlabel, col, xr) in rows {
+    for (row, (what, xlabel, col, xr)) in rows.into_iter().enumerate() {
         for m in &v.models {
+            let (what, xlabel) = if row == 1 && staged(m) {
+                ("force vs slip velocity", "slip velocity u̇_p (m/s)")
+            } else {
+                (what, xlabel)
+            };
             let mut p = Panel::new(
                 format!("{}: {what}", m.model),
                 Axis::linear(xlabel, xr),
@@ -125,16 +132,17 @@ pub fn hysteresis(v: &Validation, setup: &str, dir: &Path) -> Result<Figure, Rep
     }
     let cols = (v.models.len() + failed.len()).max(1);
     let layout = Layout { width: 400, height: 340, legend: LegendPlace::Bottom(50), cols };
-    let title = "Fig. 4: Hysteresis loops (top) and friction force vs velocity (bottom)";
+    let title = "Fig. 4: Hysteresis loops (top) and friction force vs slip velocity (bottom)";
     let drawn = panel::draw_all(&panels, &layout, FIG04)?;
     let svg = panel::compose(title, &setup_lines(setup), &drawn, &layout);
     let models: Vec<&str> = v.models.iter().map(|m| m.model.as_str()).collect();
     let caption = format!(
-        "Damper (friction) force against frame displacement u (hysteresis loops, top) and against frame \
-         velocity u̇ (bottom), one column per model ({}), from validation/histories.parquet \
-         (columns disp_m, vel_mps, damper_force_n; thinned to about {MAX_POINTS} points keeping every \
-         turning point). Straight lines join the stored samples (their count is in the legend): a \
-         sparsely stored history shows slanted edges where the force reverses.",
+        "Damper (friction) force against frame displacement u (hysteresis loops, top) and against the \
+         slip velocity (bottom: the slider's u̇_p for damper_assembly and elasto_plastic, the paper's \
+         Coulomb-like curve; u̇ itself for friction_only and coulomb), one column per model ({}), from \
+         validation/histories.parquet (columns disp_m, slip_vel_mps, damper_force_n: the motion at every \
+         output instant and on both sides of every event, so a jump of the force is drawn as a jump; \
+         thinned to about {MAX_POINTS} points keeping every turning point).",
         models.join(", ")
     );
     let notes = failed.into_iter().map(|(m, e)| format!("validation: model {m} failed: {e}")).collect();

@@ -51,9 +51,10 @@ pub fn validation(models: &[&str], failed: &[&str]) -> Validation {
         .with("model", s(model))
         .and_then(|x| x.with("t_s", f(t)))
         .and_then(|x| x.with("disp_m", f(u)))
-        .and_then(|x| x.with("vel_mps", f(v)))
+        .and_then(|x| x.with("vel_mps", f(v.clone())))
         .and_then(|x| x.with("damper_force_n", f(fo)))
         .and_then(|x| x.with("slip_disp_m", f(sl)))
+        .and_then(|x| x.with("slip_vel_mps", f(v.clone())))
         .and_then(|x| x.with("dissipated_energy_j", f(e)))
         .unwrap();
     let failures = failed
