@@ -123,7 +123,7 @@ pub struct RawValidation {
     pub t_end_s: f64,
     /// Models to run.
     pub models: Vec<String>,
-    /// Thinning of the stored histories, s (0 keeps every step).
+    /// Sampling interval of the stored histories, s (events are always stored; 0: every step).
     pub output_interval_s: f64,
     /// Integrator per model (defaults: exact where possible, rodas4 otherwise).
     pub integrators: BTreeMap<String, RawIntegrator>,
