@@ -46,7 +46,7 @@ enum Command {
     },
     /// Run one stage, after any stale stage it depends on.
     Stage {
-        /// motions, validation, frequency_response, spectra or report.
+        /// motions, validation, frequency_response, spectra, analysis or report.
         name: String,
         /// Run it even if fresh.
         #[arg(long)]

@@ -172,11 +172,19 @@ fn the_study_runs_and_reruns_only_what_changed() {
         matches!(&pending[3].1, Pending::Dirty(Dirty::ParamsChanged(k)) if k == &["spectra.tau"]),
         "{shown:?}"
     );
-    assert_eq!(pending[4].1, Pending::WaitsOn(vec![Stage::Spectra]), "{shown:?}");
-    assert!(shown[4].contains("waits on spectra"), "{shown:?}");
-    assert_eq!(reproduce(&s), vec![Stage::Spectra, Stage::Report], "a [spectra] value");
+    assert!(
+        matches!(&pending[4].1, Pending::Dirty(Dirty::ParamsChanged(_))),
+        "analysis reads [spectra]: {shown:?}"
+    );
+    assert_eq!(pending[5].1, Pending::WaitsOn(vec![Stage::Spectra]), "report: {shown:?}");
+    assert!(shown[5].contains("waits on spectra"), "{shown:?}");
+    assert_eq!(reproduce(&s), vec![Stage::Spectra, Stage::Analysis, Stage::Report], "a [spectra] value");
     write_record(&s.base.join("gm/B.AT2"), 3, 0.2);
-    assert_eq!(reproduce(&s), vec![Stage::Motions, Stage::Spectra, Stage::Report], "an input record");
+    assert_eq!(
+        reproduce(&s),
+        vec![Stage::Motions, Stage::Spectra, Stage::Analysis, Stage::Report],
+        "an input record"
+    );
     std::fs::remove_file(s.results.join("validation/histories.parquet")).expect("rm");
     // the re-run writes identical tables, so the report downstream stays fresh
     assert_eq!(reproduce(&s), vec![Stage::Validation], "a deleted output");
@@ -187,7 +195,11 @@ fn the_study_runs_and_reruns_only_what_changed() {
     assert!(e.is_err(), "the hook aborts the stage");
     assert!(pipeline::Manifest::read(&s.results, Stage::Spectra).expect("readable").is_none());
     assert!(s.results.join("spectra/spectra.parquet").is_file(), "the old table is still whole");
-    assert_eq!(reproduce(&s), vec![Stage::Spectra], "only the interrupted stage re-runs");
+    assert_eq!(
+        reproduce(&s),
+        vec![Stage::Spectra],
+        "only the interrupted stage re-runs (same tables: analysis stays fresh)"
+    );
     assert_eq!(std::fs::read(s.results.join("spectra/spectra.parquet")).expect("read"), before);
 
     // --- thread count does not change the tables

@@ -20,6 +20,8 @@ pub fn stage_params(plan: &Plan, stage: Stage) -> Json {
             json!({ "physics": physics, "frequency_response": value(&plan.frequency_response) })
         }
         Stage::Spectra => json!({ "physics": physics, "spectra": value(&plan.spectra) }),
+        Stage::Analysis => json!({ "physics": physics, "frequency_response": value(&plan.frequency_response),
+                                   "spectra": value(&plan.spectra) }),
         Stage::Report => json!({ "report": value(&plan.report) }),
     }
 }

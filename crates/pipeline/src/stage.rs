@@ -4,7 +4,8 @@ use std::fmt;
 use std::str::FromStr;
 
 /// A pipeline stage. Data flows one way:
-/// motions → spectra; validation and frequency_response from the config alone; all → report.
+/// motions → spectra; validation and frequency_response from the config alone; motions,
+/// frequency_response and spectra → analysis; all but analysis → report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Stage {
     /// Read, check and scale the ground-motion records.
@@ -15,14 +16,22 @@ pub enum Stage {
     FrequencyResponse,
     /// Normalised displacement response spectra (Figs 8–11).
     Spectra,
+    /// The paper's claims made exact: no-slip thresholds and boundaries, model agreement.
+    Analysis,
     /// Figures and the HTML report.
     Report,
 }
 
 impl Stage {
     /// Every stage in dependency order.
-    pub const ALL: [Stage; 5] =
-        [Stage::Motions, Stage::Validation, Stage::FrequencyResponse, Stage::Spectra, Stage::Report];
+    pub const ALL: [Stage; 6] = [
+        Stage::Motions,
+        Stage::Validation,
+        Stage::FrequencyResponse,
+        Stage::Spectra,
+        Stage::Analysis,
+        Stage::Report,
+    ];
 
     /// The name used on the command line and as the directory under `results/`.
     pub fn name(self) -> &'static str {
@@ -31,6 +40,7 @@ impl Stage {
             Stage::Validation => "validation",
             Stage::FrequencyResponse => "frequency_response",
             Stage::Spectra => "spectra",
+            Stage::Analysis => "analysis",
             Stage::Report => "report",
         }
     }
@@ -40,6 +50,7 @@ impl Stage {
         match self {
             Stage::Motions | Stage::Validation | Stage::FrequencyResponse => &[],
             Stage::Spectra => &[Stage::Motions],
+            Stage::Analysis => &[Stage::Motions, Stage::FrequencyResponse, Stage::Spectra],
             Stage::Report => &[Stage::Motions, Stage::Validation, Stage::FrequencyResponse, Stage::Spectra],
         }
     }
@@ -51,6 +62,7 @@ impl Stage {
             Stage::Validation => &["physics", "validation"],
             Stage::FrequencyResponse => &["physics", "frequency_response"],
             Stage::Spectra => &["physics", "spectra"],
+            Stage::Analysis => &["physics", "frequency_response", "spectra"],
             Stage::Report => &["report"],
         }
     }
@@ -79,6 +91,10 @@ impl Stage {
             Stage::Spectra => {
                 paths.extend(NUMERICS);
                 paths.extend(["crates/motion/src", "crates/fdamp/src/stages/spectra.rs"]);
+            }
+            Stage::Analysis => {
+                paths.extend(NUMERICS);
+                paths.extend(["crates/fdamp/src/stages/analysis.rs", "crates/fdamp/src/stages/spectra.rs"]);
             }
             Stage::Report => paths.extend(["crates/report/src", "crates/fdamp/src/stages/report.rs"]),
         }

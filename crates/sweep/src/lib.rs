@@ -10,6 +10,7 @@
 //! **Not for**: integration (that is `solvers`), or files: rows come back as plain structs and
 //! the stage writes them. This is the only crate that uses parallelism; the kernels are serial.
 
+pub mod analysis;
 mod par;
 pub mod spectra;
 pub mod steady;

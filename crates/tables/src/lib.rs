@@ -16,6 +16,8 @@ use std::path::{Path, PathBuf};
 pub enum Column {
     /// 64-bit floats.
     F64(Vec<f64>),
+    /// 64-bit floats, some missing (null in Parquet: "does not exist", never NaN).
+    OptF64(Vec<Option<f64>>),
     /// 64-bit integers.
     I64(Vec<i64>),
     /// Booleans.
@@ -28,6 +30,7 @@ impl Column {
     fn len(&self) -> usize {
         match self {
             Column::F64(v) => v.len(),
+            Column::OptF64(v) => v.len(),
             Column::I64(v) => v.len(),
             Column::Bool(v) => v.len(),
             Column::Str(v) => v.len(),
@@ -137,6 +140,14 @@ impl Table {
             _ => Err(self.wrong(name, "a float column")),
         }
     }
+    /// A float column that may have missing values (a column without any reads as all `Some`).
+    pub fn opt_f64s(&self, name: &str) -> Result<Vec<Option<f64>>, TableError> {
+        match self.get(name)? {
+            Column::OptF64(v) => Ok(v.clone()),
+            Column::F64(v) => Ok(v.iter().copied().map(Some).collect()),
+            _ => Err(self.wrong(name, "a float column")),
+        }
+    }
     /// An integer column.
     pub fn i64s(&self, name: &str) -> Result<&[i64], TableError> {
         match self.get(name)? {
@@ -166,6 +177,7 @@ impl Table {
             .zip(&self.columns)
             .map(|(n, c)| match c {
                 Column::F64(v) => PlColumn::new(n.as_str().into(), v),
+                Column::OptF64(v) => PlColumn::new(n.as_str().into(), v),
                 Column::I64(v) => PlColumn::new(n.as_str().into(), v),
                 Column::Bool(v) => PlColumn::new(n.as_str().into(), v),
                 Column::Str(v) => PlColumn::new(n.as_str().into(), v),
@@ -227,6 +239,9 @@ pub fn read_parquet(path: &Path, columns: Option<&[&str]>) -> Result<Table, Tabl
         }
         let missing = || nulls(&name);
         let col = match c.dtype() {
+            DataType::Float64 if c.null_count() > 0 => {
+                Column::OptF64(c.f64().map_err(col_err)?.iter().collect())
+            }
             DataType::Float64 => Column::F64(all(c.f64().map_err(col_err)?.iter(), missing)?),
             DataType::Int64 => Column::I64(all(c.i64().map_err(col_err)?.iter(), missing)?),
             DataType::Boolean => Column::Bool(all(c.bool().map_err(col_err)?.iter(), missing)?),
@@ -270,6 +285,14 @@ mod tests {
         assert_eq!(only.names(), &["npts"]);
         assert!(only.f64s("period_s").is_err_and(|e| e.to_string().contains("no such column")));
         assert!(back.f64s("npts").is_err_and(|e| e.to_string().contains("not a float")));
+        // missing floats are nulls, not NaN, and come back as such
+        let path2 = dir.path().join("opt.parquet");
+        let t = Table::new().with("beta", Column::OptF64(vec![Some(1.5), None])).expect("valid");
+        write_parquet(&t, &path2).expect("write");
+        let back = read_parquet(&path2, None).expect("read");
+        assert_eq!(back.opt_f64s("beta").expect("col"), vec![Some(1.5), None]);
+        assert!(back.f64s("beta").is_err(), "a column with nulls is not a plain float column");
+        std::fs::remove_file(&path2).expect("rm");
         // no temporary file left behind
         let files: Vec<_> = std::fs::read_dir(dir.path()).expect("dir").collect();
         assert_eq!(files.len(), 1);

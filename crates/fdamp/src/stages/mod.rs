@@ -3,6 +3,7 @@
 //! Each stage module exposes `run(&Plan, out_dir) -> Outcome`; this module does the
 //! bookkeeping around it: fingerprint, atomic commit, manifest, one-line summary.
 
+mod analysis;
 mod frequency_response;
 mod motions;
 mod report;
@@ -21,7 +22,7 @@ use std::time::Instant;
 /// Run one stage, whatever its state (its upstream stages must have results).
 #[derive(Args, Debug)]
 pub struct StageArgs {
-    /// Stage: motions, validation, frequency_response, spectra, report.
+    /// Stage: motions, validation, frequency_response, spectra, analysis, report.
     #[arg(value_parser = parse_stage)]
     name: Stage,
     /// The study's configuration.
@@ -73,6 +74,7 @@ pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
         Stage::Validation => validation::run(&plan, commit.dir()),
         Stage::FrequencyResponse => frequency_response::run(&plan, commit.dir()),
         Stage::Spectra => spectra::run(&plan, &args.results, commit.dir()),
+        Stage::Analysis => analysis::run(&plan, &args.results, commit.dir()),
         Stage::Report => report::run(&plan, &args.results, commit.dir(), &prov.git),
     }
     .with_context(|| format!("stage {stage}"))?;

@@ -1,0 +1,275 @@
+//! Stage `analysis`: the paper's claims made exact or measured on the whole grid, from the
+//! tables of `motions`, `frequency_response` and `spectra` — the no-slip threshold τ* of the
+//! elasto-plastic damper per record, γ² and period (`no_slip.parquet`), the β above which its
+//! harmonic steady state never slips (`no_slip_boundary.parquet`), and where the damper
+//! assembly agrees with the elasto-plastic model (`model_agreement.parquet` and its summary by
+//! Π_α decade). Missing values are nulls (a bound the grid does not have), never NaN.
+
+use super::Outcome;
+use super::spectra::read_records;
+use anyhow::{Context, Result};
+use pipeline::{Plan, Stage};
+use serde_json::json;
+use std::path::Path;
+use sweep::analysis::{beta_no_slip, bracket, grid_peak_and_no_slip, no_slip_thresholds};
+use sweep::spectra::RecordInput;
+use tables::{Column, Table, read_parquet, write_parquet};
+
+const EP: &str = "elasto_plastic";
+const DA: &str = "damper_assembly";
+
+pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
+    let t0 = std::time::Instant::now();
+    let read = |stage: Stage, file: &str| {
+        read_parquet(&results.join(stage.name()).join(file), None)
+            .with_context(|| format!("reading the output of stage {stage}"))
+    };
+    let spectra = read(Stage::Spectra, "spectra.parquet")?;
+    let response = read(Stage::FrequencyResponse, "response.parquet")?;
+    let mut notes = Vec::new();
+    let (n_inconsistent, synthetic) = no_slip(plan, results, &spectra, out)?;
+    if n_inconsistent > 0 {
+        notes.push(format!(
+            "no_slip.parquet: {n_inconsistent} rows where the exact threshold τ* does not lie between the grid's \
+             last slipping and first sticking τ (column consistent = false)"
+        ));
+    }
+    let boundary_rows = no_slip_boundary(plan, &response, out)?;
+    let agreement_rows = model_agreement(&spectra, &response, out)?;
+    Ok(Outcome {
+        synthetic,
+        notes,
+        summary: json!({ "no_slip_inconsistent_rows": n_inconsistent, "no_slip_boundary_rows": boundary_rows,
+                         "model_agreement_rows": agreement_rows, "wall_s": t0.elapsed().as_secs_f64() }),
+    })
+}
+
+/// `no_slip.parquet`; returns the number of inconsistent rows and whether any record is synthetic.
+fn no_slip(plan: &Plan, results: &Path, spectra: &Table, out: &Path) -> Result<(usize, bool)> {
+    let recs = read_records(results).context("reading the output of stage motions")?;
+    let sp = &plan.spectra;
+    let (rec, model, g2, tau, period, slips) = (
+        spectra.strs("record")?,
+        spectra.strs("model")?,
+        spectra.f64s("gamma2")?,
+        spectra.f64s("tau")?,
+        spectra.f64s("period_s")?,
+        spectra.i64s("slip_count")?,
+    );
+    let mut c = NoSlipColumns::default();
+    for (ri, name) in recs.names.iter().enumerate() {
+        let input = RecordInput {
+            name: name.clone(),
+            synthetic: recs.synthetic[ri],
+            dt_s: recs.dt_s[ri],
+            accel_mps2: &recs.accel[ri],
+        };
+        let star = no_slip_thresholds(&plan.physics, &input, &sp.gamma2, &sp.periods_s, sp.max_step_fraction);
+        for (gi, &g) in sp.gamma2.iter().enumerate() {
+            for (pi, &t) in sp.periods_s.iter().enumerate() {
+                let runs: Vec<(f64, bool)> = (0..spectra.rows())
+                    .filter(|&k| &rec[k] == name && model[k] == EP && g2[k] == g && period[k] == t)
+                    .map(|k| (tau[k], slips[k] > 0))
+                    .collect();
+                let s = star[gi][pi];
+                let b = bracket(s.tau_star, &runs);
+                c.record.push(name.clone());
+                c.synthetic.push(recs.synthetic[ri]);
+                c.gamma2.push(g);
+                c.period_s.push(t);
+                c.tau_star.push(s.tau_star);
+                c.psa.push(s.psa_stiffened_g);
+                c.slipped_max.push(b.slipped_max);
+                c.stuck_min.push(b.stuck_min);
+                c.consistent.push(b.consistent || runs.is_empty());
+            }
+        }
+    }
+    let bad = c.consistent.iter().filter(|x| !**x).count();
+    let synthetic = recs.synthetic.iter().any(|s| *s);
+    let t = Table::new()
+        .with("record", Column::Str(c.record))?
+        .with("synthetic", Column::Bool(c.synthetic))?
+        .with("gamma2", Column::F64(c.gamma2))?
+        .with("period_s", Column::F64(c.period_s))?
+        .with("tau_star", Column::F64(c.tau_star))?
+        .with("psa_stiffened_g", Column::F64(c.psa))?
+        .with("tau_slipped_max_grid", Column::OptF64(c.slipped_max))?
+        .with("tau_stuck_min_grid", Column::OptF64(c.stuck_min))?
+        .with("consistent", Column::Bool(c.consistent))?;
+    write_parquet(&t, &out.join("no_slip.parquet"))?;
+    Ok((bad, synthetic))
+}
+
+#[derive(Default)]
+struct NoSlipColumns {
+    record: Vec<String>,
+    synthetic: Vec<bool>,
+    gamma2: Vec<f64>,
+    period_s: Vec<f64>,
+    tau_star: Vec<f64>,
+    psa: Vec<f64>,
+    slipped_max: Vec<Option<f64>>,
+    stuck_min: Vec<Option<f64>>,
+    consistent: Vec<bool>,
+}
+
+/// `no_slip_boundary.parquet`: one row per (γ², τ) of the frequency response.
+fn no_slip_boundary(plan: &Plan, response: &Table, out: &Path) -> Result<usize> {
+    let fr = &plan.frequency_response;
+    let (model, g2, tau, beta, norm, slipped) = (
+        response.strs("model")?,
+        response.f64s("gamma2")?,
+        response.f64s("tau")?,
+        response.f64s("beta")?,
+        response.f64s("normalized")?,
+        response.bools("slipped")?,
+    );
+    let (mut gs, mut ts, mut exact, mut rule, mut grid, mut peak, mut root) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for &g in &fr.gamma2 {
+        for &t in &fr.tau {
+            let mut rows: Vec<(f64, f64, bool)> = (0..response.rows())
+                .filter(|&k| model[k] == EP && g2[k] == g && tau[k] == t)
+                .map(|k| (beta[k], norm[k], slipped[k]))
+                .collect();
+            rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let (p, ns) = grid_peak_and_no_slip(&rows);
+            gs.push(g);
+            ts.push(t);
+            exact.push(beta_no_slip(&plan.physics, fr.force_amplitude_n, g, t));
+            rule.push(1.0 + 2.0 * g);
+            grid.push(if rows.is_empty() { None } else { ns });
+            peak.push(p);
+            root.push((1.0 + g).sqrt());
+        }
+    }
+    let n = gs.len();
+    let t = Table::new()
+        .with("gamma2", Column::F64(gs))?
+        .with("tau", Column::F64(ts))?
+        .with("beta_no_slip_exact", Column::OptF64(exact))?
+        .with("beta_rule_paper", Column::F64(rule))?
+        .with("beta_no_slip_grid", Column::OptF64(grid))?
+        .with("beta_peak_grid", Column::OptF64(peak))?
+        .with("sqrt_1_plus_gamma2", Column::F64(root))?;
+    write_parquet(&t, &out.join("no_slip_boundary.parquet"))?;
+    Ok(n)
+}
+
+/// One compared pair: its keys, Π_α and damper_assembly / elasto_plastic − 1.
+struct Pair {
+    study: &'static str,
+    record: String,
+    gamma2: f64,
+    tau: f64,
+    period_s: Option<f64>,
+    beta: Option<f64>,
+    pi_alpha: f64,
+    ratio_minus_1: f64,
+}
+
+/// `model_agreement.parquet` and `model_agreement_summary.parquet`.
+fn model_agreement(spectra: &Table, response: &Table, out: &Path) -> Result<usize> {
+    let mut pairs = Vec::new();
+    {
+        let (rec, model, g2, tau, period, peak, pi) = (
+            spectra.strs("record")?,
+            spectra.strs("model")?,
+            spectra.f64s("gamma2")?,
+            spectra.f64s("tau")?,
+            spectra.f64s("period_s")?,
+            spectra.f64s("peak_disp_m")?,
+            spectra.f64s("pi_alpha")?,
+        );
+        let key = |k: usize| (rec[k].as_str(), g2[k].to_bits(), tau[k].to_bits(), period[k].to_bits());
+        let ep: std::collections::HashMap<_, usize> =
+            (0..spectra.rows()).filter(|&k| model[k] == EP).map(|k| (key(k), k)).collect();
+        for k in (0..spectra.rows()).filter(|&k| model[k] == DA) {
+            if let Some(&e) = ep.get(&key(k)) {
+                pairs.push(Pair {
+                    study: "spectra",
+                    record: rec[k].clone(),
+                    gamma2: g2[k],
+                    tau: tau[k],
+                    period_s: Some(period[k]),
+                    beta: None,
+                    pi_alpha: pi[k],
+                    ratio_minus_1: peak[k] / peak[e] - 1.0,
+                });
+            }
+        }
+    }
+    {
+        let (model, g2, tau, beta, amp, pi) = (
+            response.strs("model")?,
+            response.f64s("gamma2")?,
+            response.f64s("tau")?,
+            response.f64s("beta")?,
+            response.f64s("amplitude_m")?,
+            response.f64s("pi_alpha")?,
+        );
+        let key = |k: usize| (g2[k].to_bits(), tau[k].to_bits(), beta[k].to_bits());
+        let ep: std::collections::HashMap<_, usize> =
+            (0..response.rows()).filter(|&k| model[k] == EP).map(|k| (key(k), k)).collect();
+        for k in (0..response.rows()).filter(|&k| model[k] == DA) {
+            if let Some(&e) = ep.get(&key(k)) {
+                pairs.push(Pair {
+                    study: "frequency_response",
+                    record: String::new(),
+                    gamma2: g2[k],
+                    tau: tau[k],
+                    period_s: None,
+                    beta: Some(beta[k]),
+                    pi_alpha: pi[k],
+                    ratio_minus_1: amp[k] / amp[e] - 1.0,
+                });
+            }
+        }
+    }
+    let t = Table::new()
+        .with("study", Column::Str(pairs.iter().map(|p| p.study.to_string()).collect()))?
+        .with("record", Column::Str(pairs.iter().map(|p| p.record.clone()).collect()))?
+        .with("gamma2", Column::F64(pairs.iter().map(|p| p.gamma2).collect()))?
+        .with("tau", Column::F64(pairs.iter().map(|p| p.tau).collect()))?
+        .with("period_s", Column::OptF64(pairs.iter().map(|p| p.period_s).collect()))?
+        .with("beta", Column::OptF64(pairs.iter().map(|p| p.beta).collect()))?
+        .with("pi_alpha", Column::F64(pairs.iter().map(|p| p.pi_alpha).collect()))?
+        .with(
+            "assembly_over_elasto_plastic_minus_1",
+            Column::F64(pairs.iter().map(|p| p.ratio_minus_1).collect()),
+        )?;
+    write_parquet(&t, &out.join("model_agreement.parquet"))?;
+    let mut summary = SummaryColumns::default();
+    for study in ["spectra", "frequency_response"] {
+        let rows: Vec<(f64, f64)> =
+            pairs.iter().filter(|p| p.study == study).map(|p| (p.pi_alpha, p.ratio_minus_1)).collect();
+        for d in sweep::analysis::agreement_by_decade(&rows) {
+            summary.study.push(study.to_string());
+            summary.lo.push(d.decade_lo);
+            summary.hi.push(d.decade_lo * 10.0);
+            summary.rows.push(d.rows as i64);
+            summary.within.iter_mut().zip(d.within).for_each(|(c, w)| c.push(w));
+        }
+    }
+    let [w1, w5, w10] = summary.within;
+    let t = Table::new()
+        .with("study", Column::Str(summary.study))?
+        .with("pi_alpha_decade_lo", Column::F64(summary.lo))?
+        .with("pi_alpha_decade_hi", Column::F64(summary.hi))?
+        .with("rows", Column::I64(summary.rows))?
+        .with("share_within_1pct", Column::F64(w1))?
+        .with("share_within_5pct", Column::F64(w5))?
+        .with("share_within_10pct", Column::F64(w10))?;
+    write_parquet(&t, &out.join("model_agreement_summary.parquet"))?;
+    Ok(pairs.len())
+}
+
+#[derive(Default)]
+struct SummaryColumns {
+    study: Vec<String>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    rows: Vec<i64>,
+    within: [Vec<f64>; 3],
+}
