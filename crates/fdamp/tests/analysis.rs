@@ -29,6 +29,56 @@ fn config(motions: &str) -> String {
     )
 }
 
+/// The continuous optimum of elasto_plastic is at least as good as the best grid τ of the
+/// spectra table (every grid τ lies in its search range, or above τ* where the response is the
+/// no-slip one it also evaluates), and within its band.
+fn check_optimum(dir: &Path) {
+    let read = |f: &str| tables::read_parquet(&dir.join(f), None).expect("table");
+    let opt = read("results/analysis/optimal_slip.parquet");
+    let sp = read("results/spectra/spectra.parquet");
+    let (orec, omodel, og2, operiod, onorm, method) = (
+        opt.strs("record").expect("col"),
+        opt.strs("model").expect("col"),
+        opt.f64s("gamma2").expect("col"),
+        opt.f64s("period_s").expect("col"),
+        opt.f64s("normalized_at_opt").expect("col"),
+        opt.strs("method").expect("col"),
+    );
+    let (srec, smodel, sg2, speriod, snorm) = (
+        sp.strs("record").expect("col"),
+        sp.strs("model").expect("col"),
+        sp.f64s("gamma2").expect("col"),
+        sp.f64s("period_s").expect("col"),
+        sp.f64s("normalized").expect("col"),
+    );
+    let mut checked = 0;
+    for i in 0..opt.rows() {
+        let grid_best = (0..sp.rows())
+            .filter(|&k| {
+                srec[k] == orec[i] && smodel[k] == omodel[i] && sg2[k] == og2[i] && speriod[k] == operiod[i]
+            })
+            .map(|k| snorm[k])
+            .fold(f64::INFINITY, f64::min);
+        if method[i] == "continuous" {
+            assert!(
+                onorm[i] <= grid_best * (1.0 + 1e-9),
+                "row {i}: continuous {} above the grid's {grid_best}",
+                onorm[i]
+            );
+            checked += 1;
+        } else {
+            assert_eq!(onorm[i], grid_best, "row {i}: the grid optimum is the grid's minimum");
+        }
+    }
+    assert!(checked > 0);
+    let (lo, hi, t) = (
+        opt.f64s("tau_band_lo").expect("col"),
+        opt.f64s("tau_band_hi").expect("col"),
+        opt.f64s("tau_opt").expect("col"),
+    );
+    assert!((0..opt.rows()).all(|i| lo[i] <= t[i] && t[i] <= hi[i]), "the band holds the optimum");
+}
+
 fn run(dir: &Path, cfg: &str) -> (tables::Table, tables::Table) {
     std::fs::write(dir.join("study.toml"), cfg).expect("write config");
     for stage in ["motions", "frequency_response", "spectra", "analysis"] {
@@ -72,6 +122,7 @@ fn the_no_slip_threshold_is_consistent_with_the_grid_on_the_synthetic_set() {
     let (no_slip, boundary) =
         run(t.path(), &config("[motions]\ndir = \"none\"\nrecords = [\"X.AT2\"]\nsynthetic_fallback = true"));
     check_no_slip(&no_slip, 4);
+    check_optimum(t.path());
     assert!(no_slip.bools("synthetic").expect("col").iter().all(|s| *s));
     assert_eq!(boundary.rows(), 2);
     let rule = boundary.f64s("beta_rule_paper").expect("col");
@@ -95,5 +146,6 @@ fn the_no_slip_threshold_is_consistent_with_the_grid_on_the_real_records() {
     );
     let (no_slip, _) = run(t.path(), &config(&motions));
     check_no_slip(&no_slip, 4);
+    check_optimum(t.path());
     assert!(no_slip.bools("synthetic").expect("col").iter().all(|s| !*s));
 }

@@ -11,6 +11,7 @@
 //! the stage writes them. This is the only crate that uses parallelism; the kernels are serial.
 
 pub mod analysis;
+pub mod optimum;
 mod par;
 pub mod spectra;
 pub mod steady;

@@ -1,9 +1,11 @@
 //! Stage `analysis`: the paper's claims made exact or measured on the whole grid, from the
 //! tables of `motions`, `frequency_response` and `spectra` — the no-slip threshold τ* of the
 //! elasto-plastic damper per record, γ² and period (`no_slip.parquet`), the β above which its
-//! harmonic steady state never slips (`no_slip_boundary.parquet`), and where the damper
-//! assembly agrees with the elasto-plastic model (`model_agreement.parquet` and its summary by
-//! Π_α decade). Missing values are nulls (a bound the grid does not have), never NaN.
+//! harmonic steady state never slips (`no_slip_boundary.parquet`), the optimum slip load and
+//! its 5 % band (`optimal_slip.parquet`: continuous for elasto_plastic, on the grid for
+//! damper_assembly), and where the damper assembly agrees with the elasto-plastic model
+//! (`model_agreement.parquet` and its summary by Π_α decade). Missing values are nulls (a bound
+//! the grid does not have), never NaN.
 
 use super::Outcome;
 use super::spectra::read_records;
@@ -11,12 +13,15 @@ use anyhow::{Context, Result};
 use pipeline::{Plan, Stage};
 use serde_json::json;
 use std::path::Path;
-use sweep::analysis::{beta_no_slip, bracket, grid_peak_and_no_slip, no_slip_thresholds};
+use sweep::analysis::{NoSlip, beta_no_slip, bracket, grid_peak_and_no_slip, no_slip_thresholds};
+use sweep::optimum::{OptimumCase, optimal_slip};
 use sweep::spectra::RecordInput;
 use tables::{Column, Table, read_parquet, write_parquet};
 
 const EP: &str = "elasto_plastic";
 const DA: &str = "damper_assembly";
+/// The band of "near-optimal" slip loads: within this fraction of the smallest normalised peak.
+const BAND: f64 = 0.05;
 
 pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let t0 = std::time::Instant::now();
@@ -27,7 +32,21 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let spectra = read(Stage::Spectra, "spectra.parquet")?;
     let response = read(Stage::FrequencyResponse, "response.parquet")?;
     let mut notes = Vec::new();
-    let (n_inconsistent, synthetic) = no_slip(plan, results, &spectra, out)?;
+    let recs = read_records(results).context("reading the output of stage motions")?;
+    let inputs: Vec<RecordInput<'_>> = (0..recs.names.len())
+        .map(|i| RecordInput {
+            name: recs.names[i].clone(),
+            synthetic: recs.synthetic[i],
+            dt_s: recs.dt_s[i],
+            accel_mps2: &recs.accel[i],
+        })
+        .collect();
+    let sp = &plan.spectra;
+    let stars: Vec<Vec<Vec<NoSlip>>> = inputs
+        .iter()
+        .map(|r| no_slip_thresholds(&plan.physics, r, &sp.gamma2, &sp.periods_s, sp.max_step_fraction))
+        .collect();
+    let (n_inconsistent, synthetic) = no_slip(plan, &inputs, &stars, &spectra, out)?;
     if n_inconsistent > 0 {
         notes.push(format!(
             "no_slip.parquet: {n_inconsistent} rows where the exact threshold τ* does not lie between the grid's \
@@ -36,17 +55,28 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     }
     let boundary_rows = no_slip_boundary(plan, &response, out)?;
     let agreement_rows = model_agreement(&spectra, &response, out)?;
+    let (optimum_rows, failures) = optimal_slip_table(plan, &inputs, &stars, &spectra, out)?;
+    notes.extend(super::tables_out::failure_notes("analysis", &failures));
+    super::tables_out::write_failures(out, &failures)?;
     Ok(Outcome {
         synthetic,
         notes,
         summary: json!({ "no_slip_inconsistent_rows": n_inconsistent, "no_slip_boundary_rows": boundary_rows,
-                         "model_agreement_rows": agreement_rows, "wall_s": t0.elapsed().as_secs_f64() }),
+                         "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows,
+                         "cases": optimum_rows + failures.len(), "failures": failures.len(),
+                         "wall_s": t0.elapsed().as_secs_f64() }),
     })
 }
 
-/// `no_slip.parquet`; returns the number of inconsistent rows and whether any record is synthetic.
-fn no_slip(plan: &Plan, results: &Path, spectra: &Table, out: &Path) -> Result<(usize, bool)> {
-    let recs = read_records(results).context("reading the output of stage motions")?;
+/// `no_slip.parquet` from the thresholds `stars[record][gamma2][period]`; returns the number of
+/// inconsistent rows and whether any record is synthetic.
+fn no_slip(
+    plan: &Plan,
+    recs: &[RecordInput<'_>],
+    stars: &[Vec<Vec<NoSlip>>],
+    spectra: &Table,
+    out: &Path,
+) -> Result<(usize, bool)> {
     let sp = &plan.spectra;
     let (rec, model, g2, tau, period, slips) = (
         spectra.strs("record")?,
@@ -57,14 +87,8 @@ fn no_slip(plan: &Plan, results: &Path, spectra: &Table, out: &Path) -> Result<(
         spectra.i64s("slip_count")?,
     );
     let mut c = NoSlipColumns::default();
-    for (ri, name) in recs.names.iter().enumerate() {
-        let input = RecordInput {
-            name: name.clone(),
-            synthetic: recs.synthetic[ri],
-            dt_s: recs.dt_s[ri],
-            accel_mps2: &recs.accel[ri],
-        };
-        let star = no_slip_thresholds(&plan.physics, &input, &sp.gamma2, &sp.periods_s, sp.max_step_fraction);
+    for (ri, input) in recs.iter().enumerate() {
+        let (name, star) = (&input.name, &stars[ri]);
         for (gi, &g) in sp.gamma2.iter().enumerate() {
             for (pi, &t) in sp.periods_s.iter().enumerate() {
                 let runs: Vec<(f64, bool)> = (0..spectra.rows())
@@ -74,7 +98,7 @@ fn no_slip(plan: &Plan, results: &Path, spectra: &Table, out: &Path) -> Result<(
                 let s = star[gi][pi];
                 let b = bracket(s.tau_star, &runs);
                 c.record.push(name.clone());
-                c.synthetic.push(recs.synthetic[ri]);
+                c.synthetic.push(input.synthetic);
                 c.gamma2.push(g);
                 c.period_s.push(t);
                 c.tau_star.push(s.tau_star);
@@ -86,7 +110,7 @@ fn no_slip(plan: &Plan, results: &Path, spectra: &Table, out: &Path) -> Result<(
         }
     }
     let bad = c.consistent.iter().filter(|x| !**x).count();
-    let synthetic = recs.synthetic.iter().any(|s| *s);
+    let synthetic = recs.iter().any(|r| r.synthetic);
     let t = Table::new()
         .with("record", Column::Str(c.record))?
         .with("synthetic", Column::Bool(c.synthetic))?
@@ -272,4 +296,141 @@ struct SummaryColumns {
     hi: Vec<f64>,
     rows: Vec<i64>,
     within: [Vec<f64>; 3],
+}
+
+/// `optimal_slip.parquet`: per record, model, γ² and period, the τ of the smallest normalised
+/// peak — elasto_plastic by a continuous search with the exact integrator over (0, τ*],
+/// damper_assembly on the spectra grid — its 5 % band and τ_opt/τ*.
+fn optimal_slip_table(
+    plan: &Plan,
+    recs: &[RecordInput<'_>],
+    stars: &[Vec<Vec<NoSlip>>],
+    spectra: &Table,
+    out: &Path,
+) -> Result<(usize, Vec<sweep::Failure>)> {
+    let sp = &plan.spectra;
+    let (rec, model, g2, tau, period, norm, bare) = (
+        spectra.strs("record")?,
+        spectra.strs("model")?,
+        spectra.f64s("gamma2")?,
+        spectra.f64s("tau")?,
+        spectra.f64s("period_s")?,
+        spectra.f64s("normalized")?,
+        spectra.f64s("bare_peak_disp_m")?,
+    );
+    // the bare frame's peak of each (record, period), as the spectra stage normalised by it
+    let bare_of =
+        |r: &str, t: f64| (0..spectra.rows()).find(|&k| rec[k] == r && period[k] == t).map(|k| bare[k]);
+    let mut cases = Vec::new();
+    for (ri, r) in recs.iter().enumerate() {
+        for (gi, &g) in sp.gamma2.iter().enumerate() {
+            for (pi, &t) in sp.periods_s.iter().enumerate() {
+                if let Some(b) = bare_of(&r.name, t) {
+                    cases.push(OptimumCase {
+                        record: ri,
+                        gamma2: g,
+                        period_s: t,
+                        tau_star: stars[ri][gi][pi].tau_star,
+                        bare_peak_m: b,
+                    });
+                }
+            }
+        }
+    }
+    let report = optimal_slip(&plan.physics, recs, &cases, BAND);
+    eprintln!("{}", report.summary_line("analysis: optimal slip (elasto_plastic, continuous)"));
+    let mut c = OptimumColumns::default();
+    for (i, o) in &report.rows {
+        let k = &cases[*i];
+        c.push(
+            &recs[k.record].name,
+            EP,
+            k.gamma2,
+            k.period_s,
+            k.tau_star,
+            "continuous",
+            [o.tau_opt, o.normalized_at_opt, o.tau_band_lo, o.tau_band_hi],
+        );
+    }
+    // damper_assembly on the grid
+    for (ri, r) in recs.iter().enumerate() {
+        for (gi, &g) in sp.gamma2.iter().enumerate() {
+            for (pi, &t) in sp.periods_s.iter().enumerate() {
+                let mut runs: Vec<(f64, f64)> = (0..spectra.rows())
+                    .filter(|&k| rec[k] == r.name && model[k] == DA && g2[k] == g && period[k] == t)
+                    .map(|k| (tau[k], norm[k]))
+                    .collect();
+                runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let Some(best) = (0..runs.len()).min_by(|&a, &b| runs[a].1.total_cmp(&runs[b].1)) else {
+                    continue;
+                };
+                let limit = runs[best].1 * (1.0 + BAND);
+                let (mut lo, mut hi) = (best, best);
+                while lo > 0 && runs[lo - 1].1 <= limit {
+                    lo -= 1;
+                }
+                while hi + 1 < runs.len() && runs[hi + 1].1 <= limit {
+                    hi += 1;
+                }
+                let star = stars[ri][gi][pi].tau_star;
+                c.push(&r.name, DA, g, t, star, "grid", [runs[best].0, runs[best].1, runs[lo].0, runs[hi].0]);
+            }
+        }
+    }
+    let n = c.record.len();
+    let t = Table::new()
+        .with("record", Column::Str(c.record))?
+        .with("model", Column::Str(c.model))?
+        .with("gamma2", Column::F64(c.gamma2))?
+        .with("period_s", Column::F64(c.period_s))?
+        .with("tau_opt", Column::F64(c.tau_opt))?
+        .with("normalized_at_opt", Column::F64(c.normalized))?
+        .with("tau_star", Column::F64(c.tau_star))?
+        .with("tau_opt_over_tau_star", Column::F64(c.ratio))?
+        .with("tau_band_lo", Column::F64(c.band_lo))?
+        .with("tau_band_hi", Column::F64(c.band_hi))?
+        .with("method", Column::Str(c.method))?;
+    write_parquet(&t, &out.join("optimal_slip.parquet"))?;
+    Ok((n, report.failures))
+}
+
+#[derive(Default)]
+struct OptimumColumns {
+    record: Vec<String>,
+    model: Vec<String>,
+    gamma2: Vec<f64>,
+    period_s: Vec<f64>,
+    tau_opt: Vec<f64>,
+    normalized: Vec<f64>,
+    tau_star: Vec<f64>,
+    ratio: Vec<f64>,
+    band_lo: Vec<f64>,
+    band_hi: Vec<f64>,
+    method: Vec<String>,
+}
+
+impl OptimumColumns {
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        record: &str,
+        model: &str,
+        gamma2: f64,
+        period_s: f64,
+        tau_star: f64,
+        method: &str,
+        [opt, norm, lo, hi]: [f64; 4],
+    ) {
+        self.record.push(record.into());
+        self.model.push(model.into());
+        self.gamma2.push(gamma2);
+        self.period_s.push(period_s);
+        self.tau_opt.push(opt);
+        self.normalized.push(norm);
+        self.tau_star.push(tau_star);
+        self.ratio.push(opt / tau_star);
+        self.band_lo.push(lo);
+        self.band_hi.push(hi);
+        self.method.push(method.into());
+    }
 }
