@@ -15,13 +15,13 @@ use solvers::{Case, Excitation, Integrator, PeakSink};
 use study::Physics;
 
 /// Points of the log-spaced scan over [τ*/1000, τ*].
-pub const SCAN_POINTS: usize = 48;
+pub const SCAN_POINTS: usize = 32;
 /// Golden-section iterations of the refinement (the bracket shrinks by 0.618 each).
-const GOLDEN_ITERATIONS: usize = 16;
+const GOLDEN_ITERATIONS: usize = 12;
 /// Local minima of the scan within this fraction of its best are all refined.
 const REFINE_WITHIN: f64 = 0.02;
 /// Bisections of each band edge.
-const EDGE_ITERATIONS: usize = 8;
+const EDGE_ITERATIONS: usize = 6;
 
 /// One case of the search: a record, γ² and period, with the threshold τ* and the bare
 /// frame's peak there.

@@ -55,14 +55,14 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     }
     let boundary_rows = no_slip_boundary(plan, &response, out)?;
     let agreement_rows = model_agreement(&spectra, &response, out)?;
-    let (optimum_rows, failures) = optimal_slip_table(plan, &inputs, &stars, &spectra, out)?;
+    let (optimum_rows, runs, failures) = optimal_slip_table(plan, &inputs, &stars, &spectra, out)?;
     notes.extend(super::tables_out::failure_notes("analysis", &failures));
     super::tables_out::write_failures(out, &failures)?;
     Ok(Outcome {
         synthetic,
         notes,
         summary: json!({ "no_slip_inconsistent_rows": n_inconsistent, "no_slip_boundary_rows": boundary_rows,
-                         "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows,
+                         "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows, "optimum_exact_runs": runs,
                          "cases": optimum_rows + failures.len(), "failures": failures.len(),
                          "wall_s": t0.elapsed().as_secs_f64() }),
     })
@@ -307,7 +307,7 @@ fn optimal_slip_table(
     stars: &[Vec<Vec<NoSlip>>],
     spectra: &Table,
     out: &Path,
-) -> Result<(usize, Vec<sweep::Failure>)> {
+) -> Result<(usize, usize, Vec<sweep::Failure>)> {
     let sp = &plan.spectra;
     let (rec, model, g2, tau, period, norm, bare) = (
         spectra.strs("record")?,
@@ -391,7 +391,8 @@ fn optimal_slip_table(
         .with("tau_band_hi", Column::F64(c.band_hi))?
         .with("method", Column::Str(c.method))?;
     write_parquet(&t, &out.join("optimal_slip.parquet"))?;
-    Ok((n, report.failures))
+    let runs = report.rows.iter().map(|(_, o)| o.runs).sum();
+    Ok((n, runs, report.failures))
 }
 
 #[derive(Default)]
