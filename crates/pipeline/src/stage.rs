@@ -94,7 +94,7 @@ impl Stage {
             }
             Stage::Analysis => {
                 paths.extend(NUMERICS);
-                paths.extend(["crates/fdamp/src/stages/analysis.rs", "crates/fdamp/src/stages/spectra.rs"]);
+                paths.extend(["crates/fdamp/src/stages/analysis", "crates/fdamp/src/stages/spectra.rs"]);
             }
             Stage::Report => paths.extend(["crates/report/src", "crates/fdamp/src/stages/report.rs"]),
         }

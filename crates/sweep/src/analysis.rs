@@ -9,6 +9,7 @@
 
 use crate::spectra::RecordInput;
 use solvers::spectrum::{PeakReading, SpectrumOptions, elastic_spectrum};
+use solvers::{Case, Integrator, PeakSink};
 use study::Physics;
 
 /// The no-slip threshold of one (record, γ², period).
@@ -107,6 +108,33 @@ pub fn grid_peak_and_no_slip(rows: &[(f64, f64, bool)]) -> (Option<f64>, Option<
     (peak, no_slip)
 }
 
+/// The largest fixed RK4 step of `dt0`, `dt0/2`, `dt0/4`, … (at most 16 halvings) whose peak
+/// |u| of `case`, and that of the next halving, are within `tol` of `reference` (a run that
+/// fails counts as not converged). `None` if none is.
+pub fn largest_converged_rk4_step(case: &Case<'_>, reference: f64, tol: f64, dt0: f64) -> Option<f64> {
+    let converged = |dt: f64| {
+        let mut c = *case;
+        c.integrator = Integrator::Rk4 { dt_s: dt };
+        let mut peak = PeakSink::default();
+        solvers::simulate(&c, &mut peak).is_ok()
+            && peak.peak_disp.is_finite()
+            && (peak.peak_disp / reference - 1.0).abs() <= tol
+    };
+    let mut previous: Option<f64> = None;
+    for k in 0..=16 {
+        let dt = dt0 / f64::from(1u32 << k);
+        if converged(dt) {
+            if let Some(p) = previous {
+                return Some(p);
+            }
+            previous = Some(dt);
+        } else {
+            previous = None;
+        }
+    }
+    None
+}
+
 /// How many compared runs of one Π_α decade agree within 1 %, 5 % and 10 %.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DecadeShare {
@@ -142,7 +170,7 @@ pub fn agreement_by_decade(rows: &[(f64, f64)]) -> Vec<DecadeShare> {
 mod tests {
     use super::*;
     use models::{DamperSpec, Frame, GroundMotion};
-    use solvers::{Case, Excitation, Integrator, PeakSink};
+    use solvers::Excitation;
 
     fn physics() -> Physics {
         Physics { mass_kg: 1.0, g_mps2: 9.81, xi: 0.05, alpha_s_per_m: 100.0 }

@@ -4,8 +4,11 @@
 //! harmonic steady state never slips (`no_slip_boundary.parquet`), the optimum slip load and
 //! its 5 % band (`optimal_slip.parquet`: continuous for elasto_plastic, on the grid for
 //! damper_assembly), and where the damper assembly agrees with the elasto-plastic model
-//! (`model_agreement.parquet` and its summary by Π_α decade). Missing values are nulls (a bound
-//! the grid does not have), never NaN.
+//! (`model_agreement.parquet` and its summary by Π_α decade), and every quantitative claim of
+//! the paper with what the grid measures and a verdict (`claims.parquet`, `claims.rs`).
+//! Missing values are nulls (a bound the grid does not have), never NaN.
+
+mod claims;
 
 use super::Outcome;
 use super::spectra::read_records;
@@ -58,11 +61,12 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let (optimum_rows, runs, failures) = optimal_slip_table(plan, &inputs, &stars, &spectra, out)?;
     notes.extend(super::tables_out::failure_notes("analysis", &failures));
     super::tables_out::write_failures(out, &failures)?;
+    let n_claims = claims::write(plan, results, out, &inputs)?;
     Ok(Outcome {
         synthetic,
         notes,
         summary: json!({ "no_slip_inconsistent_rows": n_inconsistent, "no_slip_boundary_rows": boundary_rows,
-                         "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows, "optimum_exact_runs": runs,
+                         "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows, "optimum_exact_runs": runs, "claims": n_claims,
                          "cases": optimum_rows + failures.len(), "failures": failures.len(),
                          "wall_s": t0.elapsed().as_secs_f64() }),
     })
