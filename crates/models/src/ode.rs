@@ -27,7 +27,7 @@ pub struct Powers {
     pub damper: f64,
     /// Its rate of change d(f_d u̇_p)/dt along the motion, W/s: the energy quadrature uses it
     /// at the step ends (a corrected trapezoid), which spares a mid-step evaluation of the
-    /// damper law (an atan: a seventh of those in a Rosenbrock step).
+    /// damper law.
     pub damper_rate: f64,
 }
 
@@ -54,7 +54,7 @@ pub trait OdeModel<const N: usize>: Sync {
     fn powers(&self, y: &[f64; N], f: f64) -> Powers;
     /// `F(y, f)`, the power flows and the observation of a step-end state at once: the
     /// integrators need all three there, and a model whose damper law is a transcendental
-    /// function evaluates it once for them (atan is a fifth of a Rosenbrock step).
+    /// function evaluates it once for them.
     #[inline]
     fn at_step_end(&self, t: f64, y: &[f64; N], f: f64) -> ([f64; N], Powers, Observation) {
         (self.rhs(y, f), self.powers(y, f), self.observe(t, y))
@@ -66,6 +66,18 @@ pub trait OdeModel<const N: usize>: Sync {
     /// Absolute floor of the error scale of component `i` (in its units), so that components
     /// that start at zero do not demand a relative accuracy of nothing.
     fn abs_floor(&self, i: usize) -> f64;
+}
+
+/// The observation of a state: every model's `observe` and `at_step_end` build it here
+/// (`dissipated` is left 0: the integrator fills it in).
+#[inline(always)]
+fn observation(
+    t: f64,
+    (disp, vel): (f64, f64),
+    damper_force: f64,
+    (slip, slip_vel): (f64, f64),
+) -> Observation {
+    Observation { t, disp, vel, damper_force, slip, slip_vel, dissipated: 0.0 }
 }
 
 /// Frame constants shared by every form, precomputed once.
@@ -129,7 +141,7 @@ impl OdeModel<2> for ElasticOde {
         [0.0, self.fr.inv_m]
     }
     fn observe(&self, t: f64, y: &[f64; 2]) -> Observation {
-        Observation { t, disp: y[0], vel: y[1], ..Observation::default() }
+        observation(t, (y[0], y[1]), 0.0, (0.0, 0.0))
     }
     #[inline]
     fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
@@ -193,15 +205,7 @@ impl OdeModel<2> for FrictionOnlyOde {
         [0.0, self.fr.inv_m]
     }
     fn observe(&self, t: f64, y: &[f64; 2]) -> Observation {
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: self.friction(y[1]),
-            slip: y[0],
-            slip_vel: y[1],
-            dissipated: 0.0,
-        }
+        observation(t, (y[0], y[1]), self.friction(y[1]), (y[0], y[1]))
     }
     #[inline]
     fn powers(&self, y: &[f64; 2], f: f64) -> Powers {
@@ -212,7 +216,7 @@ impl OdeModel<2> for FrictionOnlyOde {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
         let (u, v) = (y[0], y[1]);
         let fd = self.friction(v);
-        let obs = Observation { t, disp: u, vel: v, damper_force: fd, slip: u, slip_vel: v, dissipated: 0.0 };
+        let obs = observation(t, (u, v), fd, (u, v));
         let a = (f - c * v - k * u - fd) * inv_m;
         ([v, a], self.fr.frame_powers(v, f, self.damper_power(v, fd, a)), obs)
     }
@@ -258,15 +262,7 @@ impl Staging {
     }
     /// Observation of a state (u, u̇, u_p).
     fn observe_up(&self, t: f64, y: &[f64; 3], slip_vel: f64) -> Observation {
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: self.spring(y),
-            slip: y[2],
-            slip_vel,
-            dissipated: 0.0,
-        }
+        observation(t, (y[0], y[1]), self.spring(y), (y[2], slip_vel))
     }
     /// (kinetic, strain) of a state (u, u̇, u_p).
     fn stored_up(&self, fr: &FrameConsts, y: &[f64; 3]) -> (f64, f64) {
@@ -366,6 +362,18 @@ impl AssemblySlipRateOde {
     fn force(&self, s: f64) -> f64 {
         self.st.f_s * FRAC_2_PI * libm::atan(s)
     }
+    /// `F(y, f)` given the slider force `fd` of `y`.
+    #[inline(always)]
+    fn rhs_with(&self, y: &[f64; 3], f: f64, fd: f64) -> [f64; 3] {
+        let FrameConsts { inv_m, c, k, .. } = self.fr;
+        let (u, v, s) = (y[0], y[1], y[2]);
+        [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)]
+    }
+    /// The observation of `y` given its slider force `fd`.
+    #[inline(always)]
+    fn observe_with(&self, t: f64, y: &[f64; 3], fd: f64) -> Observation {
+        observation(t, (y[0], y[1]), fd, (y[0] - fd / self.st.kb, y[2] * self.st.inv_alpha))
+    }
     /// (f_d s/α, d/dt) given f_d = (2 f_s/π) atan s and ṡ: (f_d'(s) s + f_d) ṡ/α.
     #[inline]
     fn damper_power(&self, s: f64, fd: f64, s_dot: f64) -> (f64, f64) {
@@ -380,10 +388,7 @@ impl OdeModel<3> for AssemblySlipRateOde {
     }
     #[inline]
     fn rhs(&self, y: &[f64; 3], f: f64) -> [f64; 3] {
-        let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let (u, v, s) = (y[0], y[1], y[2]);
-        let fd = self.force(s);
-        [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)]
+        self.rhs_with(y, f, self.force(y[2]))
     }
     fn jacobian(&self, y: &[f64; 3], _f: f64) -> [[f64; 3]; 3] {
         let FrameConsts { inv_m, c, k, .. } = self.fr;
@@ -401,16 +406,7 @@ impl OdeModel<3> for AssemblySlipRateOde {
         [0.0, self.fr.inv_m, 0.0]
     }
     fn observe(&self, t: f64, y: &[f64; 3]) -> Observation {
-        let fd = self.force(y[2]);
-        Observation {
-            t,
-            disp: y[0],
-            vel: y[1],
-            damper_force: fd,
-            slip: y[0] - fd / self.st.kb,
-            slip_vel: y[2] * self.st.inv_alpha,
-            dissipated: 0.0,
-        }
+        self.observe_with(t, y, self.force(y[2]))
     }
     #[inline]
     fn powers(&self, y: &[f64; 3], f: f64) -> Powers {
@@ -418,21 +414,9 @@ impl OdeModel<3> for AssemblySlipRateOde {
     }
     #[inline]
     fn at_step_end(&self, t: f64, y: &[f64; 3], f: f64) -> ([f64; 3], Powers, Observation) {
-        let FrameConsts { inv_m, c, k, .. } = self.fr;
-        let (u, v, s) = (y[0], y[1], y[2]);
-        let fd = self.force(s);
-        let rhs =
-            [v, (f - c * v - k * u - fd) * inv_m, self.gain * (1.0 + s * s) * (v - s * self.st.inv_alpha)];
-        let obs = Observation {
-            t,
-            disp: u,
-            vel: v,
-            damper_force: fd,
-            slip: u - fd / self.st.kb,
-            slip_vel: s * self.st.inv_alpha,
-            dissipated: 0.0,
-        };
-        (rhs, self.fr.frame_powers(v, f, self.damper_power(s, fd, rhs[2])), obs)
+        let fd = self.force(y[2]);
+        let rhs = self.rhs_with(y, f, fd);
+        (rhs, self.fr.frame_powers(y[1], f, self.damper_power(y[2], fd, rhs[2])), self.observe_with(t, y, fd))
     }
     fn stored(&self, y: &[f64; 3]) -> (f64, f64) {
         (self.fr.kinetic(y[1]), self.st.strain(&self.fr, y[0], self.force(y[2])))

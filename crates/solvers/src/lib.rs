@@ -21,7 +21,7 @@
 
 mod error;
 pub mod exact;
-mod linalg;
+pub mod linalg;
 pub mod newmark;
 mod ode;
 mod phase;

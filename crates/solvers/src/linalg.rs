@@ -1,8 +1,11 @@
-//! Small dense linear algebra for the Rosenbrock stages: LU with partial pivoting, and the
-//! inverse the stages apply (cofactors up to 3×3).
+//! Small dense linear algebra on fixed-size arrays, for systems of the models' size (2×2 and
+//! 3×3): the iteration-matrix inverse the Rosenbrock stages apply (`Inverse`, cofactors up to
+//! 3×3, LU beyond), LU with partial pivoting, and for callers outside the kernels a pivoted
+//! solve ([`solve_leading`]) and a cyclic-Jacobi symmetric eigen-decomposition
+//! ([`symmetric_eigen`]) on the leading n×n block of an `[[f64; N]; N]`.
 //!
-//! Hand-written rather than faer: the matrices are 4×4 to 6×6 on the stack, solved millions of
-//! times; a fixed-size loop the compiler unrolls beats any general library call here.
+//! Hand-written rather than faer: the matrices live on the stack and are solved millions of
+//! times; a fixed-size loop the compiler unrolls beats a general library call at this size.
 
 /// An LU factorisation `P A = L U` of an N×N matrix, stored in place.
 #[derive(Clone, Copy, Debug)]
@@ -82,15 +85,14 @@ impl<const N: usize> Lu<N> {
 /// matrix–vector product of independent rows. A Rosenbrock step's stages are a chain (each
 /// stage's right-hand side needs the previous stage's solution), and the chain's latency, not
 /// its arithmetic, sets the cost of a step: forward and back substitution put six dependent
-/// multiply–subtracts on it, the product one level (measured: spectra runs 12 % faster).
+/// multiply–subtracts on it, the product one level.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Inverse<const N: usize>([[f64; N]; N]);
 
 impl<const N: usize> Inverse<N> {
     /// `a⁻¹`, by cofactors for N ≤ 3 (a shallow expression), by LU with partial pivoting
-    /// otherwise; `None` if `a` is singular or the inverse is not finite. Inlined: a
-    /// Rosenbrock step inverts once, and the call and the per-entry checks were a tenth of a
-    /// spectrum run (measured).
+    /// otherwise; `None` if `a` is singular or the inverse is not finite. Inlined, and one
+    /// finiteness test for all entries: a Rosenbrock step inverts once, on its critical path.
     #[inline(always)]
     pub(crate) fn of(a: [[f64; N]; N]) -> Option<Self> {
         let mut inv = [[0.0; N]; N];
@@ -152,6 +154,86 @@ impl<const N: usize> Inverse<N> {
     }
 }
 
+/// Solve `a x = b` on the leading `n × n` block (`n ≤ N`) by Gaussian elimination with partial
+/// pivoting; the entries of `x` past `n` are 0. `None` if the block is singular or the solution
+/// is not finite.
+pub fn solve_leading<const N: usize>(mut a: [[f64; N]; N], mut b: [f64; N], n: usize) -> Option<[f64; N]> {
+    debug_assert!(n <= N, "block {n} of a {N}×{N} matrix");
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))?;
+        if !(a[p][k].abs() > 0.0) || !a[p][k].is_finite() {
+            return None;
+        }
+        a.swap(p, k);
+        b.swap(p, k);
+        for i in k + 1..n {
+            let l = a[i][k] / a[k][k];
+            for j in k..n {
+                a[i][j] -= l * a[k][j];
+            }
+            b[i] -= l * b[k];
+        }
+    }
+    let mut x = [0.0; N];
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| a[i][j] * x[j]).sum();
+        x[i] = (b[i] - s) / a[i][i];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// Eigen-decomposition `g = V diag(λ) Vᵀ` of the symmetric leading `n × n` block of `g`
+/// (`n ≤ N`) by cyclic Jacobi rotations (at most 30 sweeps, until the off-diagonal mass is below
+/// 1e-30 of the diagonal's). Returns (λ, V) with the eigenvectors as V's columns, unsorted; past
+/// `n`, λ holds g's diagonal and V the identity.
+pub fn symmetric_eigen<const N: usize>(mut g: [[f64; N]; N], n: usize) -> ([f64; N], [[f64; N]; N]) {
+    debug_assert!(n <= N, "block {n} of a {N}×{N} matrix");
+    let mut v = [[0.0; N]; N];
+    for (i, row) in v.iter_mut().enumerate() {
+        row[i] = 1.0;
+    }
+    for _sweep in 0..30 {
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .filter(|(i, j)| i != j)
+            .map(|(i, j)| g[i][j] * g[i][j])
+            .sum();
+        let diag: f64 = (0..n).map(|i| g[i][i] * g[i][i]).sum();
+        if off <= 1e-30 * diag {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if g[p][q] == 0.0 {
+                    continue;
+                }
+                let theta = (g[q][q] - g[p][p]) / (2.0 * g[p][q]);
+                let sign = if theta >= 0.0 { 1.0 } else { -1.0 };
+                let t = sign / (theta.abs() + (theta * theta + 1.0).sqrt());
+                let c = 1.0 / (t * t + 1.0).sqrt();
+                let sn = t * c;
+                // G ← Jᵀ G J with the rotation J in the (p, q) plane
+                for k in 0..n {
+                    let (gkp, gkq) = (g[k][p], g[k][q]);
+                    g[k][p] = c * gkp - sn * gkq;
+                    g[k][q] = sn * gkp + c * gkq;
+                }
+                for k in 0..n {
+                    let (gpk, gqk) = (g[p][k], g[q][k]);
+                    g[p][k] = c * gpk - sn * gqk;
+                    g[q][k] = sn * gpk + c * gqk;
+                }
+                for row in v.iter_mut().take(n) {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - sn * vq;
+                    row[q] = sn * vp + c * vq;
+                }
+            }
+        }
+    }
+    (std::array::from_fn(|i| g[i][i]), v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -205,6 +287,61 @@ mod tests {
                 let r: f64 = (0..N).map(|k| a[i][k] * y[k]).sum();
                 let row = (0..N).map(|k| (a[i][k] * y[k]).abs()).sum::<f64>();
                 assert!((r - b[i]).abs() <= 1e-12 * row.max(b[i].abs()), "{N}x{N} row {i}: {r} vs {}", b[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn the_pivoted_solve_leaves_no_residual_on_the_leading_block() {
+        // a 3×3 whose first pivot is zero, and its leading 2×2 block (the rest is ignored)
+        let a = [[0.0, 2.0, 1.0], [1.0, 1e-3, 0.0], [3.0, 0.5, 1.0]];
+        let b = [1.0, -2.0, 0.25];
+        for n in [1, 2, 3] {
+            let a_n = if n == 1 { [[2.0, 9.0, 9.0], [9.0, 9.0, 9.0], [9.0, 9.0, 9.0]] } else { a };
+            let x = super::solve_leading(a_n, b, n).expect("regular");
+            for i in 0..n {
+                let r: f64 = (0..n).map(|k| a_n[i][k] * x[k]).sum();
+                assert!((r - b[i]).abs() <= 1e-14, "n = {n}, row {i}: {r} vs {}", b[i]);
+            }
+            assert!(x[n..].iter().all(|&v| v == 0.0), "n = {n}: {x:?}");
+        }
+        assert!(super::solve_leading([[1.0, 2.0, 7.0], [2.0, 4.0, 1.0], [0.0; 3]], [1.0; 3], 2).is_none());
+        assert!(super::solve_leading([[1.0, 2.0], [2.0, 4.0 + 1e-300]], [1.0, 0.0], 2).is_none());
+    }
+
+    #[test]
+    fn the_jacobi_eigen_decomposition_reconstructs_the_matrix() {
+        // a Gram-like 3×3 with a spread of eigenvalues, a diagonal one, and a 2×2 block against
+        // its closed-form eigenvalues (tr/2 ± √((tr/2)² − det))
+        let cases: [([[f64; 3]; 3], usize); 3] = [
+            ([[4.0, 1.0, -2.0], [1.0, 2.0, 0.5], [-2.0, 0.5, 1e-3]], 3),
+            ([[3.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 2.0]], 3),
+            ([[2.0, 0.7, 5.0], [0.7, -1.0, 5.0], [5.0, 5.0, 5.0]], 2),
+        ];
+        for (g, n) in cases {
+            let (lambda, v) = super::symmetric_eigen(g, n);
+            let scale = (0..n).map(|i| lambda[i].abs()).fold(0.0, f64::max);
+            for i in 0..n {
+                for j in 0..n {
+                    let vlv: f64 = (0..n).map(|k| v[i][k] * lambda[k] * v[j][k]).sum();
+                    assert!(
+                        (vlv - g[i][j]).abs() <= 1e-14 * scale,
+                        "n = {n} ({i}, {j}): {vlv} vs {}",
+                        g[i][j]
+                    );
+                    let vtv: f64 = (0..n).map(|k| v[k][i] * v[k][j]).sum();
+                    let id = if i == j { 1.0 } else { 0.0 };
+                    assert!((vtv - id).abs() <= 1e-14, "n = {n}: VᵀV ({i}, {j}) = {vtv}");
+                }
+            }
+            if n == 2 {
+                let (half_tr, det) = (0.5 * (g[0][0] + g[1][1]), g[0][0] * g[1][1] - g[0][1] * g[1][0]);
+                let r = (half_tr * half_tr - det).sqrt();
+                let (mut got, want) = ([lambda[0], lambda[1]], [half_tr - r, half_tr + r]);
+                got.sort_by(f64::total_cmp);
+                for k in 0..2 {
+                    assert!((got[k] - want[k]).abs() <= 1e-14 * scale, "{got:?} vs {want:?}");
+                }
             }
         }
     }
