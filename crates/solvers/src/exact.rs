@@ -38,7 +38,8 @@
 //! ([`Sink::slip_started`]).
 
 pub use crate::phase::Forcing;
-use crate::phase::{Oscillator, Trajectory, WorkCoeffs, find_root, find_root_newton};
+use crate::phase::{Oscillator, Trajectory, WorkCoeffs};
+use crate::roots::{find_root, find_root_newton};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
 use models::{EnergyAccount, Frame, GroundMotion, Harmonic, Load, Observation};

@@ -11,8 +11,8 @@
 //! |---|---|---|
 //! | [`rk4`] fixed step | every ODE form | the paper's method; reproduces its step-size finding |
 //! | [`dopri5`] Dormand–Prince 5(4), dense output | smooth forms | error control |
-//! | [`rodas4`] / [`rodas3`] / [`ros3`] Rosenbrock 4(3) / 3(2) / 3(2), L-stable, analytic Jacobian | damper_assembly, friction_only at large α | stiffness ∝ (1 + (α u̇_p)²) defeats explicit steps; ROS3 has the cheapest step (2 force evaluations), RODAS4 the highest order |
-//! | [`auto_switching`] Dormand–Prince where not stiff, RODAS4 where stiff | the regularised models | stiff only while slipping: smooth phases take a fifth of RODAS4's steps |
+//! | [`rosenbrock`] with [`Rodas4`] / [`Rodas3`] / [`Ros3`]: Rosenbrock 4(3) / 3(2) / 3(2), L-stable, analytic Jacobian | damper_assembly, friction_only at large α | stiffness ∝ (1 + (α u̇_p)²) defeats explicit steps; ROS3 has the cheapest step (2 force evaluations), RODAS4 the highest order |
+//! | [`auto_switching`] Dormand–Prince where not stiff, RODAS4 where stiff | the regularised models | stiff only while slipping: the smooth phases take the cheaper explicit steps |
 //! | [`exact`] event-driven piecewise-exact | elastic, elasto_plastic, coulomb | no step-size error; yield, reversal, stick located to round-off |
 //! | [`newmark`] average acceleration + return mapping | elasto_plastic | what OpenSees users run; a familiar cross-check |
 //!
@@ -25,13 +25,17 @@ pub mod linalg;
 pub mod newmark;
 mod ode;
 mod phase;
+mod roots;
 pub mod simulate;
 mod sink;
 pub mod spectrum;
 mod work;
 
 pub use error::SolveError;
-pub use ode::{AdaptiveConfig, OdeRun, auto_switching, dopri5, rk4, rodas3, rodas4, rodas4_lanes, ros3};
+pub use ode::{
+    AdaptiveConfig, OdeRun, Rodas3, Rodas4, Ros3, RosenbrockMethod, Tableau, auto_switching, dopri5, rk4,
+    rosenbrock, rosenbrock_lanes,
+};
 pub use simulate::{Case, Excitation, Integrator, RunStats, default_integrator, simulate, simulate_lanes};
 pub use sink::{HistorySink, NullSink, Pair, PeakSink, Sink, hermite, hermite_extremum};
 pub use work::Work;

@@ -3,7 +3,9 @@
 //! [`Case`]; everything below is generic code with no `dyn` in the loop.
 
 use crate::exact::{self, ExactLoad};
-use crate::ode::{AdaptiveConfig, auto_switching, dopri5, rk4, rodas3, rodas4, ros3};
+use crate::ode::{
+    AdaptiveConfig, Rodas3, Rodas4, Ros3, auto_switching, dopri5, rk4, rosenbrock, rosenbrock_lanes,
+};
 use crate::sink::Sink;
 use crate::{SolveError, Work, newmark};
 use models::ode::{
@@ -76,7 +78,7 @@ pub fn simulate<S: Sink>(case: &Case<'_>, sink: &mut S) -> Result<RunStats, Solv
 
 /// Run `LN` cases at once, each into its own sink; each result is exactly
 /// `simulate(cases[l], sinks[l])`. Cases RODAS4 runs on damper_assembly under ground motion
-/// are interleaved stage by stage ([`crate::ode::rodas4_lanes`]: a Rosenbrock step is a chain
+/// are interleaved stage by stage ([`crate::ode::rosenbrock_lanes`]: a Rosenbrock step is a chain
 /// of dependent stages, and two chains share a core better than one); any other combination
 /// runs one case after the other.
 pub fn simulate_lanes<const LN: usize, S: Sink>(
@@ -106,7 +108,7 @@ pub fn simulate_lanes<const LN: usize, S: Sink>(
             std::array::from_fn(|l| models[l].as_ref().expect("checked"));
         let loads: [&GroundMotion<'_>; LN] = std::array::from_fn(|l| grounds[l].expect("checked"));
         let t_end = std::array::from_fn(|l| cases[l].t_end_s);
-        let runs = crate::ode::rodas4_lanes(models, loads, t_end, AdaptiveConfig::with_rtol(rtol), sinks);
+        let runs = rosenbrock_lanes(Rodas4, models, loads, t_end, AdaptiveConfig::with_rtol(rtol), sinks);
         return runs.map(|r| r.map(|run| RunStats { work: run.work, energy: run.energy }));
     }
     let mut sinks = sinks;
@@ -125,12 +127,14 @@ fn ode<const N: usize, M: OdeModel<N>, L: ExactLoad, S: Sink>(
             dopri5(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
         }
         Integrator::Rodas4 { rtol } => {
-            rodas4(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+            rosenbrock(Rodas4, model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
         }
         Integrator::Rodas3 { rtol } => {
-            rodas3(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+            rosenbrock(Rodas3, model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
         }
-        Integrator::Ros3 { rtol } => ros3(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?,
+        Integrator::Ros3 { rtol } => {
+            rosenbrock(Ros3, model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
+        }
         Integrator::Auto { rtol } => {
             auto_switching(model, load, case.t_end_s, AdaptiveConfig::with_rtol(rtol), sink)?
         }

@@ -313,11 +313,15 @@ fn the_regularised_slip_count_does_not_depend_on_the_output_or_the_step_limit() 
                 match kind {
                     DamperKind::FrictionOnly => {
                         let m = models::ode::FrictionOnlyOde::new(&frame, &d).expect("valid");
-                        solvers::rodas4(&m, &h, 100.0, cfg, &mut sink).map(|_| ()).expect("runs");
+                        solvers::rosenbrock(solvers::Rodas4, &m, &h, 100.0, cfg, &mut sink)
+                            .map(|_| ())
+                            .expect("runs");
                     }
                     _ => {
                         let m = models::ode::AssemblySlipRateOde::new(&frame, &d).expect("valid");
-                        solvers::rodas4(&m, &h, 100.0, cfg, &mut sink).map(|_| ()).expect("runs");
+                        solvers::rosenbrock(solvers::Rodas4, &m, &h, 100.0, cfg, &mut sink)
+                            .map(|_| ())
+                            .expect("runs");
                     }
                 }
                 counts.push(peak.slip_count);

@@ -287,8 +287,11 @@ fn rosenbrock_methods_converge_at_their_order_at_fixed_steps() {
         solvers::AdaptiveConfig,
         &mut HistorySink,
     ) -> Result<solvers::OdeRun<2>, solvers::SolveError>;
-    let methods: [(&str, Method, f64); 3] =
-        [("ros3", solvers::ros3, 3.0), ("rodas3", solvers::rodas3, 3.0), ("rodas4", solvers::rodas4, 4.0)];
+    let methods: [(&str, Method, f64); 3] = [
+        ("ros3", |m, l, t, c, s| solvers::rosenbrock(solvers::Ros3, m, l, t, c, s), 3.0),
+        ("rodas3", |m, l, t, c, s| solvers::rosenbrock(solvers::Rodas3, m, l, t, c, s), 3.0),
+        ("rodas4", |m, l, t, c, s| solvers::rosenbrock(solvers::Rodas4, m, l, t, c, s), 4.0),
+    ];
     for (name, method, order) in methods {
         let errors: Vec<f64> = [0.04, 0.02, 0.01]
             .iter()
