@@ -43,6 +43,7 @@ use crate::roots::{find_root, find_root_newton};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
 use models::{EnergyAccount, Frame, GroundMotion, Harmonic, Load, Observation};
+use std::cell::Cell;
 
 /// A load the exact integrators can follow: a sequence of segments, each with one
 /// [`Forcing`] law, covering [0, ∞).
@@ -93,7 +94,9 @@ pub struct ExactRun {
     pub slip: f64,
     /// Energy account at the end.
     pub energy: EnergyAccount,
-    /// Work (`rhs_evals` counts closed-form evaluations).
+    /// Work. `rhs_evals` counts the closed-form evaluations made: the motion (u, u̇) of a phase at
+    /// an instant (each grid step's end, each root-finder iterate, each located event and each
+    /// sample a sink asks for) and, in a Coulomb stick, the force balance |f − k u| − f_s.
     pub work: Work,
 }
 
@@ -158,6 +161,13 @@ struct StepEnd {
     forcing: Forcing,
     particular: (f64, f64),
     p: f64,
+}
+
+/// `f()`, counted in `evals`: the exact integrators count the closed-form evaluations they make.
+#[inline(always)]
+fn counted<T>(evals: &Cell<u64>, f: impl FnOnce() -> T) -> T {
+    evals.set(evals.get() + 1);
+    f()
 }
 
 /// Where the chord through (a, fa) and (b, fb) crosses zero: the first guess of a root.
@@ -250,10 +260,12 @@ impl Driver<'_> {
     /// Pass the sink the motion at each instant it asks for up to `t1`, along `tr` (no event
     /// before `t1`; the state is still at the step's start).
     #[inline]
-    fn samples<S: Sink>(&self, tr: &Trajectory<'_>, t1: f64, sink: &mut S) {
+    fn samples<S: Sink>(&mut self, tr: &Trajectory<'_>, t1: f64, sink: &mut S) {
+        let mut evals = 0;
         while sink.next_sample() <= t1 {
             let ts = sink.next_sample().max(self.t);
             let (u, v) = if self.phase == Phase::Stick { (self.u, 0.0) } else { tr.at(ts) };
+            evals += u64::from(self.phase != Phase::Stick);
             let p = tr.forcing.value(ts);
             let (fd, up, vp, dissipated) = match self.phase {
                 Phase::Elastic => (self.kb * (u - self.up), self.up, 0.0, self.sums.damper),
@@ -273,6 +285,7 @@ impl Driver<'_> {
                 dissipated,
             });
         }
+        self.work.rhs_evals += evals;
     }
 
     fn energy(&self, p: f64) -> EnergyAccount {
@@ -400,6 +413,7 @@ impl Driver<'_> {
                 }
                 Some(te) => {
                     let (ue, ve) = tr.at(te);
+                    self.work.rhs_evals += 1;
                     let pe = forcing.value(te);
                     self.advance(&tr, (te, ue, ve), p0, sink);
                     sink.before_event(&self.observe(pe));
@@ -456,7 +470,10 @@ impl Driver<'_> {
             }
             // from rest, ending the other way: the turn inside is invisible to the searches
             // (they compare the ends); end the step where u̇ has left zero the first way
-            return leave_zero(&|t| tr.at(t).1 * s0, t0, tb - t0, true);
+            let evals = Cell::new(0);
+            let found = leave_zero(&|t| counted(&evals, || tr.at(t).1 * s0), t0, tb - t0, true);
+            self.work.rhs_evals += evals.get();
+            return found;
         }
         let (tm, vm) = crate::sink::hermite_extremum(t0, v0, a0, tb, v1, a1)?;
         let h = tb - t0;
@@ -465,9 +482,10 @@ impl Driver<'_> {
         if vm * s0 > bound {
             return None;
         }
-        self.work.rhs_evals += 40;
-        let ts = find_root_newton(|t| tr.accel_and_jerk(t), (t0, tb), (a0, a1), tm);
+        let evals = Cell::new(0);
+        let ts = find_root_newton(|t| counted(&evals, || tr.accel_and_jerk(t)), (t0, tb), (a0, a1), tm);
         let vs = tr.at(ts).1;
+        self.work.rhs_evals += evals.get() + 1;
         (vs * s0 <= 0.0 && ts > t0 && ts < tb).then_some(ts)
     }
 
@@ -503,13 +521,16 @@ impl Driver<'_> {
             });
             if !skip {
                 let guess = estimate.map_or(f64::NAN, |(t, _)| t);
+                let evals = Cell::new(0);
                 let dv = |t: f64| {
-                    let (_, v, a) = tr.state(t);
-                    (v, a)
+                    counted(&evals, || {
+                        let (_, v, a) = tr.state(t);
+                        (v, a)
+                    })
                 };
                 let te = find_root_newton(dv, (self.t, tb), (self.v, v1), guess);
                 let ue = tr.at(te).0;
-                self.work.rhs_evals += 40;
+                self.work.rhs_evals += evals.get() + 1;
                 let fde = kb * (ue - up);
                 if fde.abs() > f_s {
                     end = Some((te, fde.signum()));
@@ -522,7 +543,8 @@ impl Driver<'_> {
             end = Some((tb, fd1.signum()));
         }
         let (t_hi, d) = end?;
-        let g = |t: f64| d * kb * (tr.at(t).0 - up) - f_s;
+        let evals = Cell::new(0);
+        let g = |t: f64| counted(&evals, || d * kb * (tr.at(t).0 - up) - f_s);
         let g0 = d * kb * (self.u - up) - f_s;
         let t_lo = if g0 < 0.0 {
             self.t
@@ -531,16 +553,22 @@ impl Driver<'_> {
             // the motion is inside it
             match leave_zero(&g, self.t, t_hi - self.t, false) {
                 Some(t) => t,
-                None => return Some(self.t),
+                None => {
+                    self.work.rhs_evals += evals.get();
+                    return Some(self.t);
+                }
             }
         };
-        self.work.rhs_evals += 40;
         let dg = |t: f64| {
-            let (u, v) = tr.at(t);
-            (d * kb * (u - up) - f_s, d * kb * v)
+            counted(&evals, || {
+                let (u, v) = tr.at(t);
+                (d * kb * (u - up) - f_s, d * kb * v)
+            })
         };
         let (g_lo, g_hi) = (g(t_lo), g(t_hi));
-        Some(find_root_newton(dg, (t_lo, t_hi), (g_lo, g_hi), secant(t_lo, t_hi, g_lo, g_hi)))
+        let root = find_root_newton(dg, (t_lo, t_hi), (g_lo, g_hi), secant(t_lo, t_hi, g_lo, g_hi));
+        self.work.rhs_evals += evals.get();
+        Some(root)
     }
 
     /// Slip phase in direction d: the first time in (t, tb] where d·u̇ reaches 0, if any.
@@ -548,22 +576,29 @@ impl Driver<'_> {
         if d * v1 >= 0.0 {
             return None;
         }
-        let g = |t: f64| d * tr.at(t).1;
+        let evals = Cell::new(0);
+        let g = |t: f64| counted(&evals, || d * tr.at(t).1);
         let t_lo = if d * self.v > 0.0 {
             self.t
         } else {
             match leave_zero(&g, self.t, tb - self.t, true) {
                 Some(t) => t,
-                None => return Some(self.t),
+                None => {
+                    self.work.rhs_evals += evals.get();
+                    return Some(self.t);
+                }
             }
         };
-        self.work.rhs_evals += 40;
         let dg = |t: f64| {
-            let (_, v, a) = tr.state(t);
-            (d * v, d * a)
+            counted(&evals, || {
+                let (_, v, a) = tr.state(t);
+                (d * v, d * a)
+            })
         };
         let g_lo = g(t_lo);
-        Some(find_root_newton(dg, (t_lo, tb), (g_lo, d * v1), secant(t_lo, tb, g_lo, d * v1)))
+        let root = find_root_newton(dg, (t_lo, tb), (g_lo, d * v1), secant(t_lo, tb, g_lo, d * v1));
+        self.work.rhs_evals += evals.get();
+        Some(root)
     }
 
     /// Decide the phase after an event at the current state; true if a slip started (a slip
@@ -611,7 +646,8 @@ impl Driver<'_> {
     /// breakaway instant, phase switched), false if it stayed stuck to tb.
     fn stick_step<S: Sink>(&mut self, forcing: Forcing, tb: f64, sink: &mut S) -> bool {
         let (k, f_s, u) = (self.soft.k, self.f_s, self.u);
-        let g = |t: f64| (forcing.value(t) - k * u).abs() - f_s;
+        let evals = Cell::new(0);
+        let g = |t: f64| counted(&evals, || (forcing.value(t) - k * u).abs() - f_s);
         // the largest |q| in the step: ends, plus the sine's crest if inside
         let mut t_hi = None;
         if g(tb) > 0.0 {
@@ -623,11 +659,11 @@ impl Driver<'_> {
                 t_hi = Some(first);
             }
         }
-        self.work.rhs_evals += 2;
         // a stuck slider's motion needs no trajectory: `samples` holds u and reads the forcing
         let tr = Trajectory::start_from(self.soft, forcing, 0.0, self.t, (u, 0.0), (u, 0.0));
         match t_hi {
             None => {
+                self.work.rhs_evals += evals.get();
                 self.samples(&tr, tb, sink);
                 self.t = tb;
                 self.work.steps += 1;
@@ -637,6 +673,7 @@ impl Driver<'_> {
             Some(t_hi) => {
                 let g0 = g(self.t).min(0.0);
                 let te = find_root(g, self.t, t_hi, g0, g(t_hi));
+                self.work.rhs_evals += evals.get();
                 self.samples(&tr, te, sink);
                 self.t = te;
                 let pe = forcing.value(te);

@@ -583,12 +583,12 @@ fn the_papers_step_size_finding() {
 
 #[test]
 fn work_counts_stay_where_they_were_measured() {
-    // Snapshots of the cost of the validation case (2026-12, this code). A change that makes a
+    // Snapshots of the cost of the validation case (exact: the closed-form evaluations made). A change that makes a
     // kernel do markedly more work fails here; update the numbers deliberately if it is meant.
     let snapshot = [
         (DamperKind::DamperAssembly, Integrator::Rodas4 { rtol: 1e-6 }, 10_129u64),
         (DamperKind::FrictionOnly, Integrator::Dopri5 { rtol: 1e-8 }, 10_909),
-        (DamperKind::ElastoPlastic, EXACT, 7_382),
+        (DamperKind::ElastoPlastic, EXACT, 2_401),
     ];
     for (kind, integ, evals) in snapshot {
         let (_, stats) = peak(&validation(kind, integ));
@@ -840,4 +840,55 @@ fn the_exact_integrators_do_not_depend_on_their_grid_step_on_a_rough_record() {
             assert_eq!(coarse.3, fine.3, "T {period}: events");
         }
     }
+}
+
+// ---------------------------------------------------------------- exact work counts
+
+/// Counts the samples it asks for (every `interval` s) and the events it is told of.
+struct Counting {
+    interval: f64,
+    next: f64,
+    samples: u64,
+}
+impl Sink for Counting {
+    fn record(&mut self, _o: &Observation) {}
+    fn next_sample(&self) -> f64 {
+        self.next
+    }
+    fn sample(&mut self, _o: &Observation) {
+        self.samples += 1;
+        self.next += self.interval;
+    }
+    fn needs_extremum(&self, _approx_disp: f64) -> bool {
+        false
+    }
+}
+
+#[test]
+fn exact_work_counts_are_the_closed_form_evaluations_made() {
+    // The bare frame under a sine, no samples, no extrema asked for: no event, no velocity
+    // dip on a grid of a tenth of the period, so one closed-form evaluation a grid step, and
+    // the grid is ceil(t_end / max_step) steps.
+    let frame = Frame::new(1.0, 2.0 * std::f64::consts::PI, 0.05).expect("valid");
+    let load = Harmonic::new(1.0, 3.0).expect("valid");
+    let (t_end, max_step): (f64, f64) = (10.0, 0.1);
+    let grid = (t_end / max_step).ceil() as u64;
+    let mut quiet = Counting { interval: f64::INFINITY, next: f64::INFINITY, samples: 0 };
+    let run = solvers::exact::elastic(&frame, &load, t_end, max_step, &mut quiet).expect("runs");
+    assert_eq!((run.work.steps, run.work.rhs_evals, run.work.events), (grid, grid, 0), "{:?}", run.work);
+    // every sample a sink asks for is one more evaluation
+    let mut counting = Counting { interval: 0.013, next: 0.013, samples: 0 };
+    let run = solvers::exact::elastic(&frame, &load, t_end, max_step, &mut counting).expect("runs");
+    assert_eq!(counting.samples, (t_end / 0.013).floor() as u64);
+    assert_eq!(run.work.rhs_evals, grid + counting.samples, "{:?}", run.work);
+    // With yields and slip ends: each event costs its Newton iterates (two or three, plus the
+    // bracket's far end), not a flat forty; snapshot of this case.
+    let kb = frame.stiffness();
+    let run = solvers::exact::elasto_plastic(&frame, kb, 0.3, &load, t_end, max_step, &mut solvers::NullSink)
+        .expect("runs");
+    let w = run.work;
+    assert!(w.events >= 10, "{w:?}");
+    let extra = w.rhs_evals - w.steps;
+    assert!(extra >= 2 * w.events && extra <= 8 * w.events, "{w:?}");
+    assert_eq!((w.steps, w.events, w.rhs_evals), (100, 19, 242), "snapshot: {w:?}");
 }
