@@ -2,6 +2,7 @@
 //! inspects AT2 files. `cargo xtask` orchestrates the stages on top of `fdamp stage`.
 
 mod at2;
+mod progress;
 mod provenance;
 mod simulate;
 mod stages;

@@ -4,15 +4,20 @@
 //! integrators the config left to the defaults: [`solvers::default_integrator`], and for steady
 //! states [`steady::default_integrator`]), running them on rayon
 //! ([`par_map`]: results in case order whatever the thread count, a failing or panicking case
-//! becomes a [`Failure`] and the sweep goes on, a progress bar on a terminal), steady-state
+//! becomes a [`Failure`] with its [`CaseError`] and the sweep goes on, progress reported to the
+//! caller's [`OnProgress`] callback), steady-state
 //! detection for the harmonic study ([`steady`]), and normalisation by the bare frame.
 //!
 //! **Not for**: integration (that is `solvers`), or files: rows come back as plain structs and
 //! the stage writes them. This is the only crate that uses parallelism; the kernels are serial.
 
+mod error;
 mod par;
+mod progress;
 pub mod spectra;
 pub mod steady;
 pub mod studies;
 
+pub use error::CaseError;
 pub use par::{Failure, SweepReport, par_map, par_map_grouped};
+pub use progress::{OnProgress, Progress, no_progress};

@@ -1,6 +1,8 @@
-//! Parallel map over cases with ordered results, failures as data and a progress bar.
+//! Parallel map over cases with ordered results, failures as data, and progress reported per
+//! group of cases.
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use crate::error::CaseError;
+use crate::progress::{OnProgress, Progress};
 use rayon::prelude::*;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::time::Instant;
@@ -13,7 +15,7 @@ pub struct Failure {
     /// The case, described (model, parameters).
     pub case: String,
     /// What went wrong.
-    pub error: String,
+    pub error: CaseError,
 }
 
 /// The outcome of a sweep.
@@ -44,15 +46,21 @@ impl<R> SweepReport<R> {
 
 /// Run `f` on every case in parallel. Results come back in case order (so tables are identical
 /// whatever the thread count); an `Err` or a panic in one case is recorded as a [`Failure`].
-/// A progress bar labelled `label` is drawn on stderr when it is a terminal.
-pub fn par_map<C, R, F, D>(label: &str, cases: &[C], describe: D, f: F) -> SweepReport<R>
+/// Progress labelled `label` goes to `progress`, a case at a time.
+pub fn par_map<C, R, F, D>(
+    label: &str,
+    progress: OnProgress<'_>,
+    cases: &[C],
+    describe: D,
+    f: F,
+) -> SweepReport<R>
 where
     C: Sync,
     R: Send,
-    F: Fn(&C) -> Result<R, String> + Sync,
+    F: Fn(&C) -> Result<R, CaseError> + Sync,
     D: Fn(&C) -> String + Sync,
 {
-    par_map_grouped(label, cases, 1, describe, |group| group.iter().map(&f).collect())
+    par_map_grouped(label, progress, cases, 1, describe, |group| group.iter().map(&f).collect())
 }
 
 /// As [`par_map`], with the cases handed to `f` in consecutive groups of `group` (the last may
@@ -60,6 +68,7 @@ where
 /// its group, in order. A panic fails every case of its group.
 pub fn par_map_grouped<C, R, F, D>(
     label: &str,
+    progress: OnProgress<'_>,
     cases: &[C],
     group: usize,
     describe: D,
@@ -68,43 +77,36 @@ pub fn par_map_grouped<C, R, F, D>(
 where
     C: Sync,
     R: Send,
-    F: Fn(&[C]) -> Vec<Result<R, String>> + Sync,
+    F: Fn(&[C]) -> Vec<Result<R, CaseError>> + Sync,
     D: Fn(&C) -> String + Sync,
 {
     let t0 = Instant::now();
     let group = group.max(1);
-    let bar = ProgressBar::with_draw_target(Some(cases.len() as u64), ProgressDrawTarget::stderr());
-    if let Ok(style) =
-        ProgressStyle::with_template("{prefix:>18} {bar:40} {pos}/{len} cases, {per_sec}, eta {eta}")
-    {
-        bar.set_style(style);
-    }
-    bar.set_prefix(label.to_string());
-    let out: Vec<Vec<Result<R, String>>> = cases
+    progress(Progress::Started { label, total: cases.len() });
+    let out: Vec<Vec<Result<R, CaseError>>> = cases
         .par_chunks(group)
         .map(|chunk| {
             let r = match catch_unwind(AssertUnwindSafe(|| f(chunk))) {
                 Ok(r) if r.len() == chunk.len() => r,
                 Ok(r) => {
-                    let e = format!("internal: {} results for a group of {} cases", r.len(), chunk.len());
+                    let e = CaseError::GroupSize { results: r.len(), cases: chunk.len() };
                     chunk.iter().map(|_| Err(e.clone())).collect()
                 }
                 Err(p) => {
-                    let e = format!(
-                        "panicked: {}",
-                        p.downcast_ref::<String>()
-                            .map(String::as_str)
-                            .or(p.downcast_ref::<&str>().copied())
-                            .unwrap_or("?")
-                    );
+                    let message = p
+                        .downcast_ref::<String>()
+                        .map(String::as_str)
+                        .or(p.downcast_ref::<&str>().copied())
+                        .unwrap_or("?");
+                    let e = CaseError::Panic(message.to_string());
                     chunk.iter().map(|_| Err(e.clone())).collect()
                 }
             };
-            bar.inc(chunk.len() as u64);
+            progress(Progress::Advanced { label, done: chunk.len() });
             r
         })
         .collect();
-    bar.finish_and_clear();
+    progress(Progress::Finished { label });
     let mut rows = Vec::with_capacity(cases.len());
     let mut failures = Vec::new();
     for (i, r) in out.into_iter().flatten().enumerate() {
@@ -125,18 +127,21 @@ mod tests {
         let cases: Vec<u32> = (0..1000).collect();
         let r = par_map(
             "test",
+            &crate::no_progress,
             &cases,
             |c| format!("case {c}"),
             |&c| {
                 if c == 500 {
                     panic!("boom at {c}");
                 }
-                if c % 100 == 7 { Err(format!("odd {c}")) } else { Ok(c * 2) }
+                if c % 100 == 7 { Err(CaseError::Panic(format!("odd {c}"))) } else { Ok(c * 2) }
             },
         );
         assert_eq!(r.cases, 1000);
         assert_eq!(r.failures.len(), 11);
-        assert!(r.failures.iter().any(|f| f.index == 500 && f.error.contains("boom at 500")));
+        assert!(
+            r.failures.iter().any(|f| f.index == 500 && f.error == CaseError::Panic("boom at 500".into()))
+        );
         assert!(r.rows.windows(2).all(|w| w[0].0 < w[1].0));
         assert!(r.rows.iter().all(|(i, v)| *v == 2 * *i as u32));
     }
@@ -146,6 +151,7 @@ mod tests {
         let cases: Vec<u32> = (0..101).collect();
         let r = par_map_grouped(
             "test",
+            &crate::no_progress,
             &cases,
             4,
             |c| format!("case {c}"),
@@ -154,7 +160,9 @@ mod tests {
                 if g.contains(&50) {
                     panic!("boom");
                 }
-                g.iter().map(|&c| if c % 10 == 3 { Err(format!("odd {c}")) } else { Ok(c + 1) }).collect()
+                g.iter()
+                    .map(|&c| if c % 10 == 3 { Err(CaseError::Panic(format!("odd {c}"))) } else { Ok(c + 1) })
+                    .collect()
             },
         );
         assert_eq!(r.cases, 101);

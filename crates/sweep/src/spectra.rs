@@ -9,7 +9,9 @@
 //! `peak = "continuous"` the peak is the maximum of the continuous solution: located exactly
 //! inside steps by the exact integrators, on the cubic Hermite interpolant by RODAS4 and RK4.
 
+use crate::error::CaseError;
 use crate::par::{SweepReport, par_map_grouped};
+use crate::progress::{OnProgress, Progress};
 use crate::studies::{damper_at, slip_tolerance};
 use models::{DamperKind, Frame, GroundMotion};
 use solvers::spectrum::{ElasticPeaks, SpectrumOptions, elastic_spectrum};
@@ -82,14 +84,26 @@ struct SpecCase {
 }
 
 /// The bare frame's peaks per record and period: the displacement is the normaliser, the
-/// velocity the scale of Π_α.
+/// velocity the scale of Π_α. Progress (`bare spectra`) is reported a record at a time.
 pub fn bare_spectra(
     plan: &SpectraPlan,
     physics: &Physics,
     records: &[RecordInput<'_>],
+    progress: OnProgress<'_>,
 ) -> Vec<Vec<ElasticPeaks>> {
+    const LABEL: &str = "bare spectra";
     let opts = SpectrumOptions { xi: physics.xi, max_step_fraction: plan.max_step_fraction, peak: plan.peak };
-    records.iter().map(|r| elastic_spectrum(&plan.periods_s, r.dt_s, r.accel_mps2, &opts)).collect()
+    progress(Progress::Started { label: LABEL, total: records.len() });
+    let bare = records
+        .iter()
+        .map(|r| {
+            let peaks = elastic_spectrum(&plan.periods_s, r.dt_s, r.accel_mps2, &opts);
+            progress(Progress::Advanced { label: LABEL, done: 1 });
+            peaks
+        })
+        .collect();
+    progress(Progress::Finished { label: LABEL });
+    bare
 }
 
 /// The spectra over the plan's grid, in the order record, model, γ², τ, period.
@@ -97,8 +111,9 @@ pub fn spectra(
     plan: &SpectraPlan,
     physics: &Physics,
     records: &[RecordInput<'_>],
+    progress: OnProgress<'_>,
 ) -> SweepReport<SpectrumRow> {
-    let bare = bare_spectra(plan, physics, records);
+    let bare = bare_spectra(plan, physics, records, progress);
     let mut cases = Vec::new();
     for record in 0..records.len() {
         for &(model, choice) in &plan.models {
@@ -113,12 +128,12 @@ pub fn spectra(
         }
     }
     // the case and its peak sink, or why it cannot run
-    let setup = |c: &SpecCase| -> Result<(Case<'_>, PeakSink), String> {
+    let setup = |c: &SpecCase| -> Result<(Case<'_>, PeakSink), CaseError> {
         let rec = &records[c.record];
         let period = plan.periods_s[c.period];
-        let frame = Frame::with_period(physics.mass_kg, period, physics.xi).map_err(|e| e.to_string())?;
+        let frame = Frame::with_period(physics.mass_kg, period, physics.xi)?;
         let damper = damper_at(physics, c.model, c.gamma2, c.tau);
-        let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
+        let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2)?;
         let case = Case {
             frame,
             damper,
@@ -153,6 +168,7 @@ pub fn spectra(
     // RODAS4 kernel interleaves (solvers::simulate_lanes; the same numbers as one at a time)
     par_map_grouped(
         "spectra",
+        progress,
         &cases,
         LANES,
         |c| {
@@ -162,9 +178,9 @@ pub fn spectra(
             )
         },
         |group| {
-            let run_alone = |c: &SpecCase| -> Result<SpectrumRow, String> {
+            let run_alone = |c: &SpecCase| -> Result<SpectrumRow, CaseError> {
                 let (case, mut peaks) = setup(c)?;
-                let stats = solvers::simulate(&case, &mut peaks).map_err(|e| e.to_string())?;
+                let stats = solvers::simulate(&case, &mut peaks)?;
                 Ok(row(c, &peaks, stats))
             };
             let Ok(group) = <&[SpecCase; LANES]>::try_from(group) else {
@@ -185,7 +201,7 @@ pub fn spectra(
             runs.into_iter()
                 .zip(&set)
                 .zip(group)
-                .map(|((r, (_, peaks)), c)| r.map(|st| row(c, peaks, st)).map_err(|e| e.to_string()))
+                .map(|((r, (_, peaks)), c)| r.map(|st| row(c, peaks, st)).map_err(CaseError::from))
                 .collect()
         },
     )

@@ -1,6 +1,7 @@
 //! The harmonic studies: the validation case (Figs 3–4) and the frequency response (Figs 5–6).
 
 use crate::par::{SweepReport, par_map};
+use crate::progress::OnProgress;
 use crate::steady::steady_state;
 use models::linear::steady_amplitude;
 use models::{DamperKind, DamperSpec, Frame, Harmonic, Observation};
@@ -39,23 +40,27 @@ pub struct ValidationRun {
 }
 
 /// The validation case for each model of the plan.
-pub fn validation(plan: &ValidationPlan, physics: &Physics) -> SweepReport<ValidationRun> {
+pub fn validation(
+    plan: &ValidationPlan,
+    physics: &Physics,
+    progress: OnProgress<'_>,
+) -> SweepReport<ValidationRun> {
     let models: Vec<(DamperKind, Integrator)> =
         plan.models.iter().map(|&(k, i)| (k, i.unwrap_or_else(|| solvers::default_integrator(k)))).collect();
     par_map(
         "validation",
+        progress,
         &models,
         |(k, i)| format!("model {k}, integrator {i}"),
         |&(model, integrator)| {
-            let frame =
-                Frame::new(physics.mass_kg, plan.omega_rad_s, physics.xi).map_err(|e| e.to_string())?;
+            let frame = Frame::new(physics.mass_kg, plan.omega_rad_s, physics.xi)?;
             let damper = DamperSpec {
                 kind: model,
                 gamma2: plan.gamma2,
                 slip_force_n: plan.slip_force_n,
                 alpha_s_per_m: physics.alpha_s_per_m,
             };
-            let h = Harmonic::new(plan.force_amplitude_n, plan.forcing_rad_s).map_err(|e| e.to_string())?;
+            let h = Harmonic::new(plan.force_amplitude_n, plan.forcing_rad_s)?;
             let case = Case {
                 frame,
                 damper,
@@ -65,8 +70,7 @@ pub fn validation(plan: &ValidationPlan, physics: &Physics) -> SweepReport<Valid
             };
             let mut hist = HistorySink::new(plan.output_interval_s);
             let mut peaks = PeakSink::new(plan.slip_force_n, slip_tolerance(model));
-            let stats =
-                solvers::simulate(&case, &mut Pair(&mut hist, &mut peaks)).map_err(|e| e.to_string())?;
+            let stats = solvers::simulate(&case, &mut Pair(&mut hist, &mut peaks))?;
             Ok(ValidationRun { model, integrator, points: hist.finish(), peaks, stats })
         },
     )
@@ -121,7 +125,11 @@ struct FreqCase {
 }
 
 /// The frequency response over the plan's grid, in the order model, γ², τ, β.
-pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepReport<FrequencyRow> {
+pub fn frequency_response(
+    plan: &FrequencyPlan,
+    physics: &Physics,
+    progress: OnProgress<'_>,
+) -> SweepReport<FrequencyRow> {
     // friction_only does not depend on γ²: compute it once and repeat its rows
     let mut cases = Vec::new();
     for &(model, choice) in &plan.models {
@@ -140,14 +148,14 @@ pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepRepor
     let amp = plan.force_amplitude_n;
     let report = par_map(
         "frequency_response",
+        progress,
         &cases,
         |c| format!("model {}, gamma2 {}, tau {}, beta {}", c.model, c.gamma2, c.tau, c.beta),
         |c| {
-            let frame =
-                Frame::new(physics.mass_kg, lambda / c.beta, physics.xi).map_err(|e| e.to_string())?;
+            let frame = Frame::new(physics.mass_kg, lambda / c.beta, physics.xi)?;
             let damper = damper_at(physics, c.model, c.gamma2, c.tau);
             let f_s = damper.slip_force_n;
-            let h = Harmonic::new(amp, lambda).map_err(|e| e.to_string())?;
+            let h = Harmonic::new(amp, lambda)?;
             let case = Case {
                 frame,
                 damper,
@@ -155,7 +163,7 @@ pub fn frequency_response(plan: &FrequencyPlan, physics: &Physics) -> SweepRepor
                 t_end_s: 0.0,
                 integrator: c.integrator,
             };
-            let s = steady_state(&case, &plan.steady, slip_tolerance(c.model)).map_err(|e| e.to_string())?;
+            let s = steady_state(&case, &plan.steady, slip_tolerance(c.model))?;
             let bare = steady_amplitude(&frame, amp, lambda);
             Ok(FrequencyRow {
                 model: c.model,

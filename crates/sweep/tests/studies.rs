@@ -40,7 +40,7 @@ fn frequency_response_rows_that_never_slipped_are_the_stiffened_frame() {
         vec![0.02, 0.14],
         &[DamperKind::ElastoPlastic, DamperKind::DamperAssembly],
     );
-    let r = frequency_response(&plan, &physics());
+    let r = frequency_response(&plan, &physics(), &sweep::no_progress);
     assert!(r.failures.is_empty(), "{:?}", r.failures);
     let mut no_slip = 0;
     for (_, row) in &r.rows {
@@ -67,7 +67,7 @@ fn frequency_response_rows_that_never_slipped_are_the_stiffened_frame() {
 fn a_vanishing_slip_load_gives_the_bare_frame_and_high_beta_ignores_tau() {
     let plan =
         freq_plan(vec![0.5, 10.0], vec![1.0], vec![1e-6, 0.02, 0.08, 0.14], &[DamperKind::ElastoPlastic]);
-    let r = frequency_response(&plan, &physics());
+    let r = frequency_response(&plan, &physics(), &sweep::no_progress);
     let row = |tau: f64, beta: f64| {
         r.rows.iter().map(|(_, x)| x).find(|x| x.tau == tau && x.beta == beta).expect("row").normalized
     };
@@ -90,8 +90,8 @@ fn results_do_not_depend_on_the_thread_count() {
         &[DamperKind::ElastoPlastic, DamperKind::FrictionOnly],
     );
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
-    let a = one.install(|| frequency_response(&plan, &physics()));
-    let b = frequency_response(&plan, &physics());
+    let a = one.install(|| frequency_response(&plan, &physics(), &sweep::no_progress));
+    let b = frequency_response(&plan, &physics(), &sweep::no_progress);
     assert_eq!(a.rows, b.rows);
     assert_eq!(a.rows.len(), 3 * 2 * 2 * 2, "friction_only rows repeat for every gamma2");
 }
@@ -115,7 +115,7 @@ fn spectra_rows_that_never_slipped_are_the_stiffened_frame_and_tau_to_zero_is_ba
         max_step_fraction: 0.1,
         peak: PeakReading::Continuous,
     };
-    let r = spectra(&plan, &physics(), &records);
+    let r = spectra(&plan, &physics(), &records, &sweep::no_progress);
     assert!(r.failures.is_empty(), "{:?}", r.failures);
     let mut no_slip = 0;
     for (_, row) in &r.rows {

@@ -10,7 +10,8 @@ use std::path::Path;
 use tables::{Table, write_parquet};
 
 pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
-    let report = sweep::studies::frequency_response(&plan.frequency_response, &plan.physics);
+    let report =
+        sweep::studies::frequency_response(&plan.frequency_response, &plan.physics, &crate::progress::draw);
     let rows = &report.rows;
     let t = Table::new()
         .with("model", strs(rows, |r| r.model.as_str().into()))?

@@ -112,7 +112,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
     }
     let synthetic = stages.iter().any(|s| s.synthetic) || motions.synthetic() || spectra.synthetic();
 
-    let params = pipeline::all_params(&plan);
+    let params = pipeline::all_params(plan);
     let git_status = match git {
         GitRevision::Known { changes, .. } => changes.clone(),
         GitRevision::Unknown(_) => vec!["unknown".into()],

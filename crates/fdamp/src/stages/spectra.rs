@@ -51,7 +51,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
             accel_mps2: &recs.accel[i],
         })
         .collect();
-    let report = sweep::spectra::spectra(&plan.spectra, &plan.physics, &inputs);
+    let report = sweep::spectra::spectra(&plan.spectra, &plan.physics, &inputs, &crate::progress::draw);
     let rows = &report.rows;
     let t = Table::new()
         .with("record", strs(rows, |r| recs.names[r.record].clone()))?

@@ -11,7 +11,7 @@ pub fn write_failures(dir: &Path, failures: &[Failure]) -> Result<()> {
     let t = Table::new()
         .with("case_index", Column::I64(failures.iter().map(|f| f.index as i64).collect()))?
         .with("case", Column::Str(failures.iter().map(|f| f.case.clone()).collect()))?
-        .with("error", Column::Str(failures.iter().map(|f| f.error.clone()).collect()))?;
+        .with("error", Column::Str(failures.iter().map(|f| f.error.to_string()).collect()))?;
     write_parquet(&t, &dir.join("failures.parquet"))?;
     Ok(())
 }

@@ -10,7 +10,7 @@ use std::path::Path;
 use tables::{Column, Table, write_parquet};
 
 pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
-    let report = sweep::studies::validation(&plan.validation, &plan.physics);
+    let report = sweep::studies::validation(&plan.validation, &plan.physics, &crate::progress::draw);
     let mut h = [(); 7].map(|_| Vec::new());
     let mut model = Vec::new();
     for (_, r) in &report.rows {

@@ -1,0 +1,28 @@
+//! Why one case of a sweep produced no row: kept typed until the stage writes it as a row of
+//! `failures.parquet` (its `Display` is the row's `error` text).
+
+use models::ModelError;
+use solvers::SolveError;
+
+/// A case that failed, by cause.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CaseError {
+    /// The case's parameters were rejected while it was set up.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The run stopped without an answer.
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    /// The case's code panicked (the message, or `?` if it was not a string).
+    #[error("panicked: {0}")]
+    Panic(String),
+    /// A grouped kernel returned the wrong number of results for its group.
+    #[error("internal: {results} results for a group of {cases} cases")]
+    GroupSize {
+        /// Results returned.
+        results: usize,
+        /// Cases in the group.
+        cases: usize,
+    },
+}
