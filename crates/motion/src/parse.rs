@@ -45,56 +45,79 @@ pub fn read_at2(path: &Path) -> Result<Record, At2Error> {
 /// # Errors
 /// One [`At2Error`] variant per problem, with the file and the 1-based line: see the enum.
 pub fn parse_at2(text_bytes: &[u8], origin: &str) -> Result<Record, At2Error> {
-    let file = || origin.to_string();
     const BOM: &[u8] = b"\xEF\xBB\xBF";
     let base = if text_bytes.starts_with(BOM) { BOM.len() } else { 0 };
     let body = &text_bytes[base..];
     if body.iter().all(|b| is_blank(*b)) {
-        return Err(At2Error::Empty { file: file() });
+        return Err(At2Error::Empty { file: origin.to_string() });
     }
-
     let mut lines = Lines::new(body, base);
+    let count = count_line(&mut lines, origin)?;
+    let npts = check_npts(&count, text_bytes.len(), origin)?;
+    let values = read_values(lines, npts, count.header_lines.len(), origin)?;
+    let (name, header) = header_of(origin, count, npts);
+    Ok(Record { name, header, values })
+}
+
+/// The header up to and including the line with NPTS and DT, and what that line says.
+struct CountLine {
+    /// Every line read, the count line last.
+    header_lines: Vec<String>,
+    /// NPTS as written.
+    npts: u64,
+    /// DT, s.
+    dt_s: f64,
+    /// Byte offset where the values start (after the count line).
+    data_start: usize,
+}
+
+/// Read lines until one names NPTS and DT with values (within [`NPTS_SEARCH_LINES`]); the
+/// first malformed such line is the error when none parses.
+fn count_line(lines: &mut Lines<'_>, origin: &str) -> Result<CountLine, At2Error> {
     let mut header_lines: Vec<String> = Vec::new();
     let mut first_error: Option<At2Error> = None;
-    let mut found: Option<(u64, f64, usize)> = None; // (npts, dt, end offset of the NPTS line)
     for line in lines.by_ref().take(NPTS_SEARCH_LINES) {
         let text = String::from_utf8_lossy(line.text).into_owned();
-        if has_word(&text, "NPTS") && has_word(&text, "DT") {
-            match npts_dt(&text) {
-                Ok((npts, dt)) => found = Some((npts, dt, line.next_start)),
-                Err(e) => {
-                    if first_error.is_none() {
-                        first_error = Some(e.at(file(), line.number));
-                    }
-                }
-            }
-        }
+        let parsed =
+            if has_word(&text, "NPTS") && has_word(&text, "DT") { Some(npts_dt(&text)) } else { None };
         header_lines.push(text);
-        if found.is_some() {
-            break;
+        match parsed {
+            Some(Ok((npts, dt_s))) => {
+                return Ok(CountLine { header_lines, npts, dt_s, data_start: line.next_start });
+            }
+            Some(Err(e)) => {
+                first_error.get_or_insert_with(|| e.at(origin.to_string(), line.number));
+            }
+            None => {}
         }
     }
-    let Some((npts, dt_s, data_start)) = found else {
-        return Err(first_error
-            .unwrap_or(At2Error::MissingNptsDt { file: file(), searched_lines: header_lines.len() }));
-    };
-    let npts_line = header_lines.len();
+    Err(first_error
+        .unwrap_or(At2Error::MissingNptsDt { file: origin.to_string(), searched_lines: header_lines.len() }))
+}
 
-    // Each value needs at least one byte and one separator (none after the last).
-    let remaining_bytes = text_bytes.len() - data_start;
+/// NPTS as a length, if the bytes after the count line can hold that many values (each needs
+/// at least one byte and one separator, none after the last).
+fn check_npts(count: &CountLine, total_bytes: usize, origin: &str) -> Result<usize, At2Error> {
+    let remaining_bytes = total_bytes - count.data_start;
     let max_possible = remaining_bytes.div_ceil(2);
-    if npts > max_possible as u64 {
+    if count.npts > max_possible as u64 {
         return Err(At2Error::NptsTooLarge {
-            file: file(),
-            line: npts_line,
-            npts,
+            file: origin.to_string(),
+            line: count.header_lines.len(),
+            npts: count.npts,
             remaining_bytes,
             max_possible,
         });
     }
     // Fits in usize: it is at most max_possible.
-    let npts = npts as usize;
+    Ok(count.npts as usize)
+}
 
+/// The `npts` values after the count line (line `npts_line`). While they are read every token
+/// must be a number; after them, the rest of a line (or a whole line) that starts with a number
+/// is extra data and an error, anything else trailing text and ignored.
+fn read_values(lines: Lines<'_>, npts: usize, npts_line: usize, origin: &str) -> Result<Vec<f64>, At2Error> {
+    let file = || origin.to_string();
     let mut values: Vec<f64> = Vec::with_capacity(npts.min(1 << 20));
     let mut last_data_line = npts_line;
     let mut extra_values = 0usize;
@@ -111,7 +134,6 @@ pub fn parse_at2(text_bytes: &[u8], origin: &str) -> Result<Record, At2Error> {
             });
         }
         let mut tokens = line.text.split(|b| is_blank(*b)).filter(|t| !t.is_empty()).enumerate();
-        // While reading the NPTS values every token must be a number.
         while values.len() < npts {
             let Some((column, token)) = tokens.next() else {
                 break;
@@ -137,8 +159,6 @@ pub fn parse_at2(text_bytes: &[u8], origin: &str) -> Result<Record, At2Error> {
             }
             last_data_line = line.number;
         }
-        // After them, the rest of a line (or a whole line) that starts with a number is extra
-        // data; anything else is trailing text and ignored.
         if values.len() == npts {
             let before = extra_values;
             for (_, token) in tokens {
@@ -171,10 +191,16 @@ pub fn parse_at2(text_bytes: &[u8], origin: &str) -> Result<Record, At2Error> {
             first_extra_line,
         });
     }
+    Ok(values)
+}
 
+/// The record's name (the file stem of `origin`) and its [`Header`]: title and event from the
+/// first two free-text lines, units from the line naming them (else the third).
+fn header_of(origin: &str, count: CountLine, npts: usize) -> (String, Header) {
     let path = Path::new(origin);
     let name = path.file_stem().map_or_else(|| origin.to_string(), |s| s.to_string_lossy().into_owned());
-    let free_text = &header_lines[..npts_line - 1];
+    let npts_line = count.header_lines.len();
+    let free_text = &count.header_lines[..npts_line - 1];
     let line_or_empty = |i: usize| free_text.get(i).cloned().unwrap_or_default();
     let units = free_text
         .iter()
@@ -189,13 +215,13 @@ pub fn parse_at2(text_bytes: &[u8], origin: &str) -> Result<Record, At2Error> {
         title: line_or_empty(0),
         event: line_or_empty(1),
         units,
-        lines: header_lines,
+        lines: count.header_lines,
         npts,
-        dt_s,
+        dt_s: count.dt_s,
         npts_line,
         quantity,
     };
-    Ok(Record { name, header, values })
+    (name, header)
 }
 
 /// One line of the input: its 1-based number, the byte offset of its start in the whole input,

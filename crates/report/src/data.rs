@@ -5,6 +5,7 @@
 //! units are those of `results/README.md`.
 
 use crate::ReportError;
+use crate::schema::{self, response as R, spectra as S};
 use std::collections::BTreeMap;
 use std::path::Path;
 use tables::{Table, read_parquet};
@@ -45,13 +46,17 @@ impl FailedCase {
 
     /// `failures.parquet` rows.
     pub fn from_table(t: &Table) -> Result<Vec<Self>, ReportError> {
-        let (i, c, e) = (t.i64s("case_index")?, t.strs("case")?, t.strs("error")?);
+        let (i, c, e) = (
+            t.i64s(schema::failures::CASE_INDEX)?,
+            t.strs(schema::failures::CASE)?,
+            t.strs(schema::failures::ERROR)?,
+        );
         Ok((0..t.rows()).map(|k| Self::new(i[k], &c[k], &e[k])).collect())
     }
 
     /// `<dir>/failures.parquet`.
     pub fn read(dir: &Path) -> Result<Vec<Self>, ReportError> {
-        Self::from_table(&read_parquet(&dir.join("failures.parquet"), None)?)
+        Self::from_table(&read_parquet(&dir.join(schema::failures::FILE), None)?)
     }
 }
 
@@ -110,11 +115,23 @@ impl Motions {
     /// From `summary.parquet` and `records.parquet`.
     pub fn from_tables(summary: &Table, series: &Table) -> Result<Self, ReportError> {
         let s = summary;
-        let (rec, src, sha, ev) =
-            (s.strs("record")?, s.strs("source_file")?, s.strs("sha256")?, s.strs("event")?);
-        let (npts, dt, dur, pga) =
-            (s.i64s("npts")?, s.f64s("dt_s")?, s.f64s("duration_s")?, s.f64s("pga_g")?);
-        let (pt, sf, syn) = (s.f64s("peak_time_s")?, s.f64s("scale_factor")?, s.bools("synthetic")?);
+        let (rec, src, sha, ev) = (
+            s.strs(schema::motions_summary::RECORD)?,
+            s.strs(schema::motions_summary::SOURCE_FILE)?,
+            s.strs(schema::motions_summary::SHA256)?,
+            s.strs(schema::motions_summary::EVENT)?,
+        );
+        let (npts, dt, dur, pga) = (
+            s.i64s(schema::motions_summary::NPTS)?,
+            s.f64s(schema::motions_summary::DT_S)?,
+            s.f64s(schema::motions_summary::DURATION_S)?,
+            s.f64s(schema::motions_summary::PGA_G)?,
+        );
+        let (pt, sf, syn) = (
+            s.f64s(schema::motions_summary::PEAK_TIME_S)?,
+            s.f64s(schema::motions_summary::SCALE_FACTOR)?,
+            s.bools(schema::motions_summary::SYNTHETIC)?,
+        );
         let mut records: Vec<MotionRecord> = (0..s.rows())
             .map(|i| MotionRecord {
                 record: rec[i].clone(),
@@ -132,7 +149,11 @@ impl Motions {
                 accel_mps2: Vec::new(),
             })
             .collect();
-        let (r, t, a) = (series.strs("record")?, series.f64s("t_s")?, series.f64s("accel_mps2")?);
+        let (r, t, a) = (
+            series.strs(schema::motions_records::RECORD)?,
+            series.f64s(schema::motions_records::T_S)?,
+            series.f64s(schema::motions_records::ACCEL_MPS2)?,
+        );
         for k in 0..series.rows() {
             let m =
                 records.iter_mut().find(|m| m.record == r[k]).ok_or_else(|| ReportError::Inconsistent {
@@ -147,8 +168,9 @@ impl Motions {
 
     /// `<dir>/summary.parquet` and `<dir>/records.parquet`.
     pub fn read(dir: &Path) -> Result<Self, ReportError> {
-        let summary = read_parquet(&dir.join("summary.parquet"), None)?;
-        let series = read_parquet(&dir.join("records.parquet"), Some(&["record", "t_s", "accel_mps2"]))?;
+        use schema::{motions_records as rec, motions_summary};
+        let summary = read_parquet(&dir.join(motions_summary::FILE), None)?;
+        let series = read_parquet(&dir.join(rec::FILE), Some(&[rec::RECORD, rec::T_S, rec::ACCEL_MPS2]))?;
         Self::from_tables(&summary, &series)
     }
 
@@ -225,11 +247,23 @@ impl Validation {
         failures: Vec<FailedCase>,
     ) -> Result<Self, ReportError> {
         let s = summary;
-        let (model, integ) = (s.strs("model")?, s.strs("integrator")?);
-        let (pd, pt, mf) = (s.f64s("peak_disp_m")?, s.f64s("peak_time_s")?, s.f64s("max_damper_force_n")?);
-        let (sl, de, ie) =
-            (s.f64s("accumulated_slip_m")?, s.f64s("dissipated_energy_j")?, s.f64s("input_energy_j")?);
-        let (er, st, rhs) = (s.f64s("energy_residual")?, s.i64s("steps")?, s.i64s("rhs_evals")?);
+        let (model, integ) =
+            (s.strs(schema::validation_summary::MODEL)?, s.strs(schema::validation_summary::INTEGRATOR)?);
+        let (pd, pt, mf) = (
+            s.f64s(schema::validation_summary::PEAK_DISP_M)?,
+            s.f64s(schema::validation_summary::PEAK_TIME_S)?,
+            s.f64s(schema::validation_summary::MAX_DAMPER_FORCE_N)?,
+        );
+        let (sl, de, ie) = (
+            s.f64s(schema::validation_summary::ACCUMULATED_SLIP_M)?,
+            s.f64s(schema::validation_summary::DISSIPATED_ENERGY_J)?,
+            s.f64s(schema::validation_summary::INPUT_ENERGY_J)?,
+        );
+        let (er, st, rhs) = (
+            s.f64s(schema::validation_summary::ENERGY_RESIDUAL)?,
+            s.i64s(schema::validation_summary::STEPS)?,
+            s.i64s(schema::validation_summary::RHS_EVALS)?,
+        );
         let mut models: Vec<ValidationModel> = (0..s.rows())
             .map(|i| ValidationModel {
                 model: model[i].clone(),
@@ -247,15 +281,15 @@ impl Validation {
             })
             .collect();
         let h = histories;
-        let hm = h.strs("model")?;
+        let hm = h.strs(schema::validation_histories::MODEL)?;
         let cols = [
-            h.f64s("t_s")?,
-            h.f64s("disp_m")?,
-            h.f64s("vel_mps")?,
-            h.f64s("damper_force_n")?,
-            h.f64s("slip_disp_m")?,
-            h.f64s("slip_vel_mps")?,
-            h.f64s("dissipated_energy_j")?,
+            h.f64s(schema::validation_histories::T_S)?,
+            h.f64s(schema::validation_histories::DISP_M)?,
+            h.f64s(schema::validation_histories::VEL_MPS)?,
+            h.f64s(schema::validation_histories::DAMPER_FORCE_N)?,
+            h.f64s(schema::validation_histories::SLIP_DISP_M)?,
+            h.f64s(schema::validation_histories::SLIP_VEL_MPS)?,
+            h.f64s(schema::validation_histories::DISSIPATED_ENERGY_J)?,
         ];
         for k in 0..h.rows() {
             let m =
@@ -284,8 +318,8 @@ impl Validation {
 
     /// `<dir>/summary.parquet`, `histories.parquet`, `failures.parquet`.
     pub fn read(dir: &Path) -> Result<Self, ReportError> {
-        let summary = read_parquet(&dir.join("summary.parquet"), None)?;
-        let histories = read_parquet(&dir.join("histories.parquet"), None)?;
+        let summary = read_parquet(&dir.join(schema::validation_summary::FILE), None)?;
+        let histories = read_parquet(&dir.join(schema::validation_histories::FILE), None)?;
         Self::from_tables(&summary, &histories, FailedCase::read(dir)?)
     }
 }
@@ -325,13 +359,22 @@ pub struct FrequencyResponse {
 impl FrequencyResponse {
     /// Columns read from `response.parquet`.
     pub const COLUMNS: [&str; 8] =
-        ["model", "integrator", "gamma2", "tau", "beta", "normalized", "slipped", "converged"];
+        [R::MODEL, R::INTEGRATOR, R::GAMMA2, R::TAU, R::BETA, R::NORMALIZED, R::SLIPPED, R::CONVERGED];
 
     /// From `response.parquet` and the failures.
     pub fn from_tables(t: &Table, failures: Vec<FailedCase>) -> Result<Self, ReportError> {
-        let (m, i, g, ta) = (t.strs("model")?, t.strs("integrator")?, t.f64s("gamma2")?, t.f64s("tau")?);
-        let (b, n, s, c) =
-            (t.f64s("beta")?, t.f64s("normalized")?, t.bools("slipped")?, t.bools("converged")?);
+        let (m, i, g, ta) = (
+            t.strs(schema::response::MODEL)?,
+            t.strs(schema::response::INTEGRATOR)?,
+            t.f64s(schema::response::GAMMA2)?,
+            t.f64s(schema::response::TAU)?,
+        );
+        let (b, n, s, c) = (
+            t.f64s(schema::response::BETA)?,
+            t.f64s(schema::response::NORMALIZED)?,
+            t.bools(schema::response::SLIPPED)?,
+            t.bools(schema::response::CONVERGED)?,
+        );
         let rows = (0..t.rows())
             .map(|k| FrequencyRow {
                 model: m[k].clone(),
@@ -349,7 +392,7 @@ impl FrequencyResponse {
 
     /// `<dir>/response.parquet` and `failures.parquet`.
     pub fn read(dir: &Path) -> Result<Self, ReportError> {
-        let t = read_parquet(&dir.join("response.parquet"), Some(&Self::COLUMNS))?;
+        let t = read_parquet(&dir.join(schema::response::FILE), Some(&Self::COLUMNS))?;
         Self::from_tables(&t, FailedCase::read(dir)?)
     }
 }
@@ -391,23 +434,32 @@ pub struct Spectra {
 impl Spectra {
     /// Columns read from `spectra.parquet`.
     pub const COLUMNS: [&str; 9] = [
-        "record",
-        "synthetic",
-        "model",
-        "integrator",
-        "gamma2",
-        "tau",
-        "period_s",
-        "normalized",
-        "slip_count",
+        S::RECORD,
+        S::SYNTHETIC,
+        S::MODEL,
+        S::INTEGRATOR,
+        S::GAMMA2,
+        S::TAU,
+        S::PERIOD_S,
+        S::NORMALIZED,
+        S::SLIP_COUNT,
     ];
 
     /// From `spectra.parquet` and the failures.
     pub fn from_tables(t: &Table, failures: Vec<FailedCase>) -> Result<Self, ReportError> {
-        let (r, sy, m, i) =
-            (t.strs("record")?, t.bools("synthetic")?, t.strs("model")?, t.strs("integrator")?);
-        let (g, ta, p, n) = (t.f64s("gamma2")?, t.f64s("tau")?, t.f64s("period_s")?, t.f64s("normalized")?);
-        let sc = t.i64s("slip_count")?;
+        let (r, sy, m, i) = (
+            t.strs(schema::spectra::RECORD)?,
+            t.bools(schema::spectra::SYNTHETIC)?,
+            t.strs(schema::spectra::MODEL)?,
+            t.strs(schema::spectra::INTEGRATOR)?,
+        );
+        let (g, ta, p, n) = (
+            t.f64s(schema::spectra::GAMMA2)?,
+            t.f64s(schema::spectra::TAU)?,
+            t.f64s(schema::spectra::PERIOD_S)?,
+            t.f64s(schema::spectra::NORMALIZED)?,
+        );
+        let sc = t.i64s(schema::spectra::SLIP_COUNT)?;
         let rows = (0..t.rows())
             .map(|k| SpectraRow {
                 record: r[k].clone(),
@@ -426,7 +478,7 @@ impl Spectra {
 
     /// `<dir>/spectra.parquet` and `failures.parquet`.
     pub fn read(dir: &Path) -> Result<Self, ReportError> {
-        let t = read_parquet(&dir.join("spectra.parquet"), Some(&Self::COLUMNS))?;
+        let t = read_parquet(&dir.join(schema::spectra::FILE), Some(&Self::COLUMNS))?;
         Self::from_tables(&t, FailedCase::read(dir)?)
     }
 

@@ -20,5 +20,6 @@ pub mod data;
 mod error;
 pub mod figures;
 pub mod page;
+pub mod schema;
 
 pub use error::ReportError;

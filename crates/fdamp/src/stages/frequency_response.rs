@@ -5,6 +5,7 @@ use super::Outcome;
 use super::tables_out::{bools, f64s, failure_notes, i64s, strs, write_failures};
 use anyhow::Result;
 use pipeline::Plan;
+use report::schema::{self, response};
 use serde_json::json;
 use std::path::Path;
 use tables::{Table, write_parquet};
@@ -14,24 +15,24 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
         sweep::studies::frequency_response(&plan.frequency_response, &plan.physics, &crate::progress::draw);
     let rows = &report.rows;
     let t = Table::new()
-        .with("model", strs(rows, |r| r.model.as_str().into()))?
-        .with("integrator", strs(rows, |r| r.integrator.name().into()))?
-        .with("gamma2", f64s(rows, |r| r.gamma2))?
-        .with("tau", f64s(rows, |r| r.tau))?
-        .with("slip_force_n", f64s(rows, |r| r.slip_force_n))?
-        .with("beta", f64s(rows, |r| r.beta))?
-        .with("omega_rad_s", f64s(rows, |r| r.omega_rad_s))?
-        .with("amplitude_m", f64s(rows, |r| r.amplitude_m))?
-        .with("half_peak_to_peak_m", f64s(rows, |r| r.half_peak_to_peak_m))?
-        .with("bare_amplitude_m", f64s(rows, |r| r.bare_amplitude_m))?
-        .with("normalized", f64s(rows, |r| r.normalized))?
-        .with("slipped", bools(rows, |r| r.slipped))?
-        .with("cycles", i64s(rows, |r| i64::from(r.cycles)))?
-        .with("converged", bools(rows, |r| r.converged))?
-        .with("extrapolations", i64s(rows, |r| i64::from(r.extrapolations)))?
-        .with("pi_alpha", f64s(rows, |r| r.pi_alpha))?
-        .with("energy_residual", f64s(rows, |r| r.energy_residual))?;
-    write_parquet(&t, &out.join("response.parquet"))?;
+        .with(schema::response::MODEL, strs(rows, |r| r.model.as_str().into()))?
+        .with(schema::response::INTEGRATOR, strs(rows, |r| r.integrator.name().into()))?
+        .with(schema::response::GAMMA2, f64s(rows, |r| r.gamma2))?
+        .with(schema::response::TAU, f64s(rows, |r| r.tau))?
+        .with(schema::response::SLIP_FORCE_N, f64s(rows, |r| r.slip_force_n))?
+        .with(schema::response::BETA, f64s(rows, |r| r.beta))?
+        .with(schema::response::OMEGA_RAD_S, f64s(rows, |r| r.omega_rad_s))?
+        .with(schema::response::AMPLITUDE_M, f64s(rows, |r| r.amplitude_m))?
+        .with(schema::response::HALF_PEAK_TO_PEAK_M, f64s(rows, |r| r.half_peak_to_peak_m))?
+        .with(schema::response::BARE_AMPLITUDE_M, f64s(rows, |r| r.bare_amplitude_m))?
+        .with(schema::response::NORMALIZED, f64s(rows, |r| r.normalized))?
+        .with(schema::response::SLIPPED, bools(rows, |r| r.slipped))?
+        .with(schema::response::CYCLES, i64s(rows, |r| i64::from(r.cycles)))?
+        .with(schema::response::CONVERGED, bools(rows, |r| r.converged))?
+        .with(schema::response::EXTRAPOLATIONS, i64s(rows, |r| i64::from(r.extrapolations)))?
+        .with(schema::response::PI_ALPHA, f64s(rows, |r| r.pi_alpha))?
+        .with(schema::response::ENERGY_RESIDUAL, f64s(rows, |r| r.energy_residual))?;
+    write_parquet(&t, &out.join(response::FILE))?;
     write_failures(out, &report.failures)?;
     eprintln!("{}", report.summary_line("frequency_response"));
     let unconverged = rows.iter().filter(|(_, r)| !r.converged).count();

@@ -7,6 +7,7 @@ use super::Outcome;
 use anyhow::{Context, bail};
 use motion::{Record, SyntheticSpec};
 use pipeline::{Plan, RecordSelection};
+use report::schema::{self, motions_records, motions_summary};
 use serde_json::json;
 use std::path::Path;
 use tables::{Column, Table, write_parquet};
@@ -34,7 +35,7 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
         inputs.push(Input {
             record,
             source_file: format!("{}/{}", m.dir_as_written.trim_end_matches('/'), name),
-            sha256: motion::sha256_hex(&bytes),
+            sha256: pipeline::sha256_hex(&bytes),
         });
     }
     let config = plan.config_path.display();
@@ -83,7 +84,7 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
             inputs.push(Input {
                 record,
                 source_file: format!("synthetic:{file}"),
-                sha256: motion::sha256_hex(text.as_bytes()),
+                sha256: pipeline::sha256_hex(text.as_bytes()),
             });
         }
     }
@@ -102,12 +103,12 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
         }
     }
     let n = inputs.len();
-    write_parquet(&summary.into_table()?, &out.join("summary.parquet"))?;
+    write_parquet(&summary.into_table()?, &out.join(motions_summary::FILE))?;
     let records = Table::new()
-        .with("record", Column::Str(rec_col))?
-        .with("t_s", Column::F64(t_col))?
-        .with("accel_mps2", Column::F64(a_col))?;
-    write_parquet(&records, &out.join("records.parquet"))?;
+        .with(schema::motions_records::RECORD, Column::Str(rec_col))?
+        .with(schema::motions_records::T_S, Column::F64(t_col))?
+        .with(schema::motions_records::ACCEL_MPS2, Column::F64(a_col))?;
+    write_parquet(&records, &out.join(motions_records::FILE))?;
     Ok(Outcome {
         synthetic,
         notes,
@@ -154,16 +155,16 @@ impl SummaryColumns {
 
     fn into_table(self) -> Result<Table, tables::TableError> {
         Table::new()
-            .with("record", Column::Str(self.record))?
-            .with("source_file", Column::Str(self.source_file))?
-            .with("sha256", Column::Str(self.sha256))?
-            .with("event", Column::Str(self.event))?
-            .with("npts", Column::I64(self.npts))?
-            .with("dt_s", Column::F64(self.dt_s))?
-            .with("duration_s", Column::F64(self.duration_s))?
-            .with("pga_g", Column::F64(self.pga_g))?
-            .with("peak_time_s", Column::F64(self.peak_time_s))?
-            .with("scale_factor", Column::F64(self.scale_factor))?
-            .with("synthetic", Column::Bool(self.synthetic))
+            .with(schema::motions_summary::RECORD, Column::Str(self.record))?
+            .with(schema::motions_summary::SOURCE_FILE, Column::Str(self.source_file))?
+            .with(schema::motions_summary::SHA256, Column::Str(self.sha256))?
+            .with(schema::motions_summary::EVENT, Column::Str(self.event))?
+            .with(schema::motions_summary::NPTS, Column::I64(self.npts))?
+            .with(schema::motions_summary::DT_S, Column::F64(self.dt_s))?
+            .with(schema::motions_summary::DURATION_S, Column::F64(self.duration_s))?
+            .with(schema::motions_summary::PGA_G, Column::F64(self.pga_g))?
+            .with(schema::motions_summary::PEAK_TIME_S, Column::F64(self.peak_time_s))?
+            .with(schema::motions_summary::SCALE_FACTOR, Column::F64(self.scale_factor))?
+            .with(schema::motions_summary::SYNTHETIC, Column::Bool(self.synthetic))
     }
 }

@@ -5,6 +5,7 @@ use super::Outcome;
 use super::tables_out::{bools, f64s, failure_notes, i64s, strs, write_failures};
 use anyhow::{Context, Result};
 use pipeline::{Plan, Stage};
+use report::schema::{self, motions_records, motions_summary, spectra};
 use serde_json::json;
 use solvers::spectrum::PeakReading;
 use std::path::Path;
@@ -21,10 +22,13 @@ pub struct Records {
 
 pub fn read_records(results: &Path) -> Result<Records> {
     let dir = results.join(Stage::Motions.name());
-    let summary = read_parquet(&dir.join("summary.parquet"), Some(&["record", "dt_s", "synthetic"]))?;
-    let series = read_parquet(&dir.join("records.parquet"), None)?;
-    let names = summary.strs("record")?.to_vec();
-    let (rec, acc) = (series.strs("record")?, series.f64s("accel_mps2")?);
+    let summary = read_parquet(
+        &dir.join(motions_summary::FILE),
+        Some(&[motions_summary::RECORD, motions_summary::DT_S, motions_summary::SYNTHETIC]),
+    )?;
+    let series = read_parquet(&dir.join(motions_records::FILE), None)?;
+    let names = summary.strs(schema::motions_summary::RECORD)?.to_vec();
+    let (rec, acc) = (series.strs(motions_records::RECORD)?, series.f64s(motions_records::ACCEL_MPS2)?);
     let mut accel = vec![Vec::new(); names.len()];
     for (r, a) in rec.iter().zip(acc) {
         let i = names
@@ -35,8 +39,8 @@ pub fn read_records(results: &Path) -> Result<Records> {
     }
     Ok(Records {
         names,
-        synthetic: summary.bools("synthetic")?.to_vec(),
-        dt_s: summary.f64s("dt_s")?.to_vec(),
+        synthetic: summary.bools(schema::motions_summary::SYNTHETIC)?.to_vec(),
+        dt_s: summary.f64s(schema::motions_summary::DT_S)?.to_vec(),
         accel,
     })
 }
@@ -54,24 +58,24 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let report = sweep::spectra::spectra(&plan.spectra, &plan.physics, &inputs, &crate::progress::draw);
     let rows = &report.rows;
     let t = Table::new()
-        .with("record", strs(rows, |r| recs.names[r.record].clone()))?
-        .with("synthetic", bools(rows, |r| recs.synthetic[r.record]))?
-        .with("model", strs(rows, |r| r.model.as_str().into()))?
-        .with("integrator", strs(rows, |r| r.integrator.name().into()))?
-        .with("gamma2", f64s(rows, |r| r.gamma2))?
-        .with("tau", f64s(rows, |r| r.tau))?
-        .with("period_s", f64s(rows, |r| r.period_s))?
-        .with("peak_disp_m", f64s(rows, |r| r.peak_disp_m))?
-        .with("peak_time_s", f64s(rows, |r| r.peak_time_s))?
-        .with("bare_peak_disp_m", f64s(rows, |r| r.bare_peak_disp_m))?
-        .with("normalized", f64s(rows, |r| r.normalized))?
-        .with("slip_count", i64s(rows, |r| r.slip_count as i64))?
-        .with("max_damper_force_n", f64s(rows, |r| r.max_damper_force_n))?
-        .with("dissipated_energy_j", f64s(rows, |r| r.dissipated_energy_j))?
-        .with("energy_residual", f64s(rows, |r| r.energy_residual))?
-        .with("bare_peak_vel_mps", f64s(rows, |r| r.bare_peak_vel_mps))?
-        .with("pi_alpha", f64s(rows, |r| r.pi_alpha))?;
-    write_parquet(&t, &out.join("spectra.parquet"))?;
+        .with(schema::spectra::RECORD, strs(rows, |r| recs.names[r.record].clone()))?
+        .with(schema::spectra::SYNTHETIC, bools(rows, |r| recs.synthetic[r.record]))?
+        .with(schema::spectra::MODEL, strs(rows, |r| r.model.as_str().into()))?
+        .with(schema::spectra::INTEGRATOR, strs(rows, |r| r.integrator.name().into()))?
+        .with(schema::spectra::GAMMA2, f64s(rows, |r| r.gamma2))?
+        .with(schema::spectra::TAU, f64s(rows, |r| r.tau))?
+        .with(schema::spectra::PERIOD_S, f64s(rows, |r| r.period_s))?
+        .with(schema::spectra::PEAK_DISP_M, f64s(rows, |r| r.peak_disp_m))?
+        .with(schema::spectra::PEAK_TIME_S, f64s(rows, |r| r.peak_time_s))?
+        .with(schema::spectra::BARE_PEAK_DISP_M, f64s(rows, |r| r.bare_peak_disp_m))?
+        .with(schema::spectra::NORMALIZED, f64s(rows, |r| r.normalized))?
+        .with(schema::spectra::SLIP_COUNT, i64s(rows, |r| r.slip_count as i64))?
+        .with(schema::spectra::MAX_DAMPER_FORCE_N, f64s(rows, |r| r.max_damper_force_n))?
+        .with(schema::spectra::DISSIPATED_ENERGY_J, f64s(rows, |r| r.dissipated_energy_j))?
+        .with(schema::spectra::ENERGY_RESIDUAL, f64s(rows, |r| r.energy_residual))?
+        .with(schema::spectra::BARE_PEAK_VEL_MPS, f64s(rows, |r| r.bare_peak_vel_mps))?
+        .with(schema::spectra::PI_ALPHA, f64s(rows, |r| r.pi_alpha))?;
+    write_parquet(&t, &out.join(spectra::FILE))?;
     write_failures(out, &report.failures)?;
     eprintln!("{}", report.summary_line("spectra"));
     let synthetic = recs.synthetic.iter().any(|&s| s);

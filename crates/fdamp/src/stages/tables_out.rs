@@ -1,6 +1,7 @@
 //! Shared pieces of the stages' table writing.
 
 use anyhow::Result;
+use report::schema::{self, failures};
 use std::path::Path;
 use sweep::Failure;
 use tables::{Column, Table, write_parquet};
@@ -9,10 +10,10 @@ use tables::{Column, Table, write_parquet};
 /// when empty, so readers can rely on it.
 pub fn write_failures(dir: &Path, failures: &[Failure]) -> Result<()> {
     let t = Table::new()
-        .with("case_index", Column::I64(failures.iter().map(|f| f.index as i64).collect()))?
-        .with("case", Column::Str(failures.iter().map(|f| f.case.clone()).collect()))?
-        .with("error", Column::Str(failures.iter().map(|f| f.error.to_string()).collect()))?;
-    write_parquet(&t, &dir.join("failures.parquet"))?;
+        .with(schema::failures::CASE_INDEX, Column::I64(failures.iter().map(|f| f.index as i64).collect()))?
+        .with(schema::failures::CASE, Column::Str(failures.iter().map(|f| f.case.clone()).collect()))?
+        .with(schema::failures::ERROR, Column::Str(failures.iter().map(|f| f.error.to_string()).collect()))?;
+    write_parquet(&t, &dir.join(failures::FILE))?;
     Ok(())
 }
 

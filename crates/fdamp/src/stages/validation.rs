@@ -5,6 +5,7 @@ use super::Outcome;
 use super::tables_out::{f64s, failure_notes, i64s, strs, write_failures};
 use anyhow::Result;
 use pipeline::Plan;
+use report::schema::{self, validation_histories, validation_summary};
 use serde_json::json;
 use std::path::Path;
 use tables::{Column, Table, write_parquet};
@@ -25,29 +26,32 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
     }
     let [t, u, v, f, s, sv, e] = h;
     let hist = Table::new()
-        .with("model", Column::Str(model))?
-        .with("t_s", Column::F64(t))?
-        .with("disp_m", Column::F64(u))?
-        .with("vel_mps", Column::F64(v))?
-        .with("damper_force_n", Column::F64(f))?
-        .with("slip_disp_m", Column::F64(s))?
-        .with("slip_vel_mps", Column::F64(sv))?
-        .with("dissipated_energy_j", Column::F64(e))?;
-    write_parquet(&hist, &out.join("histories.parquet"))?;
+        .with(schema::validation_histories::MODEL, Column::Str(model))?
+        .with(schema::validation_histories::T_S, Column::F64(t))?
+        .with(schema::validation_histories::DISP_M, Column::F64(u))?
+        .with(schema::validation_histories::VEL_MPS, Column::F64(v))?
+        .with(schema::validation_histories::DAMPER_FORCE_N, Column::F64(f))?
+        .with(schema::validation_histories::SLIP_DISP_M, Column::F64(s))?
+        .with(schema::validation_histories::SLIP_VEL_MPS, Column::F64(sv))?
+        .with(schema::validation_histories::DISSIPATED_ENERGY_J, Column::F64(e))?;
+    write_parquet(&hist, &out.join(validation_histories::FILE))?;
     let rows = &report.rows;
     let summary = Table::new()
-        .with("model", strs(rows, |r| r.model.as_str().into()))?
-        .with("integrator", strs(rows, |r| r.integrator.name().into()))?
-        .with("peak_disp_m", f64s(rows, |r| r.peaks.peak_disp))?
-        .with("peak_time_s", f64s(rows, |r| r.peaks.peak_time))?
-        .with("max_damper_force_n", f64s(rows, |r| r.peaks.max_damper_force))?
-        .with("accumulated_slip_m", f64s(rows, |r| r.peaks.accumulated_slip))?
-        .with("dissipated_energy_j", f64s(rows, |r| r.stats.energy.damper))?
-        .with("input_energy_j", f64s(rows, |r| r.stats.energy.input))?
-        .with("energy_residual", f64s(rows, |r| r.stats.energy.relative_residual()))?
-        .with("steps", i64s(rows, |r| r.stats.work.steps as i64))?
-        .with("rhs_evals", i64s(rows, |r| r.stats.work.rhs_evals as i64))?;
-    write_parquet(&summary, &out.join("summary.parquet"))?;
+        .with(schema::validation_summary::MODEL, strs(rows, |r| r.model.as_str().into()))?
+        .with(schema::validation_summary::INTEGRATOR, strs(rows, |r| r.integrator.name().into()))?
+        .with(schema::validation_summary::PEAK_DISP_M, f64s(rows, |r| r.peaks.peak_disp))?
+        .with(schema::validation_summary::PEAK_TIME_S, f64s(rows, |r| r.peaks.peak_time))?
+        .with(schema::validation_summary::MAX_DAMPER_FORCE_N, f64s(rows, |r| r.peaks.max_damper_force))?
+        .with(schema::validation_summary::ACCUMULATED_SLIP_M, f64s(rows, |r| r.peaks.accumulated_slip))?
+        .with(schema::validation_summary::DISSIPATED_ENERGY_J, f64s(rows, |r| r.stats.energy.damper))?
+        .with(schema::validation_summary::INPUT_ENERGY_J, f64s(rows, |r| r.stats.energy.input))?
+        .with(
+            schema::validation_summary::ENERGY_RESIDUAL,
+            f64s(rows, |r| r.stats.energy.relative_residual()),
+        )?
+        .with(schema::validation_summary::STEPS, i64s(rows, |r| r.stats.work.steps as i64))?
+        .with(schema::validation_summary::RHS_EVALS, i64s(rows, |r| r.stats.work.rhs_evals as i64))?;
+    write_parquet(&summary, &out.join(validation_summary::FILE))?;
     write_failures(out, &report.failures)?;
     eprintln!("{}", report.summary_line("validation"));
     let peaks: serde_json::Map<String, serde_json::Value> =

@@ -1,0 +1,136 @@
+//! The stages' tables as names: one module per table with its file name and its column names
+//! (units as suffixes, as `results/README.md` lists them). The stages that write a table and
+//! [`crate::data`], which reads it, both name columns through these constants, so the two
+//! cannot drift apart.
+
+macro_rules! table {
+    ($(#[$doc:meta])* $module:ident, $file:literal, { $($(#[$cdoc:meta])* $col:ident = $name:literal),* $(,)? }) => {
+        $(#[$doc])*
+        pub mod $module {
+            /// File name in the stage's directory.
+            pub const FILE: &str = $file;
+            $($(#[$cdoc])* pub const $col: &str = $name;)*
+        }
+    };
+}
+
+table!(
+    /// `failures.parquet` of every sweep stage: one row per case without a row.
+    failures, "failures.parquet", {
+        /// Index of the case in the grid.
+        CASE_INDEX = "case_index",
+        /// The case, described.
+        CASE = "case",
+        /// Why it failed.
+        ERROR = "error",
+    }
+);
+
+table!(
+    /// `motions/summary.parquet`: one row per record.
+    motions_summary, "summary.parquet", {
+        /// Record name.
+        RECORD = "record", /// Source file.
+        SOURCE_FILE = "source_file", /// SHA-256 of the source.
+        SHA256 = "sha256", /// Event line of the header.
+        EVENT = "event", /// Samples.
+        NPTS = "npts", /// Sample interval, s.
+        DT_S = "dt_s", /// Duration, s.
+        DURATION_S = "duration_s", /// PGA before scaling, g.
+        PGA_G = "pga_g", /// Time of the peak, s.
+        PEAK_TIME_S = "peak_time_s", /// Factor to the target PGA.
+        SCALE_FACTOR = "scale_factor", /// Synthetic stand-in?
+        SYNTHETIC = "synthetic",
+    }
+);
+
+table!(
+    /// `motions/records.parquet`: the scaled accelerations, one row per sample.
+    motions_records, "records.parquet", {
+        /// Record name.
+        RECORD = "record", /// Time, s.
+        T_S = "t_s", /// Scaled ground acceleration, m/s².
+        ACCEL_MPS2 = "accel_mps2",
+    }
+);
+
+table!(
+    /// `validation/summary.parquet`: one row per model.
+    validation_summary, "summary.parquet", {
+        /// Model.
+        MODEL = "model", /// Integrator.
+        INTEGRATOR = "integrator", /// Peak |u|, m.
+        PEAK_DISP_M = "peak_disp_m", /// Time of the peak, s.
+        PEAK_TIME_S = "peak_time_s", /// Largest |f_d|, N.
+        MAX_DAMPER_FORCE_N = "max_damper_force_n", /// Σ|Δu_p|, m.
+        ACCUMULATED_SLIP_M = "accumulated_slip_m", /// Slider dissipation, J.
+        DISSIPATED_ENERGY_J = "dissipated_energy_j", /// Input work, J.
+        INPUT_ENERGY_J = "input_energy_j", /// Relative energy residual.
+        ENERGY_RESIDUAL = "energy_residual", /// Steps taken.
+        STEPS = "steps", /// Right-hand-side evaluations.
+        RHS_EVALS = "rhs_evals",
+    }
+);
+
+table!(
+    /// `validation/histories.parquet`: the sampled histories of every model.
+    validation_histories, "histories.parquet", {
+        /// Model.
+        MODEL = "model", /// Time, s.
+        T_S = "t_s", /// u, m.
+        DISP_M = "disp_m", /// u̇, m/s.
+        VEL_MPS = "vel_mps", /// f_d, N.
+        DAMPER_FORCE_N = "damper_force_n", /// u_p, m.
+        SLIP_DISP_M = "slip_disp_m", /// u̇_p, m/s.
+        SLIP_VEL_MPS = "slip_vel_mps", /// Slider dissipation so far, J.
+        DISSIPATED_ENERGY_J = "dissipated_energy_j",
+    }
+);
+
+table!(
+    /// `frequency_response/response.parquet`: one row per model, γ², τ, β.
+    response, "response.parquet", {
+        /// Model.
+        MODEL = "model", /// Integrator.
+        INTEGRATOR = "integrator", /// γ².
+        GAMMA2 = "gamma2", /// τ.
+        TAU = "tau", /// f_s, N.
+        SLIP_FORCE_N = "slip_force_n", /// β = λ/ω.
+        BETA = "beta", /// ω, rad/s.
+        OMEGA_RAD_S = "omega_rad_s", /// Steady max |u|, m.
+        AMPLITUDE_M = "amplitude_m", /// Steady half peak-to-peak, m.
+        HALF_PEAK_TO_PEAK_M = "half_peak_to_peak_m", /// Bare frame's amplitude, m.
+        BARE_AMPLITUDE_M = "bare_amplitude_m", /// amplitude / bare.
+        NORMALIZED = "normalized", /// Reached f_s?
+        SLIPPED = "slipped", /// Cycles integrated.
+        CYCLES = "cycles", /// Steady before the cap?
+        CONVERGED = "converged", /// Poincaré jumps.
+        EXTRAPOLATIONS = "extrapolations", /// α A λ / k.
+        PI_ALPHA = "pi_alpha", /// Relative energy residual.
+        ENERGY_RESIDUAL = "energy_residual",
+    }
+);
+
+table!(
+    /// `spectra/spectra.parquet`: one row per record, model, γ², τ, period.
+    spectra, "spectra.parquet", {
+        /// Record name.
+        RECORD = "record", /// Synthetic stand-in?
+        SYNTHETIC = "synthetic", /// Model.
+        MODEL = "model", /// Integrator.
+        INTEGRATOR = "integrator", /// γ².
+        GAMMA2 = "gamma2", /// τ.
+        TAU = "tau", /// Bare frame's period, s.
+        PERIOD_S = "period_s", /// Peak |u|, m.
+        PEAK_DISP_M = "peak_disp_m", /// Time of the peak, s.
+        PEAK_TIME_S = "peak_time_s", /// Bare frame's peak |u|, m.
+        BARE_PEAK_DISP_M = "bare_peak_disp_m", /// peak / bare.
+        NORMALIZED = "normalized", /// Slip episodes.
+        SLIP_COUNT = "slip_count", /// Largest |f_d|, N.
+        MAX_DAMPER_FORCE_N = "max_damper_force_n", /// Slider dissipation, J.
+        DISSIPATED_ENERGY_J = "dissipated_energy_j", /// Relative energy residual.
+        ENERGY_RESIDUAL = "energy_residual", /// Bare frame's peak |u̇|, m/s.
+        BARE_PEAK_VEL_MPS = "bare_peak_vel_mps", /// α × bare peak |u̇|.
+        PI_ALPHA = "pi_alpha",
+    }
+);
