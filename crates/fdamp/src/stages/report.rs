@@ -46,17 +46,33 @@ fn first_records(motions: &Motions, spectra: &Spectra, n: usize) -> (Motions, Sp
     (m, s, line)
 }
 
-pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result<Outcome> {
-    let dir = |s: Stage| results.join(s.name());
-    let read_err = |s: Stage| format!("reading the output of stage {s}");
-    let motions = Motions::read(&dir(Stage::Motions)).with_context(|| read_err(Stage::Motions))?;
-    let validation =
-        Validation::read(&dir(Stage::Validation)).with_context(|| read_err(Stage::Validation))?;
-    let frequency = FrequencyResponse::read(&dir(Stage::FrequencyResponse))
-        .with_context(|| read_err(Stage::FrequencyResponse))?;
-    let spectra = Spectra::read(&dir(Stage::Spectra)).with_context(|| read_err(Stage::Spectra))?;
-    let (drawn_motions, drawn_spectra, shown) = first_records(&motions, &spectra, plan.report.figure_records);
+/// The tables the report draws from, as the upstream stages wrote them.
+struct Tables {
+    motions: Motions,
+    validation: Validation,
+    frequency: FrequencyResponse,
+    spectra: Spectra,
+}
 
+impl Tables {
+    fn read(results: &Path) -> Result<Self> {
+        let dir = |s: Stage| results.join(s.name());
+        let read_err = |s: Stage| format!("reading the output of stage {s}");
+        Ok(Self {
+            motions: Motions::read(&dir(Stage::Motions)).with_context(|| read_err(Stage::Motions))?,
+            validation: Validation::read(&dir(Stage::Validation))
+                .with_context(|| read_err(Stage::Validation))?,
+            frequency: FrequencyResponse::read(&dir(Stage::FrequencyResponse))
+                .with_context(|| read_err(Stage::FrequencyResponse))?,
+            spectra: Spectra::read(&dir(Stage::Spectra)).with_context(|| read_err(Stage::Spectra))?,
+        })
+    }
+}
+
+/// Every figure, each with the line of parameters it came from.
+fn draw_figures(plan: &Plan, t: &Tables, out: &Path) -> Result<Vec<Figure>> {
+    let (drawn_motions, drawn_spectra, shown) =
+        first_records(&t.motions, &t.spectra, plan.report.figure_records);
     let ph = &plan.physics;
     let v = &plan.validation;
     let fr = &plan.frequency_response;
@@ -71,32 +87,41 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
         fr.force_amplitude_n,
         fr.forcing_rad_s,
         ph.g_mps2,
-        integrators(frequency.rows.iter().map(|r| (r.model.as_str(), r.integrator.as_str())))
+        integrators(t.frequency.rows.iter().map(|r| (r.model.as_str(), r.integrator.as_str())))
     );
     let spectra_setup = format!(
         "records scaled to {} g PGA; {physics}, f_s = τ m g; {}{shown}",
         plan.motions.target_pga_g,
-        integrators(spectra.rows.iter().map(|r| (r.model.as_str(), r.integrator.as_str())))
+        integrators(t.spectra.rows.iter().map(|r| (r.model.as_str(), r.integrator.as_str())))
     );
     let motions_setup = format!("every record scaled to PGA = {} g{shown}", plan.motions.target_pga_g);
 
     let mut figs: Vec<Figure> = vec![
-        figures::validation_histories(&validation, &validation_setup, out)?,
-        figures::hysteresis(&validation, &validation_setup, out)?,
-        figures::freq_response_tau(&frequency, rp.fig05_gamma2, &frequency_setup, out)?,
-        figures::freq_response_models(&frequency, &rp.fig06_gamma2, &rp.fig06_tau, &frequency_setup, out)?,
+        figures::validation_histories(&t.validation, &validation_setup, out)?,
+        figures::hysteresis(&t.validation, &validation_setup, out)?,
+        figures::freq_response_tau(&t.frequency, rp.fig05_gamma2, &frequency_setup, out)?,
+        figures::freq_response_models(&t.frequency, &rp.fig06_gamma2, &rp.fig06_tau, &frequency_setup, out)?,
         figures::ground_motions(&drawn_motions, &motions_setup, out)?,
     ];
     for (i, &g) in rp.spectra_gamma2.iter().enumerate() {
         figs.push(figures::spectra(&drawn_spectra, i, g, &spectra_setup, out)?);
     }
+    Ok(figs)
+}
 
+/// The figures' notes, each once, in order.
+fn figure_notes(figs: &[Figure]) -> Vec<String> {
     let mut notes: Vec<String> = Vec::new();
     for n in figs.iter().flat_map(|f| &f.notes) {
         if !notes.contains(n) {
             notes.push(n.clone());
         }
     }
+    notes
+}
+
+/// What the upstream stages' manifests say about their runs.
+fn upstream_stages(results: &Path) -> Result<Vec<StageInfo>> {
     let mut stages = Vec::new();
     for s in Stage::Report.upstream() {
         let m = Manifest::read(results, *s)?.with_context(|| format!("stage {s} has no manifest"))?;
@@ -110,30 +135,42 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
             notes: m.notes,
         });
     }
-    let synthetic = stages.iter().any(|s| s.synthetic) || motions.synthetic() || spectra.synthetic();
+    Ok(stages)
+}
 
-    let params = pipeline::all_params(plan);
+/// The page's provenance: revision, configuration (hashed as its resolved parameters), time.
+fn provenance(plan: &Plan, params: &serde_json::Value, git: &GitRevision) -> Provenance {
     let git_status = match git {
         GitRevision::Known { changes, .. } => changes.clone(),
         GitRevision::Unknown(_) => vec!["unknown".into()],
     };
-    let provenance = Provenance {
+    Provenance {
         git_revision: git.to_string(),
         git_status,
         config_path: plan.config_path.display().to_string(),
         config_hash: pipeline::sha256_hex(params.to_string().as_bytes()),
         generated_utc: pipeline::time::now_utc(),
         program_version: format!("fdamp {}", env!("CARGO_PKG_VERSION")),
-    };
+    }
+}
+
+pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result<Outcome> {
+    let t = Tables::read(results)?;
+    let figs = draw_figures(plan, &t, out)?;
+    let mut notes = figure_notes(&figs);
+    let stages = upstream_stages(results)?;
+    let synthetic = stages.iter().any(|s| s.synthetic) || t.motions.synthetic() || t.spectra.synthetic();
+    let params = pipeline::all_params(plan);
+    let provenance = provenance(plan, &params, git);
     let params_json = serde_json::to_string_pretty(&params)?;
     let html = page::write(
         &PageInput {
             provenance: &provenance,
             stages: &stages,
-            motions: &motions,
-            validation: &validation,
-            frequency: &frequency,
-            spectra: &spectra,
+            motions: &t.motions,
+            validation: &t.validation,
+            frequency: &t.frequency,
+            spectra: &t.spectra,
             figures: &figs,
             notes: &notes,
             params_json: &params_json,

@@ -22,12 +22,7 @@ pub fn spectra(
 ) -> Result<Figure, ReportError> {
     let file = spectra_file_name(index, gamma2);
     let records = distinct(sp.rows.iter().map(|r| (r.record.clone(), r.synthetic)));
-    let mut models = vec!["damper_assembly".to_string(), "elasto_plastic".to_string()];
-    let extra: Vec<String> = distinct(sp.rows.iter().map(|r| r.model.clone()))
-        .into_iter()
-        .filter(|m| !models.contains(m))
-        .collect();
-    models.extend(extra);
+    let models = model_columns(sp);
     let rows: Vec<&SpectraRow> = sp.rows.iter().filter(|r| same(r.gamma2, gamma2)).collect();
     let taus = {
         let mut t = distinct(rows.iter().map(|r| r.tau));
@@ -46,21 +41,7 @@ pub fn spectra(
                 Axis::linear(Y_LABEL, (0.0, 1.0)),
             );
             for (i, &t) in taus.iter().enumerate() {
-                let mut pts: Vec<(f64, f64)> = rows
-                    .iter()
-                    .filter(|r| &r.record == record && &r.model == m && same(r.tau, t))
-                    .map(|r| (r.period_s, r.normalized))
-                    .collect();
-                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                let mut c = Curve::new(format!("τ = {}", num(t)), panel::sequential(i, taus.len()), 2, pts);
-                c.failed_x = sp
-                    .failures
-                    .iter()
-                    .filter(|f| {
-                        failure_matches(f, m, &[("gamma2", gamma2), ("tau", t)], &[("record", record)])
-                    })
-                    .filter_map(|f| f.number("period"))
-                    .collect();
+                let c = tau_curve(sp, &rows, (record, m, gamma2, t), panel::sequential(i, taus.len()));
                 if !c.points.is_empty() || !c.failed_x.is_empty() {
                     p.curves.push(c);
                 }
@@ -70,7 +51,7 @@ pub fn spectra(
                 notes.push(format!("{file}: {record}: {msg} in spectra/spectra.parquet"));
                 p.message = Some(msg);
             }
-            p.reference = Some((1.0, "bare frame (= 1)".into()));
+            p.reference = Some((1.0, REFERENCE_LABEL.into()));
             panels.push(p);
         }
     }
@@ -79,21 +60,11 @@ pub fn spectra(
         p.message = Some("spectra.parquet has no rows".into());
         panels.push(p);
     }
-    // one y range per row (record): the two models compare directly
     let cols = models.len();
-    for row in panels.chunks_mut(cols) {
-        let hi = row.iter().flat_map(|p| &p.curves).flat_map(|c| &c.points).map(|p| p.1).fold(1.0, f64::max);
-        for p in row {
-            p.y.range = (0.0, hi * 1.06);
-        }
-    }
+    share_y_range_per_row(&mut panels, cols);
+    let tau_labels: Vec<String> = taus.iter().map(|t| format!("τ = {}", num(*t))).collect();
     let lw = panel::legend_width(
-        taus.iter()
-            .map(|t| format!("τ = {}", num(*t)))
-            .collect::<Vec<_>>()
-            .iter()
-            .map(String::as_str)
-            .chain([panel::FAILED_LABEL, "bare frame (= 1)"]),
+        tau_labels.iter().map(String::as_str).chain([panel::FAILED_LABEL, REFERENCE_LABEL]),
     );
     let height = panels.iter().map(panel::min_height).max().unwrap_or(0).max(300);
     let layout = Layout { width: 500 + lw, height, legend: LegendPlace::Right(lw), cols };
@@ -120,4 +91,52 @@ pub fn spectra(
         if synthetic { " Computed from SYNTHETIC records, not the paper's." } else { "" }
     );
     Figure { file, title, caption, svg, notes }.write(dir, setup)
+}
+
+/// Legend label of the reference line.
+const REFERENCE_LABEL: &str = "bare frame (= 1)";
+
+/// The panel columns: damper_assembly, elasto_plastic, then any other model of the table.
+fn model_columns(sp: &Spectra) -> Vec<String> {
+    let mut models = vec!["damper_assembly".to_string(), "elasto_plastic".to_string()];
+    let extra: Vec<String> = distinct(sp.rows.iter().map(|r| r.model.clone()))
+        .into_iter()
+        .filter(|m| !models.contains(m))
+        .collect();
+    models.extend(extra);
+    models
+}
+
+/// The curve of one τ in the panel of one record and model: its rows in period order, and the
+/// periods of its failed cases.
+fn tau_curve(
+    sp: &Spectra,
+    rows: &[&SpectraRow],
+    (record, model, gamma2, tau): (&str, &str, f64, f64),
+    color: plotters::style::RGBColor,
+) -> Curve {
+    let mut pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.record == record && r.model == model && same(r.tau, tau))
+        .map(|r| (r.period_s, r.normalized))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut c = Curve::new(format!("τ = {}", num(tau)), color, 2, pts);
+    c.failed_x = sp
+        .failures
+        .iter()
+        .filter(|f| failure_matches(f, model, &[("gamma2", gamma2), ("tau", tau)], &[("record", record)]))
+        .filter_map(|f| f.number("period"))
+        .collect();
+    c
+}
+
+/// One y range per row of panels (a record): the models compare directly.
+fn share_y_range_per_row(panels: &mut [Panel], cols: usize) {
+    for row in panels.chunks_mut(cols) {
+        let hi = row.iter().flat_map(|p| &p.curves).flat_map(|c| &c.points).map(|p| p.1).fold(1.0, f64::max);
+        for p in row {
+            p.y.range = (0.0, hi * 1.06);
+        }
+    }
 }

@@ -112,38 +112,7 @@ impl CycleSink {
             let change = (a_max - b_max).abs().max((a_min - b_min).abs()) / scale;
             self.changes.push(change);
             let tol = self.plan.rel_tol;
-            // distance to the limit if the changes keep shrinking by r per window:
-            // change · (r + r² + …) = change · r/(1 − r)
-            let j = self.changes.len();
-            let half = (5 * w).min((j - 1) / 2);
-            let pass = change <= tol
-                && (change <= ROUND_OFF.min(0.1 * tol)
-                    || half >= w && {
-                        // the ratio per window over the last `half` cycles and over the `half`
-                        // before, and the slower of the two: a faster mode dying out in the
-                        // earlier stretch must not pass for a fast decay of what is left (a long
-                        // baseline keeps r from being noisy; the tail divides by 1 − r)
-                        let c = &self.changes;
-                        let per_window = |a: f64, b: f64| (a / b).powf(w as f64 / half as f64);
-                        let r_late = per_window(change, c[j - 1 - half]);
-                        let r_early = per_window(c[j - 1 - half], c[j - 1 - 2 * half]);
-                        let r = r_late.max(r_early);
-                        if r < 1.0 && (r_late - r_early).abs() <= 0.25 * (1.0 - r) {
-                            // a clean geometric decay (the two ratios agree): its tail is small
-                            change * r / (1.0 - r) <= tol
-                        } else if r >= 1.0 {
-                            // not shrinking: integration noise, which is fine well below tol
-                            change <= 0.1 * tol
-                        } else {
-                            // shrinking, but the ratios disagree: a faster mode still dying out
-                            // (its changes were large over the baseline), or noise whose ratios
-                            // are random — the round-off of an envelope already at its limit
-                            // (such rows, elasto_plastic after an exact jump, never
-                            // passed six tests in a row and ran to the cap). Noise passes when
-                            // it stayed small over the whole baseline.
-                            change <= 0.1 * tol && c[j - 1 - 2 * half..j].iter().all(|&x| x <= tol)
-                        }
-                    });
+            let pass = self.passes_test(change);
             self.passes = if pass { self.passes + 1 } else { 0 };
             let round_off = change <= ROUND_OFF.min(0.1 * tol);
             self.round_off_passes = if round_off { self.round_off_passes + 1 } else { 0 };
@@ -154,6 +123,46 @@ impl CycleSink {
             // gone in a few cycles, and the other three cycles cost a third of such a row)
             self.converged = self.passes >= 6 || self.round_off_passes >= 3;
         }
+    }
+
+    /// Does the latest `change` (the last entry of `changes`) pass the test: the distance to
+    /// the limit it implies, the change times r/(1 − r), below `rel_tol`, or noise (see the
+    /// module doc)?
+    fn passes_test(&self, change: f64) -> bool {
+        let tol = self.plan.rel_tol;
+        let w = self.plan.window_cycles as usize;
+        // distance to the limit if the changes keep shrinking by r per window:
+        // change · (r + r² + …) = change · r/(1 − r)
+        let j = self.changes.len();
+        let half = (5 * w).min((j - 1) / 2);
+        change <= tol
+            && (change <= ROUND_OFF.min(0.1 * tol)
+                || half >= w && {
+                    // the ratio per window over the last `half` cycles and over the `half`
+                    // before, and the slower of the two: a faster mode dying out in the
+                    // earlier stretch must not pass for a fast decay of what is left (a long
+                    // baseline keeps r from being noisy; the tail divides by 1 − r)
+                    let c = &self.changes;
+                    let per_window = |a: f64, b: f64| (a / b).powf(w as f64 / half as f64);
+                    let r_late = per_window(change, c[j - 1 - half]);
+                    let r_early = per_window(c[j - 1 - half], c[j - 1 - 2 * half]);
+                    let r = r_late.max(r_early);
+                    if r < 1.0 && (r_late - r_early).abs() <= 0.25 * (1.0 - r) {
+                        // a clean geometric decay (the two ratios agree): its tail is small
+                        change * r / (1.0 - r) <= tol
+                    } else if r >= 1.0 {
+                        // not shrinking: integration noise, which is fine well below tol
+                        change <= 0.1 * tol
+                    } else {
+                        // shrinking, but the ratios disagree: a faster mode still dying out
+                        // (its changes were large over the baseline), or noise whose ratios
+                        // are random — the round-off of an envelope already at its limit
+                        // (such rows, elasto_plastic after an exact jump, never
+                        // passed six tests in a row and ran to the cap). Noise passes when
+                        // it stayed small over the whole baseline.
+                        change <= 0.1 * tol && c[j - 1 - 2 * half..j].iter().all(|&x| x <= tol)
+                    }
+                })
     }
 
     pub(super) fn point(&mut self, t: f64, u: f64) {
