@@ -2,7 +2,10 @@
 //!
 //! The accepted format variants and the value-count policy are documented in the crate docs;
 //! this module implements them. The parser never panics and never allocates in proportion to
-//! what the header claims, only to what the bytes could hold.
+//! what the header claims, only to what the bytes could hold. [`parse_at2`] reads in steps:
+//! the header up to the count line (NPTS, DT), the check that NPTS fits the bytes left, the
+//! values, and the header's fields. The file runs past 500 lines for its tests: one per
+//! accepted variant and per error, beside the code they pin.
 
 use std::io::Read;
 use std::path::Path;

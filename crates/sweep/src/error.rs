@@ -26,3 +26,19 @@ pub enum CaseError {
         cases: usize,
     },
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_are_the_failure_rows_text() {
+        assert_eq!(CaseError::Panic("boom".into()).to_string(), "panicked: boom");
+        assert_eq!(
+            CaseError::GroupSize { results: 3, cases: 4 }.to_string(),
+            "internal: 3 results for a group of 4 cases"
+        );
+        let solve = SolveError::Diverged { t: 0.0, what: "no complete forcing cycle" };
+        assert_eq!(CaseError::from(solve.clone()).to_string(), solve.to_string());
+    }
+}

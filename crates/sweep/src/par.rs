@@ -173,4 +173,29 @@ mod tests {
         assert!(r.rows.iter().all(|(i, v)| *v == *i as u32 + 1));
         assert!(r.rows.windows(2).all(|w| w[0].0 < w[1].0));
     }
+
+    #[test]
+    fn progress_counts_every_case_once_between_start_and_finish() {
+        use std::sync::Mutex;
+        let events = Mutex::new((0usize, 0usize, 0usize)); // (started total, advanced, finished)
+        let on = |e: Progress<'_>| {
+            let mut ev = events.lock().unwrap_or_else(|p| p.into_inner());
+            match e {
+                Progress::Started { total, .. } => ev.0 = total,
+                Progress::Advanced { done, .. } => ev.1 += done,
+                Progress::Finished { .. } => ev.2 += 1,
+            }
+        };
+        let cases: Vec<u32> = (0..37).collect();
+        let r = par_map_grouped(
+            "test",
+            &on,
+            &cases,
+            4,
+            |c| format!("case {c}"),
+            |g| g.iter().map(|&c| Ok(c)).collect(),
+        );
+        assert_eq!(r.rows.len(), 37);
+        assert_eq!(*events.lock().unwrap_or_else(|p| p.into_inner()), (37, 37, 1));
+    }
 }
