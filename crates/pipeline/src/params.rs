@@ -44,9 +44,12 @@ mod tests {
         crate::schema::RawConfig::default().resolve(std::path::Path::new("t.toml")).expect("defaults resolve")
     }
 
+    /// A change of one plan field, named by its TOML key.
+    type FieldChange = (&'static str, Box<dyn Fn(&mut Plan)>);
+
     /// Each closure changes one field of the plan; the destructuring below fails to compile when
     /// a field is added, so a new field cannot go without a line here.
-    fn one_field_changes() -> Vec<(&'static str, Box<dyn Fn(&mut Plan)>)> {
+    fn one_field_changes() -> Vec<FieldChange> {
         let p = defaults();
         let Physics { mass_kg: _, g_mps2: _, xi: _, alpha_s_per_m: _ } = p.physics;
         let MotionsPlan {

@@ -7,7 +7,9 @@
 //! three decades below τ* finds the best neighbourhood; a golden-section search inside the two
 //! scan intervals around the best point refines it, and bisection refines the band's edges.
 
+use crate::error::CaseError;
 use crate::par::{SweepReport, par_map};
+use crate::progress::OnProgress;
 use crate::spectra::RecordInput;
 use crate::studies::{damper_at, slip_tolerance};
 use models::{DamperKind, Frame, GroundMotion};
@@ -62,10 +64,10 @@ fn normalized_peak(
     rec: &RecordInput<'_>,
     c: &OptimumCase,
     tau: f64,
-) -> Result<f64, String> {
-    let frame = Frame::with_period(physics.mass_kg, c.period_s, physics.xi).map_err(|e| e.to_string())?;
+) -> Result<f64, CaseError> {
+    let frame = Frame::with_period(physics.mass_kg, c.period_s, physics.xi)?;
     let damper = damper_at(physics, DamperKind::ElastoPlastic, c.gamma2, tau);
-    let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2).map_err(|e| e.to_string())?;
+    let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2)?;
     let case = Case {
         frame,
         damper,
@@ -74,7 +76,7 @@ fn normalized_peak(
         integrator: Integrator::Exact { max_step_s: None },
     };
     let mut peak = PeakSink::new(damper.slip_force_n, slip_tolerance(DamperKind::ElastoPlastic));
-    solvers::simulate(&case, &mut peak).map_err(|e| e.to_string())?;
+    solvers::simulate(&case, &mut peak)?;
     Ok(peak.peak_disp / c.bare_peak_m)
 }
 
@@ -84,7 +86,7 @@ pub fn search(
     rec: &RecordInput<'_>,
     c: &OptimumCase,
     band: f64,
-) -> Result<Optimum, String> {
+) -> Result<Optimum, CaseError> {
     let mut runs = 0;
     let mut f = |tau: f64| {
         runs += 1;
@@ -123,7 +125,7 @@ pub fn search(
     while i_hi + 1 < SCAN_POINTS && inside(values[i_hi + 1]) {
         i_hi += 1;
     }
-    let mut edge = |out_tau: f64, in_tau: f64| -> Result<f64, String> {
+    let mut edge = |out_tau: f64, in_tau: f64| -> Result<f64, CaseError> {
         let (mut o, mut i) = (out_tau.ln(), in_tau.ln());
         for _ in 0..EDGE_ITERATIONS {
             let m = 0.5 * (o + i);
@@ -143,7 +145,11 @@ pub fn search(
 }
 
 /// The minimum of `f` over [a, b] by golden-section search in log τ: `(τ, f(τ))`.
-fn golden(f: &mut impl FnMut(f64) -> Result<f64, String>, a: f64, b: f64) -> Result<(f64, f64), String> {
+fn golden(
+    f: &mut impl FnMut(f64) -> Result<f64, CaseError>,
+    a: f64,
+    b: f64,
+) -> Result<(f64, f64), CaseError> {
     let phi = (5f64.sqrt() - 1.0) / 2.0;
     let (mut a, mut b) = (a.ln(), b.ln());
     let (mut x1, mut x2) = (b - phi * (b - a), a + phi * (b - a));
@@ -170,9 +176,11 @@ pub fn optimal_slip(
     records: &[RecordInput<'_>],
     cases: &[OptimumCase],
     band: f64,
+    progress: OnProgress<'_>,
 ) -> SweepReport<Optimum> {
     par_map(
         "optimal slip",
+        progress,
         cases,
         |c| format!("record {}, gamma2 {}, period {} s", records[c.record].name, c.gamma2, c.period_s),
         |c| search(physics, &records[c.record], c, band),

@@ -341,7 +341,7 @@ fn optimal_slip_table(
             }
         }
     }
-    let report = optimal_slip(&plan.physics, recs, &cases, BAND);
+    let report = optimal_slip(&plan.physics, recs, &cases, BAND, &crate::progress::draw);
     eprintln!("{}", report.summary_line("analysis: optimal slip (elasto_plastic, continuous)"));
     let mut c = OptimumColumns::default();
     for (i, o) in &report.rows {
