@@ -7,7 +7,7 @@
 //! `cycles`). Near the limit, the cycle-end states are extrapolated to the fixed point of their
 //! fitted linear cycle map (`extrapolate`), so slow modes cost tens of cycles, not thousands.
 //! The reported envelope is always simulated, never extrapolated.
-//! `docs/performance.sweep.md` holds what was tried and measured on the way here.
+//! `docs/performance.md` (section "Steady states") holds what was tried and measured on the way here.
 
 mod cycles;
 mod extrapolate;
