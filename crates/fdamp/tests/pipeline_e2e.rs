@@ -136,6 +136,11 @@ fn the_study_runs_and_reruns_only_what_changed() {
     for i in 0..sp.rows() {
         assert!(vel[i] > 0.0 && (pi[i] / (100.0 * vel[i]) - 1.0).abs() < 1e-12, "pi_alpha = alpha v_bare");
     }
+    let (ei, ratio) = (sp.f64s("input_energy_j").expect("col"), sp.f64s("dissipation_ratio").expect("col"));
+    for i in 0..sp.rows() {
+        // the slider cannot take more than came in
+        assert!(ei[i] > 0.0 && (0.0..=1.0).contains(&ratio[i]), "row {i}: E_I {} E_D/E_I {}", ei[i], ratio[i]);
+    }
     let (tau, slips, norm) = (
         sp.f64s("tau").expect("col"),
         sp.i64s("slip_count").expect("col"),

@@ -131,6 +131,8 @@ table!(
         DISSIPATED_ENERGY_J = "dissipated_energy_j", /// Relative energy residual.
         ENERGY_RESIDUAL = "energy_residual", /// Bare frame's peak |u̇|, m/s.
         BARE_PEAK_VEL_MPS = "bare_peak_vel_mps", /// α × bare peak |u̇|.
-        PI_ALPHA = "pi_alpha",
+        PI_ALPHA = "pi_alpha", /// Work of the ground motion on the frame, J.
+        INPUT_ENERGY_J = "input_energy_j", /// Slider dissipation over input, E_D/E_I.
+        DISSIPATION_RATIO = "dissipation_ratio",
     }
 );

@@ -60,6 +60,8 @@ pub struct SpectrumRow {
     pub max_damper_force_n: f64,
     /// Energy dissipated by the slider, J.
     pub dissipated_energy_j: f64,
+    /// Work of the ground motion on the frame (−∫ m a_g u̇ dt), J.
+    pub input_energy_j: f64,
     /// Relative energy residual.
     pub energy_residual: f64,
     /// The bare frame's peak |u̇| at this period (at the sub-step instants), m/s.
@@ -159,6 +161,7 @@ pub fn spectra(
             slip_count: peaks.slip_count,
             max_damper_force_n: peaks.max_damper_force,
             dissipated_energy_j: stats.energy.damper,
+            input_energy_j: stats.energy.input,
             energy_residual: stats.energy.relative_residual(),
             bare_peak_vel_mps: bare[c.record][c.period].vel_mps,
             pi_alpha: physics.alpha_s_per_m * bare[c.record][c.period].vel_mps,

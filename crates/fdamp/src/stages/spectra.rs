@@ -45,6 +45,11 @@ pub fn read_records(results: &Path) -> Result<Records> {
     })
 }
 
+/// E_D/E_I: the share of the input the slider took (0 where no energy came in).
+fn dissipation_ratio(r: &sweep::spectra::SpectrumRow) -> f64 {
+    if r.input_energy_j > 0.0 { r.dissipated_energy_j / r.input_energy_j } else { 0.0 }
+}
+
 pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let recs = read_records(results).context("reading the output of stage motions")?;
     let inputs: Vec<RecordInput<'_>> = (0..recs.names.len())
@@ -74,7 +79,9 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         .with(schema::spectra::DISSIPATED_ENERGY_J, f64s(rows, |r| r.dissipated_energy_j))?
         .with(schema::spectra::ENERGY_RESIDUAL, f64s(rows, |r| r.energy_residual))?
         .with(schema::spectra::BARE_PEAK_VEL_MPS, f64s(rows, |r| r.bare_peak_vel_mps))?
-        .with(schema::spectra::PI_ALPHA, f64s(rows, |r| r.pi_alpha))?;
+        .with(schema::spectra::PI_ALPHA, f64s(rows, |r| r.pi_alpha))?
+        .with(schema::spectra::INPUT_ENERGY_J, f64s(rows, |r| r.input_energy_j))?
+        .with(schema::spectra::DISSIPATION_RATIO, f64s(rows, |r| dissipation_ratio(r)))?;
     write_parquet(&t, &out.join(spectra::FILE))?;
     write_failures(out, &report.failures)?;
     eprintln!("{}", report.summary_line("spectra"));
