@@ -12,6 +12,10 @@
 //! | [`AssemblyOde`] (the paper's Eq. 6) | u, u̇, u_p |
 //! | [`AssemblySlipRateOde`] | u, u̇, s = α u̇_p |
 //! | [`ElastoPlasticOde`] (the paper's Eq. 8) | u, u̇, u_p |
+//!
+//! The five forms stay in one file (about 500 lines of code, the rest its tests): they share the
+//! frame constants, the staging spring and the observation helper, and are meant to be read side
+//! by side against the paper's equations.
 
 use crate::{DamperKind, DamperSpec, Frame, ModelError, Observation};
 use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
