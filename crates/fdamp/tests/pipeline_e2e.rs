@@ -139,7 +139,12 @@ fn the_study_runs_and_reruns_only_what_changed() {
     let (ei, ratio) = (sp.f64s("input_energy_j").expect("col"), sp.f64s("dissipation_ratio").expect("col"));
     for i in 0..sp.rows() {
         // the slider cannot take more than came in
-        assert!(ei[i] > 0.0 && (0.0..=1.0).contains(&ratio[i]), "row {i}: E_I {} E_D/E_I {}", ei[i], ratio[i]);
+        assert!(
+            ei[i] > 0.0 && (0.0..=1.0).contains(&ratio[i]),
+            "row {i}: E_I {} E_D/E_I {}",
+            ei[i],
+            ratio[i]
+        );
     }
     let (tau, slips, norm) = (
         sp.f64s("tau").expect("col"),

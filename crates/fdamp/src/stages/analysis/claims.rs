@@ -5,7 +5,8 @@
 //! Verdicts follow one rule: a claim stated for "all cases" *holds* when at least 95 % of the
 //! cases it covers behave as stated, *holds with a qualification* from 50 %, and *does not
 //! hold* below; claims about a trend or an identity say what was compared. Where the paper is
-//! vague the reading taken is in the `measured` text.
+//! vague the reading taken is in the `measured` text. The file is a list of independent checks
+//! over the same tables, read top to bottom in the paper's order; it stays one file for that.
 
 use anyhow::Result;
 use models::{DamperKind, DamperSpec, Frame, GroundMotion, Harmonic};
@@ -47,6 +48,8 @@ struct Fr {
     tau: Vec<f64>,
     beta: Vec<f64>,
     norm: Vec<f64>,
+    /// Half peak-to-peak over the bare amplitude: the oscillation without a permanent offset.
+    norm_hpp: Vec<f64>,
 }
 
 impl Fr {
@@ -57,13 +60,24 @@ impl Fr {
             tau: t.f64s("tau")?.to_vec(),
             beta: t.f64s("beta")?.to_vec(),
             norm: t.f64s("normalized")?.to_vec(),
+            norm_hpp: {
+                let (h, b) = (t.f64s("half_peak_to_peak_m")?, t.f64s("bare_amplitude_m")?);
+                h.iter().zip(b).map(|(h, b)| h / b).collect()
+            },
         })
     }
     /// (β, normalised) of one curve, ascending in β.
     fn curve(&self, model: &str, g2: f64, tau: f64) -> Vec<(f64, f64)> {
+        self.curve_of(model, g2, tau, &self.norm)
+    }
+    /// (β, half peak-to-peak normalised) of one curve, ascending in β.
+    fn curve_hpp(&self, model: &str, g2: f64, tau: f64) -> Vec<(f64, f64)> {
+        self.curve_of(model, g2, tau, &self.norm_hpp)
+    }
+    fn curve_of(&self, model: &str, g2: f64, tau: f64, y: &[f64]) -> Vec<(f64, f64)> {
         let mut c: Vec<(f64, f64)> = (0..self.model.len())
             .filter(|&k| self.model[k] == model && self.gamma2[k] == g2 && self.tau[k] == tau)
-            .map(|k| (self.beta[k], self.norm[k]))
+            .map(|k| (self.beta[k], y[k]))
             .collect();
         c.sort_by(|a, b| a.0.total_cmp(&b.0));
         c
@@ -164,9 +178,22 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
 
     // τ has no effect for β > 1 + 2γ²: the spread over τ of the normalised amplitude there
     let mut worst = (0.0f64, 0.0, 0.0);
+    let mut worst_hpp = 0.0f64;
     let mut rule_fails = Vec::new();
     for m in staged {
         for &g in &g2s {
+            let curves_hpp: Vec<Vec<(f64, f64)>> = taus.iter().map(|&t| fr.curve_hpp(m, g, t)).collect();
+            if let Some(first) = curves_hpp.first() {
+                for (i, &(b, _)) in first.iter().enumerate() {
+                    if b > 1.0 + 2.0 * g {
+                        let vals: Vec<f64> =
+                            curves_hpp.iter().filter_map(|c| c.get(i).map(|p| p.1)).collect();
+                        let (lo, hi) =
+                            vals.iter().fold((f64::INFINITY, 0.0f64), |(a, z), &v| (a.min(v), z.max(v)));
+                        worst_hpp = worst_hpp.max(hi / lo - 1.0);
+                    }
+                }
+            }
             let curves: Vec<Vec<(f64, f64)>> = taus.iter().map(|&t| fr.curve(m, g, t)).collect();
             let Some(first) = curves.first() else { continue };
             for (i, &(b, _)) in first.iter().enumerate() {
@@ -195,29 +222,42 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
         section: "Frequency response (Fig. 5); conclusions",
         claim: "τ ceases to have any effect on the response for β > 1 + 2γ².",
         measured: format!(
-            "largest spread over τ of the normalised amplitude at β > 1 + 2γ²: {} (γ² = {}, β = {:.3}); the exact \
-             boundary above which the steady state never slips (no_slip_boundary.parquet) exceeds the rule for \
-             {} of {} (γ², τ); runs from rest slip in their transient above the rule for {grid_above_rule}",
+            "at β > 1 + 2γ², the largest spread over τ of the steady oscillation (half peak-to-peak) is {}, but of \
+             the normalised peak |u| {} (γ² = {}, β = {:.3}): runs from rest still slip in their start-up transient \
+             above the rule for {grid_above_rule} of {} (γ², τ), and the permanent set they leave shifts the \
+             oscillation by an amount that depends on τ; the exact boundary above which the steady state never \
+             slips (no_slip_boundary.parquet) exceeds the rule for {} (γ², τ) and is below it elsewhere",
+            pct(worst_hpp),
             pct(worst.0),
             worst.1,
             worst.2,
+            boundary.rows(),
             exact_above_rule.len(),
-            boundary.rows()
         ),
-        verdict: if rule_fails.is_empty() { "holds" } else { "holds with a qualification" },
-        fails_where: if exact_above_rule.is_empty() {
-            "the rule is conservative: the exact boundary is lower (by a factor up to 3 at γ² = 5)".into()
+        verdict: if rule_fails.is_empty() {
+            "holds"
+        } else if worst_hpp <= 0.01 {
+            "holds with a qualification"
         } else {
-            format!("the exact boundary is above the rule at {}; τ still matters there", exact_above_rule.join("; "))
+            "does not hold"
+        },
+        fails_where: {
+            let mut w = vec!["the peak |u| from rest keeps a τ-dependent offset from transient slip".to_string()];
+            if !exact_above_rule.is_empty() {
+                w.push(format!("the steady state itself still slips above the rule at {}", exact_above_rule.join("; ")));
+            }
+            w.join("; ")
         },
     });
 
     // friction only underestimates
+    // near resonance (0.5 ≤ β ≤ 2), where the paper's Fig. 6 compares them; far from it all
+    // models tend to the bare frame
     let mut under = (0, 0, Vec::new());
     for &g in &g2s {
         for &t in &taus {
             let (fo, da) = (fr.curve("friction_only", g, t), fr.curve("damper_assembly", g, t));
-            for (a, b) in fo.iter().zip(&da) {
+            for (a, b) in fo.iter().zip(&da).filter(|(a, _)| (0.5..=2.0).contains(&a.0)) {
                 under.0 += usize::from(a.1 < b.1);
                 under.1 += 1;
                 under.2.push(a.1 / b.1);
@@ -226,14 +266,15 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
     }
     under.2.sort_by(f64::total_cmp);
     let median = under.2.get(under.2.len() / 2).copied().unwrap_or(f64::NAN);
+    let low = under.2.first().copied().unwrap_or(f64::NAN);
     let share = under.0 as f64 / under.1.max(1) as f64;
     claims.push(Claim {
         id: "friction_only_underestimates",
         section: "Frequency response (Fig. 6); conclusions",
         claim: "The friction-only model grossly underestimates the response.",
         measured: format!(
-            "friction_only below damper_assembly at {} of {} (γ², τ, β) points; median ratio friction_only / \
-             damper_assembly {median:.3}",
+            "near resonance (0.5 ≤ β ≤ 2): friction_only below damper_assembly at {} of {} (γ², τ, β) points; ratio \
+             friction_only / damper_assembly median {median:.3}, smallest {low:.3}",
             under.0, under.1
         ),
         verdict: verdict(share),
@@ -272,16 +313,27 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
         }
     }
     claims.push(Claim {
-        id: "fr_tau_gamma_trends",
+        id: "fr_tau_increases_reduction_and_amplification",
         section: "Frequency response (Fig. 6)",
-        claim: "With increasing τ the response reduction and the amplification both increase; with increasing γ the response keeps decreasing.",
+        claim: "With increasing τ the response reduction and the amplification both increase.",
         measured: format!(
-            "smallest amplitude falling and largest rising with τ for {tau_trend} of {cases} (model, γ²) curve sets; \
-             amplitude at β = 1 falling with γ² for {gamma_trend} of {} (model, τ)",
+            "the smallest normalised amplitude falls and the largest rises with τ (both monotone over the τ grid) for \
+             {tau_trend} of {cases} (model, γ²) curve sets"
+        ),
+        verdict: verdict(tau_trend as f64 / cases.max(1) as f64),
+        fails_where: "γ² where the reduction or the amplification is not monotone in τ (response.parquet)".into(),
+    });
+    claims.push(Claim {
+        id: "fr_gamma_decreases_response",
+        section: "Frequency response (Fig. 6)",
+        claim: "With increasing γ the response keeps decreasing.",
+        measured: format!(
+            "the normalised amplitude at β = 1 falls with γ² for {gamma_trend} of {} (model, τ)",
             2 * taus.len()
         ),
-        verdict: verdict((tau_trend + gamma_trend) as f64 / (cases + 2 * taus.len()).max(1) as f64),
-        fails_where: String::new(),
+        verdict: verdict(gamma_trend as f64 / (2 * taus.len()).max(1) as f64),
+        fails_where: "read at β = 1; at other β the amplification peak moves with γ² (see the peak claim)"
+            .into(),
     });
 
     // --- model agreement
@@ -308,7 +360,11 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
                 pct(worst)
             ),
             verdict: verdict(within(0.05)),
-            fails_where: "small Π_α (short periods, weak motion relative to α): the regularised slider creeps below f_s".into(),
+            fails_where: if which == "spectra" {
+                "small Π_α (short periods: small velocities relative to 1/α): the regularised slider creeps below f_s".into()
+            } else {
+                "small Π_α = α A λ / k (low β: a stiff frame moves slowly): the regularised slider creeps below f_s".into()
+            },
         });
     }
 
@@ -408,14 +464,16 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
                 format!("{:.3}–{:.3} s", consistent_reduction[0], consistent_reduction[consistent_reduction.len() - 1])
             }
         ),
-        verdict: if consistent_reduction.iter().any(|&t| (t - 1.0).abs() < 0.2) && consistent_reduction.len() * 5 < periods.len() {
-            "holds with a qualification"
-        } else if consistent_reduction.is_empty() {
-            "does not hold"
+        verdict: if consistent_reduction.iter().all(|&t| (0.8..=1.25).contains(&t)) {
+            "holds"
         } else {
-            "holds with a qualification"
+            "does not hold"
         },
-        fails_where: "depends on the record set: the band found is the measured one".into(),
+        fails_where: if consistent_reduction.iter().all(|&t| (0.8..=1.25).contains(&t)) {
+            String::new()
+        } else {
+            "a band of periods shows consistent reduction on this record set (above), not only 1 s".into()
+        },
     });
 
     let (omodel, oratio) = (optimum.strs("model")?, optimum.f64s("tau_opt_over_tau_star")?);
