@@ -20,6 +20,20 @@ pub struct Records {
     pub accel: Vec<Vec<f64>>,
 }
 
+impl Records {
+    /// The records as the sweeps take them (borrowing the samples).
+    pub fn inputs(&self) -> Vec<RecordInput<'_>> {
+        (0..self.names.len())
+            .map(|i| RecordInput {
+                name: self.names[i].clone(),
+                synthetic: self.synthetic[i],
+                dt_s: self.dt_s[i],
+                accel_mps2: &self.accel[i],
+            })
+            .collect()
+    }
+}
+
 pub fn read_records(results: &Path) -> Result<Records> {
     let dir = results.join(Stage::Motions.name());
     let summary = read_parquet(
@@ -52,14 +66,7 @@ fn dissipation_ratio(r: &sweep::spectra::SpectrumRow) -> f64 {
 
 pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let recs = read_records(results).context("reading the output of stage motions")?;
-    let inputs: Vec<RecordInput<'_>> = (0..recs.names.len())
-        .map(|i| RecordInput {
-            name: recs.names[i].clone(),
-            synthetic: recs.synthetic[i],
-            dt_s: recs.dt_s[i],
-            accel_mps2: &recs.accel[i],
-        })
-        .collect();
+    let inputs = recs.inputs();
     let report = sweep::spectra::spectra(&plan.spectra, &plan.physics, &inputs, &crate::progress::draw);
     let rows = &report.rows;
     let t = Table::new()

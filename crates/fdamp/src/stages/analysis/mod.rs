@@ -36,14 +36,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let response = read(Stage::FrequencyResponse, "response.parquet")?;
     let mut notes = Vec::new();
     let recs = read_records(results).context("reading the output of stage motions")?;
-    let inputs: Vec<RecordInput<'_>> = (0..recs.names.len())
-        .map(|i| RecordInput {
-            name: recs.names[i].clone(),
-            synthetic: recs.synthetic[i],
-            dt_s: recs.dt_s[i],
-            accel_mps2: &recs.accel[i],
-        })
-        .collect();
+    let inputs = recs.inputs();
     let sp = &plan.spectra;
     let stars: Vec<Vec<Vec<NoSlip>>> = inputs
         .iter()
