@@ -88,7 +88,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         .with(schema::spectra::BARE_PEAK_VEL_MPS, f64s(rows, |r| r.bare_peak_vel_mps))?
         .with(schema::spectra::PI_ALPHA, f64s(rows, |r| r.pi_alpha))?
         .with(schema::spectra::INPUT_ENERGY_J, f64s(rows, |r| r.input_energy_j))?
-        .with(schema::spectra::DISSIPATION_RATIO, f64s(rows, |r| dissipation_ratio(r)))?;
+        .with(schema::spectra::DISSIPATION_RATIO, f64s(rows, dissipation_ratio))?;
     write_parquet(&t, &out.join(spectra::FILE))?;
     write_failures(out, &report.failures)?;
     eprintln!("{}", report.summary_line("spectra"));
