@@ -38,7 +38,7 @@
 //! ([`Sink::slip_started`]).
 
 pub use crate::phase::Forcing;
-use crate::phase::{Oscillator, Trajectory, WorkCoeffs};
+use crate::phase::{Oscillator, Trajectory, Trig, WorkCoeffs};
 use crate::roots::{find_root, find_root_newton};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
@@ -144,8 +144,10 @@ struct Driver<'o> {
     work: Work,
     /// Φ(τ) of the stiff and soft oscillators for the last τ asked (almost always the grid step)
     cache: [(f64, [[f64; 2]; 2]); 2],
-    /// the work integrals' factors of the stiff and soft oscillators for the last step asked
+    /// the work integrals' factors of the stiff and soft oscillators for the grid step
     work_cache: [WorkCoeffs; 2],
+    /// the grid step of the current segment
+    grid_h: f64,
     /// where the last event-free step ended, on which motion, with the particular solution and
     /// the forcing there: the next step starts from them (a sine forcing costs trig calls)
     step_end: Option<StepEnd>,
@@ -162,6 +164,10 @@ struct StepEnd {
     particular: (f64, f64),
     p: f64,
 }
+
+/// How far (relative) a step may be from the grid step and still use its work factors (see
+/// `Driver::step_work`).
+const GRID_SLACK: f64 = 1e-9;
 
 /// `f()`, counted in `evals`: the exact integrators count the closed-form evaluations they make.
 #[inline(always)]
@@ -193,15 +199,18 @@ impl Driver<'_> {
     /// Φ(τ) of the current phase's oscillator, from the cache when τ is the cached step to
     /// within 1e-13 relative (a time shift of that size is below the results' round-off).
     #[inline]
-    fn free(&mut self, tau: f64) -> [[f64; 2]; 2] {
+    /// With Φ, the transcendentals of τ when they were computed (the step's work factors may
+    /// need them).
+    fn free(&mut self, tau: f64) -> ([[f64; 2]; 2], Option<Trig>) {
         let slot = usize::from(self.phase != Phase::Elastic);
         let (h, phi) = self.cache[slot];
         if (tau - h).abs() <= 1e-13 * h {
-            return phi;
+            return (phi, None);
         }
-        let phi = self.osc().free(tau);
+        let trig = self.osc().trig(tau);
+        let phi = self.osc().free_from(&trig);
         self.cache[slot] = (tau, phi);
-        phi
+        (phi, Some(trig))
     }
 
     fn osc(&self) -> &Oscillator {
@@ -211,22 +220,43 @@ impl Driver<'_> {
         }
     }
 
-    /// The work factors for a step of length `h` under `forcing`, from the cache when `h` is
-    /// the cached one to within 1e-13 relative (as for Φ).
+    /// The input and viscous work of the step [self.t, self.t + h] along `tr` (`p1`, `v1`: the
+    /// load and the velocity at its end). The factors are cached per oscillator for the grid
+    /// step and used for any step within `GRID_SLACK` of the cached length, adding the work over
+    /// the difference δ to first order (p1 u̇1 δ and c u̇1² δ; the second-order term,
+    /// ~δ²|d(p u̇)/dt|, is ~1e-24 of the step's work): the grid's instants carry round-off of the
+    /// order of ulp(t), so its step lengths (each segment's (s1 − s0)/n and each sub-step's
+    /// tb − t) vary by up to ~1e-12 relative late in a record, and an exact-match cache missed
+    /// 60 % of the grid steps. Steps cut at events and dips compute their own factors, and do not
+    /// evict the grid step's.
     #[inline]
-    fn work_coeffs(&mut self, h: f64, forcing: &Forcing) -> WorkCoeffs {
+    fn step_work(
+        &mut self,
+        tr: &Trajectory<'_>,
+        h: f64,
+        (p0, p1): (f64, f64),
+        v1: f64,
+        trig: Option<Trig>,
+    ) -> (f64, f64) {
         let slot = usize::from(self.phase != Phase::Elastic);
-        let lambda = match *forcing {
+        let lambda = match tr.forcing {
             Forcing::Sine { lambda, .. } => lambda,
             Forcing::Ramp { .. } => 0.0,
         };
-        let wc = self.work_cache[slot];
-        if (h - wc.h).abs() <= 1e-13 * wc.h && wc.lambda == lambda {
-            return wc;
-        }
-        let wc = self.osc().work_coeffs(h, lambda);
-        self.work_cache[slot] = wc;
-        wc
+        let cached = self.work_cache[slot];
+        let wc = if (h - cached.h).abs() <= GRID_SLACK * cached.h && cached.lambda == lambda {
+            cached
+        } else {
+            let trig = trig.filter(|t| t.tau == h).unwrap_or_else(|| tr.osc.trig(h));
+            let wc = tr.osc.work_coeffs(&trig, lambda);
+            if (h - self.grid_h).abs() <= GRID_SLACK * self.grid_h {
+                self.work_cache[slot] = wc;
+            }
+            wc
+        };
+        let (input, viscous) = tr.osc.work(tr, p0, &wc);
+        let delta = h - wc.h;
+        (input + delta * p1 * v1, viscous + delta * tr.osc.c * v1 * v1)
     }
 
     fn offset(&self) -> f64 {
@@ -325,20 +355,21 @@ impl Driver<'_> {
     }
 
     /// Move along the current phase's trajectory to `t1` (no event inside), accounting energy
-    /// and passing the sink the samples it asks for. `p0`: the forcing at the start.
+    /// and passing the sink the samples it asks for. `p0`, `p1`: the forcing at the start and at
+    /// `t1`; `trig`: the transcendentals of some τ if known (used when τ = t1 − t).
     #[inline]
     fn advance<S: Sink>(
         &mut self,
         tr: &Trajectory<'_>,
         (t1, u1, v1): (f64, f64, f64),
-        p0: f64,
+        (p0, p1): (f64, f64),
+        trig: Option<Trig>,
         sink: &mut S,
     ) {
         self.samples(tr, t1, sink);
         let h = t1 - self.t;
         if h > 0.0 && self.phase != Phase::Stick {
-            let wc = self.work_coeffs(h, &tr.forcing);
-            let (input, viscous) = self.osc().work(tr, p0, &wc);
+            let (input, viscous) = self.step_work(tr, h, (p0, p1), v1, trig);
             self.sums.input += input;
             self.sums.viscous += viscous;
             if let Phase::Slip(_) = self.phase {
@@ -379,7 +410,7 @@ impl Driver<'_> {
             };
             let p0 = carried.map_or_else(|| forcing.value(self.t), |c| c.p);
             let tau = tb - self.t;
-            let phi = self.free(tau);
+            let (phi, mut trig) = self.free(tau);
             let ((mut u1, mut v1), mut particular) = tr.at_with_particular(tb, &phi);
             self.work.rhs_evals += 1;
             // a velocity that dips through zero and back inside the step hides a slip end or a
@@ -391,7 +422,9 @@ impl Driver<'_> {
                 && let Some(tm) = self.velocity_dip(&tr, tb, (p0, forcing.value(tb)), (u1, v1))
             {
                 tb_here = tm;
-                ((u1, v1), particular) = tr.at_with_particular(tm, &self.osc().free(tm - self.t));
+                let tt = self.osc().trig(tm - self.t);
+                trig = Some(tt);
+                ((u1, v1), particular) = tr.at_with_particular(tm, &self.osc().free_from(&tt));
                 self.work.rhs_evals += 1;
             }
             let tb = tb_here;
@@ -406,16 +439,17 @@ impl Driver<'_> {
             match event {
                 None => {
                     let p1 = forcing.value(tb);
-                    self.advance(&tr, (tb, u1, v1), p0, sink);
+                    self.advance(&tr, (tb, u1, v1), (p0, p1), trig, sink);
                     self.work.steps += 1;
                     self.step_end = Some(StepEnd { t: tb, slot, f0, forcing, particular, p: p1 });
                     sink.record(&self.observe(p1));
                 }
                 Some(te) => {
-                    let (ue, ve) = tr.at(te);
+                    let tt = osc.trig(te - self.t);
+                    let (ue, ve) = tr.at_with(te, &osc.free_from(&tt));
                     self.work.rhs_evals += 1;
                     let pe = forcing.value(te);
-                    self.advance(&tr, (te, ue, ve), p0, sink);
+                    self.advance(&tr, (te, ue, ve), (p0, pe), Some(tt), sink);
                     sink.before_event(&self.observe(pe));
                     if self.switch(forcing) {
                         sink.slip_started(te);
@@ -741,6 +775,7 @@ fn run<L: ExactLoad, S: Sink>(
         work: Work::default(),
         cache: [(f64::NAN, [[0.0; 2]; 2]); 2],
         work_cache: [WorkCoeffs::NONE; 2],
+        grid_h: f64::NAN,
         step_end: None,
     };
     sink.slips_reported();
@@ -757,6 +792,7 @@ fn run<L: ExactLoad, S: Sink>(
         let n_sub = ((s1 - s0) / max_step).ceil().max(1.0);
         let h = (s1 - s0) / n_sub;
         let n_sub = n_sub as u64;
+        dr.grid_h = h;
         for j in 0..n_sub {
             let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
             dr.step(forcing, tb, sink)?;

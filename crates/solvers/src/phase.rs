@@ -72,8 +72,20 @@ impl Oscillator {
     /// Φ(τ): free motion (y, ẏ)(0) ↦ (y, ẏ)(τ).
     #[inline]
     pub(crate) fn free(&self, tau: f64) -> [[f64; 2]; 2] {
-        let e = (-self.sigma * tau).exp();
+        self.free_from(&self.trig(tau))
+    }
+
+    /// e^{−στ}, sin ω_d τ and cos ω_d τ: what Φ(τ) and the work factors of a step τ share.
+    #[inline]
+    pub(crate) fn trig(&self, tau: f64) -> Trig {
         let (s, c) = (self.wd * tau).sin_cos();
+        Trig { tau, e: (-self.sigma * tau).exp(), s, c }
+    }
+
+    /// Φ(τ) from the transcendentals of τ.
+    #[inline]
+    pub(crate) fn free_from(&self, t: &Trig) -> [[f64; 2]; 2] {
+        let (e, s, c) = (t.e, t.s, t.c);
         let sw = s / self.wd;
         [[e * (c + self.sigma * sw), e * sw], [-e * self.w2 * sw, e * (c - self.sigma * sw)]]
     }
@@ -131,16 +143,17 @@ impl Oscillator {
         (w3r + pu, self.w2 * self.w2 * r + pv)
     }
 
-    /// The factors [`Oscillator::work`] needs for steps of length `h` under a ramp
-    /// (`lambda = 0`) or a sine of frequency `lambda`.
-    pub(crate) fn work_coeffs(&self, h: f64, lambda: f64) -> WorkCoeffs {
+    /// The factors [`Oscillator::work`] needs for steps of length h = `t.tau` under a ramp
+    /// (`lambda = 0`) or a sine of frequency `lambda`, from the transcendentals of h (shared
+    /// with Φ(h), [`Oscillator::free_from`]).
+    pub(crate) fn work_coeffs(&self, t: &Trig, lambda: f64) -> WorkCoeffs {
+        let h = t.tau;
         let zh = Cx::new(-self.sigma * h, self.wd * h);
-        let e = (-self.sigma * h).exp();
-        let (s, c) = (self.wd * h).sin_cos();
+        let (e, s, c) = (t.e, t.s, t.c);
         let ez = Cx::new(e * c, e * s);
         let (z1, zpsi) = phi1_psi(zh, ez);
         let z2 = phi1_psi(zh.scale(2.0), ez.mul(ez)).0;
-        let r = phi1_psi(Cx::new(-2.0 * self.sigma * h, 0.0), Cx::new(e * e, 0.0)).0.re;
+        let r = phi1_real(-2.0 * self.sigma * h, e * e);
         let (mut l2, mut lp, mut lm) = (Cx::new(0.0, 0.0), Cx::new(0.0, 0.0), Cx::new(0.0, 0.0));
         if lambda != 0.0 {
             let (sl, cl) = (lambda * h).sin_cos();
@@ -207,6 +220,15 @@ impl Oscillator {
     pub(crate) fn accel(&self, p: f64, f0: f64, u: f64, v: f64) -> f64 {
         (p + f0 - self.c * v - self.k * u) * self.inv_m
     }
+}
+
+/// e^{−στ}, sin ω_d τ, cos ω_d τ of an oscillator for a time τ ([`Oscillator::trig`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Trig {
+    pub tau: f64,
+    e: f64,
+    s: f64,
+    c: f64,
 }
 
 /// A complex number, for the closed-form work integrals.
@@ -279,6 +301,23 @@ fn phi1_psi(x: Cx, ex: Cx) -> (Cx, Cx) {
     } else {
         let phi = Cx::new(ex.re - 1.0, ex.im).div(x);
         (phi, Cx::new(ex.re - phi.re, ex.im - phi.im).div(x))
+    }
+}
+
+/// φ₁(x) = (eˣ − 1)/x for real x, given eˣ: [`phi1_psi`]'s first value with the imaginary
+/// parts (all zero) left out, so the same numbers (the damping exponent −2σh is small, and the
+/// complex series cost four times the real one).
+#[inline]
+fn phi1_real(x: f64, ex: f64) -> f64 {
+    if x * x < 0.25 {
+        let mut p = 0.0;
+        for j in (0..SERIES).rev() {
+            p = p * x + SERIES_COEFFS[j].0;
+        }
+        p
+    } else {
+        // as Cx::div: (eˣ − 1) x̄ / |x|²
+        (ex - 1.0) * x * (1.0 / (x * x))
     }
 }
 
