@@ -136,3 +136,94 @@ table!(
         DISSIPATION_RATIO = "dissipation_ratio",
     }
 );
+
+table!(
+    /// `analysis/no_slip.parquet`: one row per record, γ², period.
+    no_slip, "no_slip.parquet", {
+        /// Record name.
+        RECORD = "record", /// Synthetic stand-in?
+        SYNTHETIC = "synthetic", /// γ².
+        GAMMA2 = "gamma2", /// Bare frame's period, s.
+        PERIOD_S = "period_s", /// Exact no-slip threshold τ* = γ²/(1+γ²)·PSA_s/g.
+        TAU_STAR = "tau_star", /// The stiffened frame's pseudo-acceleration, g.
+        PSA_STIFFENED_G = "psa_stiffened_g", /// Largest grid τ that slipped (nullable).
+        TAU_SLIPPED_MAX_GRID = "tau_slipped_max_grid", /// Smallest grid τ that did not (nullable).
+        TAU_STUCK_MIN_GRID = "tau_stuck_min_grid", /// τ* between the two?
+        CONSISTENT = "consistent",
+    }
+);
+
+table!(
+    /// `analysis/no_slip_boundary.parquet`: one row per γ², τ of the frequency response.
+    no_slip_boundary, "no_slip_boundary.parquet", {
+        /// γ².
+        GAMMA2 = "gamma2", /// τ.
+        TAU = "tau", /// β above which the elasto-plastic steady state never slips (nullable).
+        BETA_NO_SLIP_EXACT = "beta_no_slip_exact", /// The paper's rule 1 + 2γ².
+        BETA_RULE_PAPER = "beta_rule_paper", /// Smallest grid β above which no run slipped (nullable).
+        BETA_NO_SLIP_GRID = "beta_no_slip_grid", /// β of the largest normalised amplitude (nullable).
+        BETA_PEAK_GRID = "beta_peak_grid", /// √(1+γ²), the stiffened frame's resonance.
+        SQRT_1_PLUS_GAMMA2 = "sqrt_1_plus_gamma2",
+    }
+);
+
+table!(
+    /// `analysis/optimal_slip.parquet`: one row per record, model, γ², period.
+    optimal_slip, "optimal_slip.parquet", {
+        /// Record name.
+        RECORD = "record", /// Model.
+        MODEL = "model", /// γ².
+        GAMMA2 = "gamma2", /// Bare frame's period, s.
+        PERIOD_S = "period_s", /// τ of the smallest normalised peak.
+        TAU_OPT = "tau_opt", /// The normalised peak there.
+        NORMALIZED_AT_OPT = "normalized_at_opt", /// The no-slip threshold τ*.
+        TAU_STAR = "tau_star", /// τ_opt / τ*.
+        TAU_OPT_OVER_TAU_STAR = "tau_opt_over_tau_star", /// Lower end of the 5 % band.
+        TAU_BAND_LO = "tau_band_lo", /// Upper end of the 5 % band.
+        TAU_BAND_HI = "tau_band_hi", /// `continuous` or `grid`.
+        METHOD = "method",
+    }
+);
+
+table!(
+    /// `analysis/model_agreement.parquet`: one row per pair of damper_assembly and
+    /// elasto_plastic runs of the same case.
+    model_agreement, "model_agreement.parquet", {
+        /// `spectra` or `frequency_response`.
+        STUDY = "study", /// Record name (empty for the frequency response).
+        RECORD = "record", /// γ².
+        GAMMA2 = "gamma2", /// τ.
+        TAU = "tau", /// Period, s (null for the frequency response).
+        PERIOD_S = "period_s", /// β (null for the spectra).
+        BETA = "beta", /// Π_α, α times the run's velocity scale.
+        PI_ALPHA = "pi_alpha", /// damper_assembly / elasto_plastic − 1 of the peak or amplitude.
+        ASSEMBLY_OVER_ELASTO_PLASTIC_MINUS_1 = "assembly_over_elasto_plastic_minus_1",
+    }
+);
+
+table!(
+    /// `analysis/model_agreement_summary.parquet`: per study and decade of Π_α.
+    model_agreement_summary, "model_agreement_summary.parquet", {
+        /// `spectra` or `frequency_response`.
+        STUDY = "study", /// Decade's lower end.
+        PI_ALPHA_DECADE_LO = "pi_alpha_decade_lo", /// Decade's upper end.
+        PI_ALPHA_DECADE_HI = "pi_alpha_decade_hi", /// Pairs in the decade.
+        ROWS = "rows", /// Share within 1 %.
+        SHARE_WITHIN_1PCT = "share_within_1pct", /// Share within 5 %.
+        SHARE_WITHIN_5PCT = "share_within_5pct", /// Share within 10 %.
+        SHARE_WITHIN_10PCT = "share_within_10pct",
+    }
+);
+
+table!(
+    /// `analysis/claims.parquet`: one row per quantitative claim of the paper.
+    claims, "claims.parquet", {
+        /// Short identifier.
+        ID = "id", /// The paper's section.
+        SECTION = "section", /// The claim, as the paper makes it.
+        CLAIM = "claim", /// What the grid measures for it.
+        MEASURED = "measured", /// `holds`, `holds with a qualification` or `does not hold`.
+        VERDICT = "verdict", /// Where it fails (empty if nowhere).
+        FAILS_WHERE = "fails_where",
+    }
+);

@@ -3,7 +3,7 @@
 
 #![allow(dead_code, clippy::unwrap_used)]
 
-use report::data::{FailedCase, FrequencyResponse, Motions, Spectra, Validation};
+use report::data::{Analysis, AnalysisTables, FailedCase, FrequencyResponse, Motions, Spectra, Validation};
 use tables::{Column, Table};
 
 fn f(v: Vec<f64>) -> Column {
@@ -140,8 +140,8 @@ pub const SP_PERIODS: [f64; 6] = [0.05, 0.1, 0.25, 0.5, 1.0, 5.0];
 
 /// Spectra with one failed case: SYNTH2_NORTHR_ROCK, elasto_plastic, γ² = 1, τ = 0.1, T = 0.5 s.
 pub fn spectra() -> Spectra {
-    let (mut r, mut sy, mut m, mut i, mut g, mut t, mut p, mut n, mut sc) =
-        (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    let (mut r, mut sy, mut m, mut i, mut g, mut t, mut p, mut n, mut sc, mut dr) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     for (rec, syn) in SP_RECORDS {
         for model in ["damper_assembly", "elasto_plastic"] {
             for &gamma2 in &SP_GAMMA2 {
@@ -158,7 +158,9 @@ pub fn spectra() -> Spectra {
                         t.push(tau);
                         p.push(period);
                         n.push(0.6 + 0.3 * (period * 3.0).sin() + tau);
-                        sc.push(3);
+                        // slips below tau_star(record, gamma2, period) (see analysis())
+                        sc.push(if tau < tau_star(gamma2, period) { 3 } else { 0 });
+                        dr.push(0.5 * gamma2 / (1.0 + gamma2) * (1.0 - (-period).exp()));
                     }
                 }
             }
@@ -174,6 +176,7 @@ pub fn spectra() -> Spectra {
         .and_then(|x| x.with("period_s", f(p)))
         .and_then(|x| x.with("normalized", f(n)))
         .and_then(|x| x.with("slip_count", Column::I64(sc)))
+        .and_then(|x| x.with("dissipation_ratio", f(dr)))
         .unwrap();
     let failures = vec![FailedCase::new(
         77,
@@ -181,6 +184,156 @@ pub fn spectra() -> Spectra {
         "diverged",
     )];
     Spectra::from_tables(&table, failures).unwrap()
+}
+
+/// The synthetic tables' no-slip threshold: τ* = γ²/(1+γ²) · 0.2/T^0.5 (a made-up PSA).
+pub fn tau_star(gamma2: f64, period: f64) -> f64 {
+    gamma2 / (1.0 + gamma2) * 0.2 / period.sqrt()
+}
+
+/// Rows of model_agreement: spectra pairs then frequency-response pairs.
+pub const MA_SPECTRA: usize = 40;
+pub const MA_FREQUENCY: usize = 60;
+
+/// The claims of `analysis()`: one of each verdict.
+pub const CLAIMS: [(&str, &str, &str); 3] = [
+    ("tau_effect_beta", "holds", ""),
+    ("models_identical", "holds with a qualification", "Π_α < 10: 40 % of pairs beyond 5 %"),
+    ("gamma2_insensitive", "does not hold", "γ² = 1 → 2 changes the peak by 12 % at T < 0.3 s"),
+];
+
+/// The analysis tables matching `spectra()` (records, γ², periods) and `frequency()` (γ², τ):
+/// no-slip thresholds [`tau_star`] (consistent everywhere), boundaries (none for τ = 0.14),
+/// optima at half of τ*, model agreement pairs, and [`CLAIMS`].
+pub fn analysis() -> Analysis {
+    let (mut rec, mut syn, mut g, mut p, mut ts, mut psa, mut sl, mut st, mut c) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    for (r, s) in SP_RECORDS {
+        for &gamma2 in &SP_GAMMA2 {
+            for &period in &SP_PERIODS {
+                let star = tau_star(gamma2, period);
+                rec.push(r);
+                syn.push(s);
+                g.push(gamma2);
+                p.push(period);
+                ts.push(star);
+                psa.push(star * (1.0 + gamma2) / gamma2);
+                sl.push(SP_TAU.iter().copied().filter(|&t| t < star).reduce(f64::max));
+                st.push(SP_TAU.iter().copied().filter(|&t| t >= star).reduce(f64::min));
+                c.push(true);
+            }
+        }
+    }
+    let no_slip = Table::new()
+        .with("record", s(rec.clone()))
+        .and_then(|x| x.with("synthetic", Column::Bool(syn)))
+        .and_then(|x| x.with("gamma2", f(g.clone())))
+        .and_then(|x| x.with("period_s", f(p.clone())))
+        .and_then(|x| x.with("tau_star", f(ts.clone())))
+        .and_then(|x| x.with("psa_stiffened_g", f(psa)))
+        .and_then(|x| x.with("tau_slipped_max_grid", Column::OptF64(sl)))
+        .and_then(|x| x.with("tau_stuck_min_grid", Column::OptF64(st)))
+        .and_then(|x| x.with("consistent", Column::Bool(c)))
+        .unwrap();
+    let (mut bg, mut bt, mut ex) = (vec![], vec![], vec![]);
+    for &gamma2 in &FR_GAMMA2 {
+        for &tau in &FR_TAU {
+            bg.push(gamma2);
+            bt.push(tau);
+            ex.push((tau < 0.14).then(|| (1.0 + gamma2).sqrt() * (1.0 + 0.1 / tau)));
+        }
+    }
+    let n = bg.len();
+    let boundary = Table::new()
+        .with("gamma2", f(bg.clone()))
+        .and_then(|x| x.with("tau", f(bt)))
+        .and_then(|x| x.with("beta_no_slip_exact", Column::OptF64(ex)))
+        .and_then(|x| x.with("beta_rule_paper", f(bg.iter().map(|g| 1.0 + 2.0 * g).collect())))
+        .and_then(|x| x.with("beta_no_slip_grid", Column::OptF64(vec![None; n])))
+        .and_then(|x| x.with("beta_peak_grid", Column::OptF64(vec![Some(1.2); n])))
+        .and_then(|x| x.with("sqrt_1_plus_gamma2", f(bg.iter().map(|g| (1.0 + g).sqrt()).collect())))
+        .unwrap();
+    let k = ts.len();
+    let mut models = vec!["elasto_plastic"; k];
+    models.extend(vec!["damper_assembly"; k]);
+    let mut methods = vec!["continuous"; k];
+    methods.extend(vec!["grid"; k]);
+    let twice = |v: &[f64]| v.iter().chain(v).copied().collect::<Vec<f64>>();
+    let opt: Vec<f64> = ts.iter().map(|t| 0.5 * t).collect();
+    let optimal = Table::new()
+        .with("record", s(rec.iter().chain(&rec).copied().collect()))
+        .and_then(|x| x.with("model", s(models)))
+        .and_then(|x| x.with("gamma2", f(twice(&g))))
+        .and_then(|x| x.with("period_s", f(twice(&p))))
+        .and_then(|x| x.with("tau_opt", f(twice(&opt))))
+        .and_then(|x| x.with("normalized_at_opt", f(vec![0.6; 2 * k])))
+        .and_then(|x| x.with("tau_star", f(twice(&ts))))
+        .and_then(|x| x.with("tau_opt_over_tau_star", f(vec![0.5; 2 * k])))
+        .and_then(|x| x.with("tau_band_lo", f(twice(&opt).iter().map(|t| 0.7 * t).collect())))
+        .and_then(|x| x.with("tau_band_hi", f(twice(&opt).iter().map(|t| 1.5 * t).collect())))
+        .and_then(|x| x.with("method", s(methods)))
+        .unwrap();
+    let m = MA_SPECTRA + MA_FREQUENCY;
+    let study: Vec<&str> =
+        (0..m).map(|i| if i < MA_SPECTRA { "spectra" } else { "frequency_response" }).collect();
+    let pi: Vec<f64> = (0..m).map(|i| 0.5 * 1.2f64.powi(i as i32 % 50)).collect();
+    // 1/Π_α: large at small Π_α; one pair far off (drawn on the edge)
+    let ratio: Vec<f64> = (0..m)
+        .map(|i| if i == 3 { 0.8 } else { 0.3 / pi[i] * if i % 2 == 0 { 1.0 } else { -1.0 } })
+        .collect();
+    let agreement = Table::new()
+        .with("study", s(study))
+        .and_then(|x| {
+            x.with("record", s((0..m).map(|i| if i < MA_SPECTRA { SP_RECORDS[0].0 } else { "" }).collect()))
+        })
+        .and_then(|x| x.with("gamma2", f(vec![1.0; m])))
+        .and_then(|x| x.with("tau", f(vec![0.1; m])))
+        .and_then(|x| {
+            x.with("period_s", Column::OptF64((0..m).map(|i| (i < MA_SPECTRA).then_some(1.0)).collect()))
+        })
+        .and_then(|x| {
+            x.with("beta", Column::OptF64((0..m).map(|i| (i >= MA_SPECTRA).then_some(1.0)).collect()))
+        })
+        .and_then(|x| x.with("pi_alpha", f(pi)))
+        .and_then(|x| x.with("assembly_over_elasto_plastic_minus_1", f(ratio)))
+        .unwrap();
+    let summary = Table::new()
+        .with("study", s(vec!["spectra", "frequency_response"]))
+        .and_then(|x| x.with("pi_alpha_decade_lo", f(vec![1.0, 10.0])))
+        .and_then(|x| x.with("pi_alpha_decade_hi", f(vec![10.0, 100.0])))
+        .and_then(|x| x.with("rows", Column::I64(vec![20, 30])))
+        .and_then(|x| x.with("share_within_1pct", f(vec![0.5, 0.9])))
+        .and_then(|x| x.with("share_within_5pct", f(vec![0.8, 1.0])))
+        .and_then(|x| x.with("share_within_10pct", f(vec![0.9, 1.0])))
+        .unwrap();
+    let claims = Table::new()
+        .with("id", s(CLAIMS.iter().map(|c| c.0).collect()))
+        .and_then(|x| {
+            x.with("section", s(vec!["Frequency response", "Response spectra", "Response spectra"]))
+        })
+        .and_then(|x| {
+            x.with(
+                "claim",
+                s(vec![
+                    "τ has no effect for β > 1 + 2γ²",
+                    "both models almost identical",
+                    "γ² > 2 & <insignificant>",
+                ]),
+            )
+        })
+        .and_then(|x| x.with("measured", s(vec!["96 % of rows", "70 % within 5 %", "30 % within 5 %"])))
+        .and_then(|x| x.with("verdict", s(CLAIMS.iter().map(|c| c.1).collect())))
+        .and_then(|x| x.with("fails_where", s(CLAIMS.iter().map(|c| c.2).collect())))
+        .unwrap();
+    Analysis::from_tables(&AnalysisTables {
+        no_slip: &no_slip,
+        boundary: &boundary,
+        optimal: &optimal,
+        agreement: &agreement,
+        agreement_summary: &summary,
+        claims: &claims,
+    })
+    .unwrap()
 }
 
 /// Two records: a real one of 3000 samples and a synthetic one of 8000 (thinned when drawn).
@@ -272,7 +425,46 @@ pub fn rings(panel: roxmltree::Node<'_, '_>) -> usize {
 
 /// Failed-case markers (filled triangles) of a panel, outside its legend.
 pub fn triangles(panel: roxmltree::Node<'_, '_>) -> usize {
-    panel.descendants().filter(|n| n.has_tag_name("polygon") && !in_legend(*n)).count()
+    panel
+        .descendants()
+        .filter(|n| n.has_tag_name("polygon") && n.attribute("class") != Some("band") && !in_legend(*n))
+        .count()
+}
+
+/// Elements of a class in a panel, outside its legend.
+pub fn of_class<'a>(panel: roxmltree::Node<'a, 'a>, class: &str) -> Vec<roxmltree::Node<'a, 'a>> {
+    panel.descendants().filter(|n| n.attribute("class") == Some(class) && !in_legend(*n)).collect()
+}
+
+/// Marker paths of a panel (`<path class="points">`) with their colour and point count.
+pub fn marker_sets(panel: roxmltree::Node<'_, '_>) -> Vec<(String, usize)> {
+    of_class(panel, "points")
+        .into_iter()
+        .map(|n| {
+            (
+                n.attribute("stroke").unwrap_or("").to_string(),
+                n.attribute("data-points").unwrap().parse().unwrap(),
+            )
+        })
+        .collect()
+}
+
+/// x of the vertical guides of a panel, px.
+pub fn vertical_guides(panel: roxmltree::Node<'_, '_>) -> Vec<f64> {
+    of_class(panel, "guide")
+        .into_iter()
+        .filter(|n| n.attribute("x1") == n.attribute("x2"))
+        .map(|n| n.attribute("x1").unwrap().parse().unwrap())
+        .collect()
+}
+
+/// y of the horizontal guides of a panel, px.
+pub fn horizontal_guides(panel: roxmltree::Node<'_, '_>) -> Vec<f64> {
+    of_class(panel, "guide")
+        .into_iter()
+        .filter(|n| n.attribute("y1") == n.attribute("y2"))
+        .map(|n| n.attribute("y1").unwrap().parse().unwrap())
+        .collect()
 }
 
 /// Dashed reference lines of a panel.

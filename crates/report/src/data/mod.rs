@@ -2,7 +2,14 @@
 //!
 //! Each type has `from_tables` (for tables already in memory, as the tests build them) and
 //! `read` (the stage directory's Parquet files, reading only the columns used). Column names and
-//! units are those of `results/README.md`.
+//! units are those of `results/README.md`. The `analysis` stage's tables are in [`analysis`].
+
+mod analysis;
+
+pub use analysis::{
+    Agreement, AgreementDecade, Analysis, AnalysisTables, BoundaryRow, ClaimRow, NoSlipRow, OptimumRow,
+    Verdict,
+};
 
 use crate::ReportError;
 use crate::schema::{self, response as R, spectra as S};
@@ -420,6 +427,8 @@ pub struct SpectraRow {
     pub normalized: f64,
     /// Slip events.
     pub slip_count: i64,
+    /// Slider dissipation over the record's input work, E_D/E_I.
+    pub dissipation_ratio: f64,
 }
 
 /// Stage `spectra`'s output.
@@ -433,7 +442,7 @@ pub struct Spectra {
 
 impl Spectra {
     /// Columns read from `spectra.parquet`.
-    pub const COLUMNS: [&str; 9] = [
+    pub const COLUMNS: [&str; 10] = [
         S::RECORD,
         S::SYNTHETIC,
         S::MODEL,
@@ -443,6 +452,7 @@ impl Spectra {
         S::PERIOD_S,
         S::NORMALIZED,
         S::SLIP_COUNT,
+        S::DISSIPATION_RATIO,
     ];
 
     /// From `spectra.parquet` and the failures.
@@ -459,7 +469,7 @@ impl Spectra {
             t.f64s(schema::spectra::PERIOD_S)?,
             t.f64s(schema::spectra::NORMALIZED)?,
         );
-        let sc = t.i64s(schema::spectra::SLIP_COUNT)?;
+        let (sc, dr) = (t.i64s(schema::spectra::SLIP_COUNT)?, t.f64s(schema::spectra::DISSIPATION_RATIO)?);
         let rows = (0..t.rows())
             .map(|k| SpectraRow {
                 record: r[k].clone(),
@@ -471,6 +481,7 @@ impl Spectra {
                 period_s: p[k],
                 normalized: n[k],
                 slip_count: sc[k],
+                dissipation_ratio: dr[k],
             })
             .collect();
         Ok(Self { rows, failures })
