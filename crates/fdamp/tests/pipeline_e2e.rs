@@ -161,8 +161,23 @@ fn the_study_runs_and_reruns_only_what_changed() {
     for st in ["validation", "frequency_response", "spectra"] {
         assert_eq!(table(&s, st, "failures.parquet").names(), &["case_index", "case", "error"]);
     }
-    for fig in ["fig03_validation_histories.svg", "fig05_freq_response_tau.svg", "report.html"] {
+    for fig in [
+        "fig01_friction_law.svg",
+        "fig03_validation_histories.svg",
+        "fig05_freq_response_tau.svg",
+        "analysis_no_slip_threshold.svg",
+        "analysis_optimal_slip.svg",
+        "analysis_model_agreement.svg",
+        "analysis_dissipation_ratio.svg",
+        "report.html",
+    ] {
         assert!(s.results.join("report").join(fig).is_file(), "report/{fig} missing");
+    }
+    // the page opens with every claim of the analysis stage
+    let html = std::fs::read_to_string(s.results.join("report/report.html")).expect("read");
+    assert!(html.contains("What the paper found, checked"));
+    for id in table(&s, "analysis", "claims.parquet").strs("id").expect("col") {
+        assert!(html.contains(&format!("<tr id=\"claim-{id}\">")), "claim {id} missing from report.html");
     }
 
     // --- incrementality
@@ -171,7 +186,8 @@ fn the_study_runs_and_reruns_only_what_changed() {
     std::fs::write(&s.config, format!("# an edited comment\n{text}")).expect("write");
     assert!(reproduce(&s).is_empty(), "comments are not parameters");
     std::fs::write(&s.config, text.replace("tau = [0.04, 3.0]", "tau = [0.05, 3.0]")).expect("write");
-    // status says what reproduce will do: spectra runs for its own reason, report waits on it
+    // status says what reproduce will do: spectra runs for its own reason, analysis because it
+    // reads [spectra] too, report waits on both
     let plan = pipeline::load_plan(&s.config).expect("config");
     let code = pipeline::CodeSource::from_tree(&root()).expect("source tree");
     let pending = pipeline::status::pending(&plan, &s.results, &Stage::ALL, &code).expect("status");
@@ -186,7 +202,7 @@ fn the_study_runs_and_reruns_only_what_changed() {
         matches!(&pending[4].1, Pending::Dirty(Dirty::ParamsChanged(_))),
         "analysis reads [spectra]: {shown:?}"
     );
-    assert_eq!(pending[5].1, Pending::WaitsOn(vec![Stage::Spectra]), "report: {shown:?}");
+    assert_eq!(pending[5].1, Pending::WaitsOn(vec![Stage::Spectra, Stage::Analysis]), "report: {shown:?}");
     assert!(shown[5].contains("waits on spectra"), "{shown:?}");
     assert_eq!(reproduce(&s), vec![Stage::Spectra, Stage::Analysis, Stage::Report], "a [spectra] value");
     write_record(&s.base.join("gm/B.AT2"), 3, 0.2);

@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 /// A pipeline stage. Data flows one way:
 /// motions → spectra; validation and frequency_response from the config alone; motions,
-/// frequency_response and spectra → analysis; all but analysis → report.
+/// frequency_response and spectra → analysis; every other stage → report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Stage {
     /// Read, check and scale the ground-motion records.
@@ -51,7 +51,13 @@ impl Stage {
             Stage::Motions | Stage::Validation | Stage::FrequencyResponse => &[],
             Stage::Spectra => &[Stage::Motions],
             Stage::Analysis => &[Stage::Motions, Stage::FrequencyResponse, Stage::Spectra],
-            Stage::Report => &[Stage::Motions, Stage::Validation, Stage::FrequencyResponse, Stage::Spectra],
+            Stage::Report => &[
+                Stage::Motions,
+                Stage::Validation,
+                Stage::FrequencyResponse,
+                Stage::Spectra,
+                Stage::Analysis,
+            ],
         }
     }
 

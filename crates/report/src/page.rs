@@ -1,9 +1,11 @@
 //! `report.html`: one self-contained page (inline CSS, inline SVG; no script, font, stylesheet
 //! or image is fetched, so it opens offline as a single file) with every figure and its
-//! caption, the run's provenance, a table of headline numbers and the stages' notes.
+//! caption, the run's provenance, a table of headline numbers and the stages' notes. It opens
+//! with the paper's claims as the `analysis` stage checked them (`claims.parquet`), each with
+//! its verdict.
 
 use crate::ReportError;
-use crate::data::{FrequencyResponse, Motions, Spectra, Validation, distinct, same};
+use crate::data::{Analysis, FrequencyResponse, Motions, Spectra, Validation, Verdict, distinct, same};
 use crate::figures::{Figure, esc};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -59,6 +61,8 @@ pub struct PageInput<'a> {
     pub frequency: &'a FrequencyResponse,
     /// Stage `spectra`.
     pub spectra: &'a Spectra,
+    /// Stage `analysis`.
+    pub analysis: &'a Analysis,
     /// The figures, in order.
     pub figures: &'a [Figure],
     /// The report's own notes (slices without rows, …).
@@ -208,6 +212,9 @@ figure { margin: 2em 0; border-top: 1px solid #ddd; padding-top: 1em; }
 figure svg { max-width: 100%; height: auto; display: block; margin: 0 auto; }
 figcaption { margin-top: .6em; font-size: .95em; }
 nav ol { columns: 2; }
+table.claims td { max-width: 38em; } table.claims td.verdict { font-weight: bold; white-space: nowrap; }
+td.holds { background: #e3f4e1; color: #14591b; } td.qualified { background: #fff3d6; color: #7a4d00; }
+td.fails { background: #fde8e8; color: #8a0000; }
 pre { background: #f7f7f7; padding: .8em; overflow-x: auto; font-size: .85em; }
 ";
 
@@ -230,11 +237,12 @@ pub fn render(p: &PageInput<'_>) -> String {
     if synthetic {
         h.push_str(
             "<p class=\"synthetic\">SYNTHETIC ground motions: the listed PEER records were not found, so \
-             Fig. 7 and the spectra (Figs 8 onwards) are computed from synthetic stand-in records, not the \
-             paper's.</p>\n",
+             Fig. 7, the spectra (Figs 8 onwards), the analysis figures and the spectra claims are computed \
+             from synthetic stand-in records, not the paper's.</p>\n",
         );
     }
-    h.push_str("<nav><h2>Contents</h2><ol>\n<li><a href=\"#provenance\">Provenance</a></li>\n<li><a href=\"#headlines\">Headline numbers</a></li>\n");
+    claims(&mut h, p.analysis, synthetic);
+    h.push_str("<nav><h2>Contents</h2><ol>\n<li><a href=\"#claims\">What the paper found, checked</a></li>\n<li><a href=\"#provenance\">Provenance</a></li>\n<li><a href=\"#headlines\">Headline numbers</a></li>\n");
     for f in p.figures {
         let _ = writeln!(h, "<li><a href=\"#{}\">{}</a></li>", figure_id(f), esc(&f.title));
     }
@@ -281,6 +289,58 @@ pub fn render(p: &PageInput<'_>) -> String {
     );
     h.push_str("</body>\n</html>\n");
     h
+}
+
+/// CSS class and text of a verdict cell.
+fn verdict_cell(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Holds => "holds",
+        Verdict::Qualified => "qualified",
+        Verdict::DoesNotHold => "fails",
+        Verdict::Other => "other",
+    }
+}
+
+/// The first section: every claim of `claims.parquet` with what was measured and its verdict.
+fn claims(h: &mut String, a: &Analysis, synthetic: bool) {
+    let count = |v: Verdict| a.claims.iter().filter(|c| c.verdict() == v).count();
+    let _ = write!(
+        h,
+        "<h2 id=\"claims\">What the paper found, checked</h2>\n<p>Each quantitative claim of the paper, what the \
+         full grids measure for it and a verdict (analysis/claims.parquet). A claim made for all cases <b>holds</b> \
+         when at least 95 % of the cases it covers behave as stated, <b>holds with a qualification</b> from 50 %, \
+         and <b>does not hold</b> below. Of {} claims: {} hold, {} hold with a qualification, {} do not hold.{}</p>\n",
+        a.claims.len(),
+        count(Verdict::Holds),
+        count(Verdict::Qualified),
+        count(Verdict::DoesNotHold),
+        if synthetic {
+            " <b>The spectra claims are measured on SYNTHETIC records, not the paper's.</b>"
+        } else {
+            ""
+        }
+    );
+    h.push_str(
+        "<table class=\"claims\">\n<tr><th>claim</th><th>section</th><th>measured</th><th>verdict</th>\
+         <th>where it fails</th></tr>\n",
+    );
+    for c in &a.claims {
+        let _ = writeln!(
+            h,
+            "<tr id=\"claim-{}\"><td>{}</td><td>{}</td><td>{}</td><td class=\"verdict {}\">{}</td><td>{}</td></tr>",
+            esc(&c.id),
+            esc(&c.claim),
+            esc(&c.section),
+            esc(&c.measured),
+            verdict_cell(c.verdict()),
+            esc(&c.verdict),
+            if c.fails_where.trim().is_empty() { "—".to_string() } else { esc(&c.fails_where) }
+        );
+    }
+    if a.claims.is_empty() {
+        h.push_str("<tr><td colspan=\"5\">analysis/claims.parquet has no rows</td></tr>\n");
+    }
+    h.push_str("</table>\n");
 }
 
 fn provenance(h: &mut String, p: &PageInput<'_>) {

@@ -1,6 +1,7 @@
 //! Every figure drawn from small in-memory tables and read back as XML: panel and curve
-//! counts, legends, axis titles, the reference line at normalised = 1, the markers of
-//! unconverged and failed points, synthetic labels, text sizes and file sizes.
+//! counts, legends, axis titles, the reference line at normalised = 1, the β guides, the
+//! markers of unconverged and failed points and of the grid's runs, bands, synthetic labels,
+//! text sizes and file sizes.
 
 #![allow(clippy::unwrap_used)]
 
@@ -116,7 +117,7 @@ fn fig04_has_a_hysteresis_and_a_force_velocity_panel_per_model() {
 fn fig05_has_one_curve_per_tau_a_reference_line_and_the_markers() {
     let dir = tempfile::tempdir().unwrap();
     let fr = frequency();
-    let fig = figures::freq_response_tau(&fr, 1.0, "A = 1 N", dir.path()).unwrap();
+    let fig = figures::freq_response_tau(&fr, &analysis().boundary, 1.0, "A = 1 N", dir.path()).unwrap();
     assert_eq!(fig.file, "fig05_freq_response_tau.svg");
     common_checks(&fig, dir.path());
     let doc = parse(&fig);
@@ -164,7 +165,7 @@ fn fig05_has_one_curve_per_tau_a_reference_line_and_the_markers() {
 #[test]
 fn fig05_reference_line_sits_at_normalised_one() {
     let dir = tempfile::tempdir().unwrap();
-    let fig = figures::freq_response_tau(&frequency(), 0.5, "", dir.path()).unwrap();
+    let fig = figures::freq_response_tau(&frequency(), &analysis().boundary, 0.5, "", dir.path()).unwrap();
     let doc = parse(&fig);
     let p = panels(&doc)[0];
     let y_ref: f64 = references(p)[0].attribute("y1").unwrap().parse().unwrap();
@@ -184,7 +185,7 @@ fn fig05_reference_line_sits_at_normalised_one() {
 #[test]
 fn fig05_for_a_gamma2_outside_the_grid_says_so() {
     let dir = tempfile::tempdir().unwrap();
-    let fig = figures::freq_response_tau(&frequency(), 3.0, "", dir.path()).unwrap();
+    let fig = figures::freq_response_tau(&frequency(), &analysis().boundary, 3.0, "", dir.path()).unwrap();
     let doc = parse(&fig);
     assert!(panels(&doc).iter().all(|p| curves(*p).is_empty()));
     assert_eq!(doc.descendants().filter(|n| n.attribute("class") == Some("message")).count(), 2);
@@ -196,7 +197,7 @@ fn fig06_compares_the_models_on_a_gamma2_by_tau_grid() {
     let dir = tempfile::tempdir().unwrap();
     let fr = frequency();
     let (g2, tau) = ([0.5, 1.0, 2.0], [0.04, 0.1]);
-    let fig = figures::freq_response_models(&fr, &g2, &tau, "", dir.path()).unwrap();
+    let fig = figures::freq_response_models(&fr, &analysis().boundary, &g2, &tau, "", dir.path()).unwrap();
     assert_eq!(fig.file, "fig06_freq_response_models.svg");
     common_checks(&fig, dir.path());
     let doc = parse(&fig);
@@ -285,4 +286,175 @@ fn spectra_file_names_number_from_eight_and_print_gamma2_shortest() {
     assert_eq!(figures::spectra_file_name(2, 1.0), "fig10_spectra_gamma2_1.svg");
     assert_eq!(figures::spectra_file_name(3, 2.0), "fig11_spectra_gamma2_2.svg");
     assert_eq!(figures::spectra_file_name(4, 0.75), "fig12_spectra_gamma2_0.75.svg");
+}
+
+/// Texts of the x ticks of a panel with their x (px): plotters writes them centred.
+fn x_ticks(p: roxmltree::Node<'_, '_>) -> Vec<(String, f64)> {
+    p.descendants()
+        .filter(|n| {
+            n.has_tag_name("text")
+                && n.attribute("text-anchor") == Some("middle")
+                && n.attribute("class").is_none()
+        })
+        .filter_map(|n| Some((n.text()?.trim().to_string(), n.attribute("x")?.parse().ok()?)))
+        .collect()
+}
+
+#[test]
+fn fig05_and_fig06_mark_the_beta_boundaries() {
+    let dir = tempfile::tempdir().unwrap();
+    let (fr, an) = (frequency(), analysis());
+    let fig = figures::freq_response_tau(&fr, &an.boundary, 1.0, "", dir.path()).unwrap();
+    let doc = parse(&fig);
+    for p in panels(&doc) {
+        // β = 1, √2, 3 and one exact boundary per τ that has one (τ = 0.14 never slips)
+        let v = vertical_guides(p);
+        assert_eq!(v.len(), 3 + FR_TAU.len() - 1, "{v:?}");
+        let labels = legend_labels(p);
+        for l in ["β = 1", "β = √(1+γ²)", "β = 1 + 2γ² (paper's rule)", "exact no-slip β (τ's colour)"]
+        {
+            assert!(labels.iter().any(|x| x == l), "{labels:?}");
+        }
+        // the β = 1 guide sits on the tick labelled 1
+        let one = x_ticks(p).into_iter().find(|(t, _)| t == "1").expect("tick 1").1;
+        assert!(v.iter().any(|x| (x - one).abs() <= 1.5), "{v:?} vs tick 1 at {one}");
+    }
+    assert!(fig.caption.contains("τ = 0.14: none") && fig.caption.contains("beta_no_slip_exact"));
+    let fig =
+        figures::freq_response_models(&fr, &an.boundary, &[0.5, 1.0], &[0.04, 0.14], "", dir.path()).unwrap();
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    for (i, p) in panels(&doc).into_iter().enumerate() {
+        assert_eq!(vertical_guides(p).len(), if i % 2 == 0 { 4 } else { 3 }, "panel {i}");
+    }
+}
+
+#[test]
+fn fig01_draws_the_regularised_law_beside_sgn() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig = figures::friction_law(&[10.0, 100.0, 1000.0, 100.0], 100.0, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "fig01_friction_law.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 1);
+    assert_eq!(curves(ps[0]).len(), 4, "sgn and three α (100 once)");
+    let labels = legend_labels(ps[0]);
+    assert!(labels[0].starts_with("sgn(v)"));
+    assert!(labels.iter().any(|l| l.contains("α = 100 s/m (this study)")), "{labels:?}");
+    assert!(texts(ps[0]).iter().any(|t| t == "relative velocity v (m/s)"));
+    assert!(fig.svg.len() < 60_000, "{} bytes", fig.svg.len());
+}
+
+#[test]
+fn the_no_slip_figure_has_a_panel_per_record_and_gamma2_with_the_grid_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let (an, sp) = (analysis(), spectra());
+    let fig = figures::no_slip_threshold(&an, &sp, &SP_GAMMA2, "PGA 0.36 g", dir.path()).unwrap();
+    assert_eq!(fig.file, "analysis_no_slip_threshold.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), SP_RECORDS.len() * SP_GAMMA2.len());
+    let mut markers = 0;
+    for (i, p) in ps.iter().enumerate() {
+        let (rec, syn) = SP_RECORDS[i / SP_GAMMA2.len()];
+        let title = panel_title(*p);
+        assert!(title.contains(rec) && title.starts_with("SYNTHETIC") == syn, "{title}");
+        assert_eq!(curves(*p).len(), 1, "the τ* line");
+        let sets = marker_sets(*p);
+        assert_eq!(sets.len(), 2, "slipped and stuck runs: {sets:?}");
+        markers += sets.iter().map(|s| s.1).sum::<usize>();
+        let labels = legend_labels(*p);
+        assert_eq!(labels, ["slipped", "stuck", "τ* (exact)"]);
+    }
+    // every elasto_plastic run is a marker (none share a pixel here), the failed case has none
+    let ep = sp.rows.iter().filter(|r| r.model == "elasto_plastic").count();
+    assert_eq!(markers, ep);
+    let title = doc.descendants().find(|n| n.attribute("class") == Some("figure-title")).unwrap();
+    assert!(title.text().unwrap().contains("SYNTHETIC"));
+    assert!(fig.caption.contains("no_slip.parquet") && fig.caption.contains("slip_count"));
+    assert!(fig.caption.contains("consistent"));
+    assert!(fig.svg.len() < 250_000, "{} bytes", fig.svg.len());
+}
+
+#[test]
+fn the_optimum_figure_shades_the_band_and_draws_the_ratio() {
+    let dir = tempfile::tempdir().unwrap();
+    let an = analysis();
+    let fig = figures::optimal_slip(&an, &SP_GAMMA2, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "analysis_optimal_slip.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2 * SP_RECORDS.len());
+    for (i, p) in ps.iter().enumerate() {
+        assert_eq!(curves(*p).len(), SP_GAMMA2.len(), "panel {i}: a curve per γ²");
+        let bands = of_class(*p, "band");
+        if i % 2 == 0 {
+            assert!(panel_title(*p).ends_with(": τ_opt"));
+            assert_eq!(bands.len(), SP_GAMMA2.len(), "a band per γ²");
+            assert!(legend_labels(*p).iter().any(|l| l == "5 % band (shaded)"));
+        } else {
+            assert!(panel_title(*p).ends_with("τ_opt / τ*"));
+            assert!(bands.is_empty());
+            assert_eq!(references(*p).len(), 1, "τ_opt = τ*");
+        }
+        assert_eq!(panel_title(*p).starts_with("SYNTHETIC"), SP_RECORDS[i / 2].1);
+    }
+    assert!(fig.caption.contains("continuous") && fig.caption.contains("tau_band_lo"));
+}
+
+#[test]
+fn the_agreement_figure_has_two_series_and_tolerance_guides() {
+    let dir = tempfile::tempdir().unwrap();
+    let an = analysis();
+    let fig = figures::model_agreement(&an, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "analysis_model_agreement.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2);
+    for (i, p) in ps.iter().enumerate() {
+        let sets = marker_sets(*p);
+        assert_eq!(sets.len(), 2, "{sets:?}");
+        // the log panel: 1 % and 5 %; the signed one: ±1 %, ±5 %
+        assert_eq!(horizontal_guides(*p).len(), 2 + 2 * i, "panel {i}");
+        let labels = legend_labels(*p);
+        assert!(labels.contains(&format!("spectra ({MA_SPECTRA} pairs)")), "{labels:?}");
+        assert!(labels.contains(&format!("frequency_response ({MA_FREQUENCY} pairs)")), "{labels:?}");
+        assert!(labels.contains(&"±1 %".to_string()) && labels.contains(&"±5 %".to_string()));
+        assert!(texts(*p).iter().any(|t| t == "Π_α = α × velocity scale (−)"));
+    }
+    let off = an.agreement.iter().filter(|r| r.ratio_minus_1.abs() > 0.25).count();
+    assert!(
+        off > 1 && fig.caption.contains(&format!("({off} pairs beyond it drawn on the edge)")),
+        "{}",
+        fig.caption
+    );
+    assert!(fig.caption.contains("spectra Π_α 1–10: 50 % within 1 %"), "{}", fig.caption);
+}
+
+#[test]
+fn the_dissipation_figure_has_a_panel_per_record_and_a_curve_per_gamma2() {
+    let dir = tempfile::tempdir().unwrap();
+    let sp = spectra();
+    assert_eq!(figures::median_tau(&sp), Some(0.1), "upper middle of [0.02, 0.1]");
+    let fig = figures::dissipation_ratio(&sp, None, "", dir.path()).unwrap();
+    assert_eq!(fig.file, "analysis_dissipation_ratio.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), SP_RECORDS.len());
+    for (i, p) in ps.iter().enumerate() {
+        let title = panel_title(*p);
+        assert!(title.ends_with(SP_RECORDS[i].0) && title.starts_with("SYNTHETIC") == SP_RECORDS[i].1);
+        assert_eq!(legend_labels(*p).len(), SP_GAMMA2.len());
+        assert!(texts(*p).iter().any(|t| t == "E_D / E_I (−)"));
+    }
+    let title = doc.descendants().find(|n| n.attribute("class") == Some("figure-title")).unwrap();
+    assert!(title.text().unwrap().contains("elasto_plastic, τ = 0.1"));
+    assert!(fig.caption.contains("median of the grid's τ") && fig.caption.contains("dissipation_ratio"));
+    let fig = figures::dissipation_ratio(&sp, Some(0.02), "", dir.path()).unwrap();
+    assert!(fig.caption.contains("τ = 0.02 (as configured"), "{}", fig.caption);
 }

@@ -13,16 +13,22 @@ fn all_figures(dir: &std::path::Path) -> Vec<Figure> {
     let v = validation(&VALIDATION_MODELS, &[]);
     let fr = frequency();
     let sp = spectra();
+    let an = analysis();
     let mut figs = vec![
         figures::validation_histories(&v, "setup", dir).unwrap(),
         figures::hysteresis(&v, "setup", dir).unwrap(),
-        figures::freq_response_tau(&fr, 1.0, "setup", dir).unwrap(),
-        figures::freq_response_models(&fr, &[0.5, 1.0], &[0.04, 0.1], "setup", dir).unwrap(),
+        figures::friction_law(&[10.0, 100.0], 100.0, "", dir).unwrap(),
+        figures::freq_response_tau(&fr, &an.boundary, 1.0, "setup", dir).unwrap(),
+        figures::freq_response_models(&fr, &an.boundary, &[0.5, 1.0], &[0.04, 0.1], "setup", dir).unwrap(),
         figures::ground_motions(&motions(), "setup", dir).unwrap(),
     ];
     for (i, g) in SP_GAMMA2.iter().enumerate() {
         figs.push(figures::spectra(&sp, i, *g, "setup", dir).unwrap());
     }
+    figs.push(figures::no_slip_threshold(&an, &sp, &SP_GAMMA2, "setup", dir).unwrap());
+    figs.push(figures::optimal_slip(&an, &SP_GAMMA2, "setup", dir).unwrap());
+    figs.push(figures::model_agreement(&an, "setup", dir).unwrap());
+    figs.push(figures::dissipation_ratio(&sp, None, "setup", dir).unwrap());
     figs
 }
 
@@ -54,7 +60,8 @@ fn page_html(dir: &std::path::Path) -> (String, Vec<Figure>) {
             ..StageInfo::default()
         },
     ];
-    let (m, v, fr, sp) = (motions(), validation(&VALIDATION_MODELS, &[]), frequency(), spectra());
+    let (m, v, fr, sp, an) =
+        (motions(), validation(&VALIDATION_MODELS, &[]), frequency(), spectra(), analysis());
     let input = PageInput {
         provenance: &prov,
         stages: &stages,
@@ -62,6 +69,7 @@ fn page_html(dir: &std::path::Path) -> (String, Vec<Figure>) {
         validation: &v,
         frequency: &fr,
         spectra: &sp,
+        analysis: &an,
         figures: &figs,
         notes: &["Fig. 5: a note of the report".to_string()],
         params_json: "{\n  \"report\": {}\n}",
@@ -84,7 +92,10 @@ fn the_page_holds_every_figure_inline_with_its_caption() {
         assert!(html.contains(title), "{id}: figure title line missing");
         assert!(html.contains(&format!("[{}]", f.file)));
         let caption_start: String = f.caption.chars().take(40).collect();
-        assert!(html.contains(&caption_start.replace('&', "&amp;")), "{id}: caption missing");
+        assert!(
+            html.contains(&caption_start.replace('&', "&amp;").replace('\'', "&apos;")),
+            "{id}: caption missing"
+        );
     }
     assert!(!html.contains("<img") && !html.contains("<object") && !html.contains("<iframe"));
 }
@@ -150,4 +161,33 @@ fn headlines_pick_the_extremes_and_leave_out_unconverged_rows() {
     let s = page::spectra_headlines(&spectra());
     assert_eq!(s.len(), SP_GAMMA2.len() * 2);
     assert!(s.iter().all(|x| x.min.value <= x.max.value && x.max.at.contains("T = ")));
+}
+
+#[test]
+fn the_page_opens_with_the_claims_and_colours_their_verdicts() {
+    let dir = tempfile::tempdir().unwrap();
+    let (html, _) = page_html(dir.path());
+    let claims = html.find("<h2 id=\"claims\">What the paper found, checked</h2>").expect("claims section");
+    for later in ["<nav>", "id=\"provenance\"", "id=\"headlines\"", "<figure"] {
+        assert!(claims < html.find(later).unwrap(), "the claims come before {later}");
+    }
+    for (id, verdict, fails) in CLAIMS {
+        let row_at = html.find(&format!("<tr id=\"claim-{id}\">")).unwrap_or_else(|| panic!("row {id}"));
+        let row = &html[row_at..row_at + html[row_at..].find("</tr>").unwrap()];
+        let class = match verdict {
+            "holds" => "holds",
+            "holds with a qualification" => "qualified",
+            _ => "fails",
+        };
+        assert!(row.contains(&format!("<td class=\"verdict {class}\">{verdict}</td>")), "{row}");
+        let shown = if fails.is_empty() {
+            "—".to_string()
+        } else {
+            fails.replace('&', "&amp;").replace('<', "&lt;")
+        };
+        assert!(row.contains(&shown), "{row}");
+    }
+    assert!(html.contains("&lt;insignificant&gt;"), "claim text escaped");
+    assert!(html.contains("Of 3 claims: 1 hold, 1 hold with a qualification, 1 do not hold."));
+    assert!(html.contains("measured on SYNTHETIC records"));
 }

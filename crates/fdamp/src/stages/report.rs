@@ -7,7 +7,7 @@ use super::Outcome;
 use anyhow::{Context, Result};
 use pipeline::workspace::GitRevision;
 use pipeline::{Manifest, Plan, Stage};
-use report::data::{FrequencyResponse, Motions, Spectra, Validation};
+use report::data::{Analysis, FrequencyResponse, Motions, Spectra, Validation};
 use report::figures::{self, Figure};
 use report::page::{self, PageInput, Provenance, StageInfo};
 use serde_json::json;
@@ -52,6 +52,7 @@ struct Tables {
     validation: Validation,
     frequency: FrequencyResponse,
     spectra: Spectra,
+    analysis: Analysis,
 }
 
 impl Tables {
@@ -65,7 +66,21 @@ impl Tables {
             frequency: FrequencyResponse::read(&dir(Stage::FrequencyResponse))
                 .with_context(|| read_err(Stage::FrequencyResponse))?,
             spectra: Spectra::read(&dir(Stage::Spectra)).with_context(|| read_err(Stage::Spectra))?,
+            analysis: Analysis::read(&dir(Stage::Analysis)).with_context(|| read_err(Stage::Analysis))?,
         })
+    }
+}
+
+/// The regularisation constants of Fig. 1, s/m (the study's α is added when it is not one).
+const FIG01_ALPHAS: [f64; 3] = [10.0, 100.0, 1000.0];
+
+/// The analysis tables restricted to the records drawn (`keep`; all when empty).
+fn analysis_for(a: &Analysis, drawn: &Motions) -> Analysis {
+    let keep = |r: &str| drawn.records.iter().any(|m| m.record == r);
+    Analysis {
+        no_slip: a.no_slip.iter().filter(|r| keep(&r.record)).cloned().collect(),
+        optimal: a.optimal.iter().filter(|r| keep(&r.record)).cloned().collect(),
+        ..a.clone()
     }
 }
 
@@ -96,16 +111,35 @@ fn draw_figures(plan: &Plan, t: &Tables, out: &Path) -> Result<Vec<Figure>> {
     );
     let motions_setup = format!("every record scaled to PGA = {} g{shown}", plan.motions.target_pga_g);
 
+    let mut alphas = FIG01_ALPHAS.to_vec();
+    alphas.push(ph.alpha_s_per_m);
+    let boundary = &t.analysis.boundary;
     let mut figs: Vec<Figure> = vec![
+        figures::friction_law(&alphas, ph.alpha_s_per_m, "", out)?,
         figures::validation_histories(&t.validation, &validation_setup, out)?,
         figures::hysteresis(&t.validation, &validation_setup, out)?,
-        figures::freq_response_tau(&t.frequency, rp.fig05_gamma2, &frequency_setup, out)?,
-        figures::freq_response_models(&t.frequency, &rp.fig06_gamma2, &rp.fig06_tau, &frequency_setup, out)?,
+        figures::freq_response_tau(&t.frequency, boundary, rp.fig05_gamma2, &frequency_setup, out)?,
+        figures::freq_response_models(
+            &t.frequency,
+            boundary,
+            &rp.fig06_gamma2,
+            &rp.fig06_tau,
+            &frequency_setup,
+            out,
+        )?,
         figures::ground_motions(&drawn_motions, &motions_setup, out)?,
     ];
     for (i, &g) in rp.spectra_gamma2.iter().enumerate() {
         figs.push(figures::spectra(&drawn_spectra, i, g, &spectra_setup, out)?);
     }
+    let drawn_analysis = analysis_for(&t.analysis, &drawn_motions);
+    let agreement_setup = format!("{physics}; spectra and frequency_response grids, every row");
+    figs.extend([
+        figures::no_slip_threshold(&drawn_analysis, &drawn_spectra, &rp.spectra_gamma2, &spectra_setup, out)?,
+        figures::optimal_slip(&drawn_analysis, &rp.spectra_gamma2, &spectra_setup, out)?,
+        figures::model_agreement(&t.analysis, &agreement_setup, out)?,
+        figures::dissipation_ratio(&drawn_spectra, None, &spectra_setup, out)?,
+    ]);
     Ok(figs)
 }
 
@@ -171,6 +205,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
             validation: &t.validation,
             frequency: &t.frequency,
             spectra: &t.spectra,
+            analysis: &t.analysis,
             figures: &figs,
             notes: &notes,
             params_json: &params_json,
@@ -178,7 +213,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
         &out.join("report.html"),
     )?;
     if synthetic {
-        notes.push("figures 7 onwards are drawn from SYNTHETIC records".into());
+        notes.push("Fig. 7, the spectra and the analysis figures are drawn from SYNTHETIC records".into());
     }
     let sizes: serde_json::Map<String, serde_json::Value> =
         figs.iter().map(|f| (f.file.clone(), json!(f.svg.len()))).collect();

@@ -1,10 +1,75 @@
 //! Figs 5 and 6: normalised steady-state amplitude against β = λ/ω.
 
-use super::panel::{self, Axis, Curve, Layout, LegendPlace, Panel};
+use super::panel::{self, Axis, Curve, Guide, Layout, LegendPlace, Panel};
 use super::{FIG05, FIG06, Figure, failure_matches, marker_note, num, setup_lines};
 use crate::ReportError;
-use crate::data::{FrequencyResponse, FrequencyRow, distinct, has_staging, same};
+use crate::data::{BoundaryRow, FrequencyResponse, FrequencyRow, distinct, has_staging, same};
+use plotters::style::RGBColor;
 use std::path::Path;
+
+/// Legend labels of the β guides.
+const BETA_ONE: &str = "β = 1";
+const BETA_ROOT: &str = "β = √(1+γ²)";
+const BETA_RULE: &str = "β = 1 + 2γ² (paper's rule)";
+const BETA_EXACT: &str = "exact no-slip β";
+const BETA_EXACT_PER_TAU: &str = "exact no-slip β (τ's colour)";
+
+/// The β guides of a panel for γ² = `gamma2`: β = 1, √(1+γ²), the paper's 1 + 2γ², and, for
+/// each (τ, colour) of `taus`, the exact no-slip boundary of `boundary` (when there is one).
+/// Returns the guides and, per τ, the exact boundary drawn (for the caption).
+fn beta_guides(
+    boundary: &[BoundaryRow],
+    gamma2: f64,
+    taus: &[(f64, RGBColor)],
+    per_tau_colour: bool,
+) -> (Vec<Guide>, Vec<(f64, Option<f64>)>) {
+    let grey = RGBColor(120, 120, 120);
+    let mut g = vec![
+        Guide::vertical(1.0, BETA_ONE, grey, ""),
+        Guide::vertical((1.0 + gamma2).sqrt(), BETA_ROOT, RGBColor(0, 0, 0), "3 3"),
+        Guide::vertical(1.0 + 2.0 * gamma2, BETA_RULE, RGBColor(190, 0, 0), "9 4"),
+    ];
+    g[0].width = 1.0;
+    let mut exact = Vec::new();
+    for &(tau, color) in taus {
+        let b = boundary
+            .iter()
+            .find(|b| same(b.gamma2, gamma2) && same(b.tau, tau))
+            .and_then(|b| b.beta_no_slip_exact);
+        exact.push((tau, b));
+        if let Some(b) = b {
+            let (label, color) = if per_tau_colour {
+                (BETA_EXACT_PER_TAU, color)
+            } else {
+                (BETA_EXACT, RGBColor(40, 150, 50))
+            };
+            let mut line = Guide::vertical(b, label, color, "2 3");
+            line.width = 2.0;
+            g.push(line);
+        }
+    }
+    (g, exact)
+}
+
+/// `τ 0.02: 3.1, τ 0.04: none`: the exact boundaries drawn, for a caption.
+fn exact_note(exact: &[(f64, Option<f64>)]) -> String {
+    exact
+        .iter()
+        .map(|(t, b)| {
+            format!(
+                "τ = {}: {}",
+                num(*t),
+                b.map_or("none (it never slips)".to_string(), |b| format!("{b:.3}"))
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+const GUIDE_CAPTION: &str = "Vertical lines: β = 1 (grey), √(1+γ²) (black, dashed; the frame stiffened by the \
+    brace resonates there while the damper sticks), the paper's rule 1 + 2γ² above which τ ceases to have any \
+    effect (red, dashed), and the exact β above which the elasto-plastic steady state never slips \
+    (analysis/no_slip_boundary.parquet, column beta_no_slip_exact; dotted)";
 
 const Y_LABEL: &str = "normalised amplitude (−)";
 const X_LABEL: &str = "frequency ratio β = λ/ω (−)";
@@ -71,6 +136,7 @@ fn grid_note(fr: &FrequencyResponse) -> String {
 /// right), one curve per τ of the table.
 pub fn freq_response_tau(
     fr: &FrequencyResponse,
+    boundary: &[BoundaryRow],
     gamma2: f64,
     setup: &str,
     dir: &Path,
@@ -86,6 +152,9 @@ pub fn freq_response_tau(
     models.extend(extra);
     let mut panels = Vec::new();
     let mut notes = Vec::new();
+    let coloured: Vec<(f64, RGBColor)> =
+        taus.iter().enumerate().map(|(i, &t)| (t, panel::sequential(i, taus.len()))).collect();
+    let (guides, exact) = beta_guides(boundary, gamma2, &coloured, true);
     for m in &models {
         let mut p = Panel::new(
             format!("{m}, γ² = {}", num(gamma2)),
@@ -99,6 +168,7 @@ pub fn freq_response_tau(
             }
         }
         p.reference = Some((1.0, "bare frame (= 1)".into()));
+        p.guides = guides.clone();
         p.message = empty_message(fr, m, gamma2);
         if let Some(msg) = &p.message {
             notes.push(format!("Fig. 5: {msg}{} in frequency_response/response.parquet", grid_note(fr)));
@@ -115,6 +185,7 @@ pub fn freq_response_tau(
         panel::UNCONVERGED_LABEL,
         panel::FAILED_LABEL,
         "bare frame (= 1)",
+        BETA_RULE,
     ]));
     let height = panels.iter().map(panel::min_height).max().unwrap_or(0).max(420);
     let layout = Layout { width: 560 + lw, height, legend: LegendPlace::Right(lw), cols: 2 };
@@ -125,11 +196,13 @@ pub fn freq_response_tau(
     let caption = format!(
         "Steady-state displacement amplitude normalised by the bare frame's (column normalized of \
          frequency_response/response.parquet) against β = λ/ω on a log axis, for γ² = {} and every τ \
-         of the table ({}); {} (left) and {} (right). Dashed: normalised = 1, the frame without damper.{}",
+         of the table ({}); {} (left) and {} (right). Dashed: normalised = 1, the frame without damper. \
+         {GUIDE_CAPTION}, in the τ's colour: {}.{}",
         num(gamma2),
         taus.iter().map(|t| num(*t)).collect::<Vec<_>>().join(", "),
         models[0],
         models[1],
+        exact_note(&exact),
         marker_note(unc, failed)
     );
     Figure { file: FIG05.into(), title, caption, svg, notes }.write(dir, setup)
@@ -139,6 +212,7 @@ pub fn freq_response_tau(
 /// table as a curve.
 pub fn freq_response_models(
     fr: &FrequencyResponse,
+    boundary: &[BoundaryRow],
     gamma2: &[f64],
     tau: &[f64],
     setup: &str,
@@ -147,6 +221,7 @@ pub fn freq_response_models(
     let models = models_in(fr);
     let mut panels = Vec::new();
     let mut notes = Vec::new();
+    let mut exact_all = Vec::new();
     for &g in gamma2 {
         for &t in tau {
             let mut p = Panel::new(
@@ -173,6 +248,9 @@ pub fn freq_response_models(
                 }
             }
             p.reference = Some((1.0, "bare frame (= 1)".into()));
+            let (guides, exact) = beta_guides(boundary, g, &[(t, RGBColor(40, 150, 50))], false);
+            p.guides = guides;
+            exact_all.extend(exact.into_iter().map(|(t, b)| (g, t, b)));
             panels.push(p);
         }
     }
@@ -190,6 +268,7 @@ pub fn freq_response_models(
         panel::UNCONVERGED_LABEL,
         panel::FAILED_LABEL,
         "bare frame (= 1)",
+        BETA_RULE,
     ]));
     let height = panels.iter().map(panel::min_height).max().unwrap_or(0).max(360);
     let layout = Layout { width: 520 + lw, height, legend: LegendPlace::Right(lw), cols };
@@ -201,10 +280,20 @@ pub fn freq_response_models(
         "Normalised steady-state amplitude (frequency_response/response.parquet, column normalized) \
          against β on a log axis for the models {} compared; rows γ² = {}, columns τ = {}. One y range \
          per row. damper_assembly is drawn wide underneath, so where elasto_plastic lies on it both are \
-         visible. Dashed: normalised = 1.{}",
+         visible. Dashed: normalised = 1. {GUIDE_CAPTION}, green: {}.{}",
         models.join(", "),
         gamma2.iter().map(|v| num(*v)).collect::<Vec<_>>().join(", "),
         tau.iter().map(|v| num(*v)).collect::<Vec<_>>().join(", "),
+        exact_all
+            .iter()
+            .map(|(g, t, b)| format!(
+                "γ² = {}, τ = {}: {}",
+                num(*g),
+                num(*t),
+                b.map_or("none (it never slips)".to_string(), |b| format!("{b:.3}"))
+            ))
+            .collect::<Vec<_>>()
+            .join("; "),
         marker_note(unc, failed)
     );
     Figure { file: FIG06.into(), title, caption, svg, notes }.write(dir, setup)

@@ -1,11 +1,17 @@
-//! The paper's Figs 3–11, one function each; each writes one SVG file into a directory and
-//! returns a [`Figure`] (the SVG text, a title and a caption for the page).
+//! The paper's Figs 1 and 3–11 and the analysis stage's figures, one function each; each writes
+//! one SVG file into a directory and returns a [`Figure`] (the SVG text, a title and a caption
+//! for the page).
 //!
-//! File names are stable contracts ([`FIG03`] … [`FIG07`], [`spectra_file_name`]). Every
+//! File names are stable contracts ([`FIG01`], [`FIG03`] … [`FIG07`], [`spectra_file_name`],
+//! and the analysis figures [`NO_SLIP_THRESHOLD`], [`OPTIMAL_SLIP`], [`MODEL_AGREEMENT`],
+//! [`DISSIPATION_RATIO`], named by content since the spectra figures' numbers follow the
+//! `[report]` list). Every
 //! function takes a `setup` line (the parameters that produced the table, as the caller wants
 //! them shown; may be empty): it is printed under the figure title and in the caption.
 
+mod analysis;
 mod frequency;
+mod friction;
 mod motions;
 mod panel;
 mod spectra;
@@ -15,12 +21,24 @@ use crate::ReportError;
 use crate::data::FailedCase;
 use std::path::Path;
 
+pub use analysis::{dissipation_ratio, median_tau, model_agreement, no_slip_threshold, optimal_slip};
 pub use frequency::{freq_response_models, freq_response_tau};
+pub use friction::friction_law;
 pub use motions::ground_motions;
 pub(crate) use panel::esc;
 pub use spectra::spectra;
 pub use validation::{hysteresis, validation_histories};
 
+/// Fig. 1: the regularised friction law against sgn(v).
+pub const FIG01: &str = "fig01_friction_law.svg";
+/// Analysis: the no-slip threshold τ* against period, with the grid's slipped and stuck runs.
+pub const NO_SLIP_THRESHOLD: &str = "analysis_no_slip_threshold.svg";
+/// Analysis: the optimum slip load τ_opt and τ_opt/τ* against period, with the 5 % band.
+pub const OPTIMAL_SLIP: &str = "analysis_optimal_slip.svg";
+/// Analysis: damper_assembly / elasto_plastic − 1 against Π_α.
+pub const MODEL_AGREEMENT: &str = "analysis_model_agreement.svg";
+/// Analysis: E_D/E_I spectra.
+pub const DISSIPATION_RATIO: &str = "analysis_dissipation_ratio.svg";
 /// Fig. 3: displacement and velocity histories of the validation case.
 pub const FIG03: &str = "fig03_validation_histories.svg";
 /// Fig. 4: hysteresis loops and friction force against velocity.

@@ -1,7 +1,7 @@
 //! plotters' part of a panel: the chart (axes with 1–2–5 log ticks, grid, curves, markers),
 //! drawn into an SVG string.
 
-use super::{DESC_FONT, Layout, LegendPlace, Panel, TICK_FONT};
+use super::{DESC_FONT, Layout, LegendPlace, Panel, Style, TICK_FONT};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, KeyPointWeight, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -109,6 +109,12 @@ pub(super) fn plot(p: &Panel, layout: &Layout, top: u32) -> Result<(String, Geom
 pub(super) struct Geometry {
     pub(super) plot: (Range<i32>, Range<i32>),
     pub(super) reference: Option<(i32, i32, i32)>,
+    /// Per curve: the pixels of its markers (empty for a line), each once.
+    pub(super) markers: Vec<Vec<(i32, i32)>>,
+    /// Per band: its outline (lower edge forward, upper edge back).
+    pub(super) bands: Vec<Vec<(i32, i32)>>,
+    /// Per guide: its ends, or `None` outside the plot.
+    pub(super) guides: Vec<Option<(i32, i32, i32, i32)>>,
 }
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
@@ -156,7 +162,21 @@ where
             && a >= xr.0.min(xr.1)
             && a <= xr.0.max(xr.1)
     };
+    let (ylo, yhi) = (yr.0.min(yr.1), yr.0.max(yr.1));
+    let mut markers = Vec::with_capacity(p.curves.len());
     for c in &p.curves {
+        let mut px: Vec<(i32, i32)> = Vec::new();
+        if c.style != Style::Line {
+            let clamp_y = |b: f64| if p.y.log && b <= 0.0 { ylo } else { b.clamp(ylo, yhi) };
+            for &(a, b) in c.points.iter().filter(|&&(a, b)| b.is_finite() && inside((a, ylo))) {
+                px.push(chart.backend_coord(&(a, clamp_y(b))));
+            }
+            px.sort_unstable();
+            px.dedup();
+        }
+        markers.push(px);
+    }
+    for c in p.curves.iter().filter(|c| c.style == Style::Line) {
         let style = ShapeStyle { color: c.color.to_rgba(), filled: false, stroke_width: c.width };
         // A non-finite or off-scale point, or a failed case between two points, breaks the line
         // rather than joining across it.
@@ -199,7 +219,45 @@ where
             (x0, x1, py)
         })
     });
-    Ok(Geometry { plot, reference })
+    let bands = p
+        .bands
+        .iter()
+        .map(|b| {
+            let pts: Vec<_> = b
+                .points
+                .iter()
+                .filter(|&&(a, lo, hi)| inside((a, ylo)) && lo.is_finite() && hi.is_finite())
+                .collect();
+            let clamp_y = |v: f64| if p.y.log && v <= 0.0 { ylo } else { v.clamp(ylo, yhi) };
+            let lower = pts.iter().map(|&&(a, lo, _)| chart.backend_coord(&(a, clamp_y(lo))));
+            let upper = pts.iter().rev().map(|&&(a, _, hi)| chart.backend_coord(&(a, clamp_y(hi))));
+            lower.chain(upper).collect()
+        })
+        .collect();
+    let (xlo, xhi) = (xr.0.min(xr.1), xr.0.max(xr.1));
+    let guides = p
+        .guides
+        .iter()
+        .map(|g| {
+            if !g.at.is_finite() {
+                return None;
+            }
+            if g.vertical {
+                (g.at >= xlo && g.at <= xhi && (!p.x.log || g.at > 0.0)).then(|| {
+                    let (x, y0) = chart.backend_coord(&(g.at, ylo));
+                    let (_, y1) = chart.backend_coord(&(g.at, yhi));
+                    (x, y0, x, y1)
+                })
+            } else {
+                (g.at >= ylo && g.at <= yhi && (!p.y.log || g.at > 0.0)).then(|| {
+                    let (x0, y) = chart.backend_coord(&(xlo, g.at));
+                    let (x1, _) = chart.backend_coord(&(xhi, g.at));
+                    (x0, y, x1, y)
+                })
+            }
+        })
+        .collect();
+    Ok(Geometry { plot, reference, markers, bands, guides })
 }
 
 #[cfg(test)]

@@ -46,12 +46,33 @@ impl Axis {
     }
 }
 
+/// A point marker of a curve drawn as markers only (hand-written, one `<path class="points">`
+/// per curve: a scatter of thousands of points stays small).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Marker {
+    /// A filled dot.
+    Dot,
+    /// A hollow square.
+    Square,
+}
+
+/// How a curve is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Style {
+    /// A line through the points (plotters' polyline).
+    Line,
+    /// A marker at each point, no line; points falling on one pixel are drawn once, points
+    /// above or below the y range on its edge.
+    Points(Marker),
+}
+
 /// A curve, with the points that need a marker.
 #[derive(Clone, Debug)]
 pub(crate) struct Curve {
     pub label: String,
     pub color: RGBColor,
     pub width: u32,
+    pub style: Style,
     pub points: Vec<(f64, f64)>,
     /// Rows that did not reach a steady state: hollow circles on the curve.
     pub unconverged: Vec<(f64, f64)>,
@@ -62,7 +83,59 @@ pub(crate) struct Curve {
 
 impl Curve {
     pub fn new(label: impl Into<String>, color: RGBColor, width: u32, points: Vec<(f64, f64)>) -> Self {
-        Self { label: label.into(), color, width, points, unconverged: vec![], failed_x: vec![] }
+        Self {
+            label: label.into(),
+            color,
+            width,
+            style: Style::Line,
+            points,
+            unconverged: vec![],
+            failed_x: vec![],
+        }
+    }
+
+    /// Markers only: `marker` of `size` px at each point.
+    pub fn points(
+        label: impl Into<String>,
+        color: RGBColor,
+        marker: Marker,
+        size: u32,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
+        Self { style: Style::Points(marker), ..Self::new(label, color, size, points) }
+    }
+}
+
+/// A shaded band between two curves of the same x (a range, such as a near-optimal band);
+/// drawn under the chart's lines. An empty label keeps it out of the legend.
+#[derive(Clone, Debug)]
+pub(crate) struct Band {
+    pub label: String,
+    pub color: RGBColor,
+    /// (x, lower y, upper y), in x order.
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// A straight guide line across the plot (`<line class="guide">`): a vertical one at x (a
+/// frequency ratio), or a horizontal one at y (a tolerance). Guides of one label share a
+/// legend entry.
+#[derive(Clone, Debug)]
+pub(crate) struct Guide {
+    pub vertical: bool,
+    pub at: f64,
+    pub label: String,
+    pub color: RGBColor,
+    /// SVG `stroke-dasharray` (empty: solid).
+    pub dash: &'static str,
+    pub width: f64,
+}
+
+impl Guide {
+    pub fn vertical(at: f64, label: impl Into<String>, color: RGBColor, dash: &'static str) -> Self {
+        Self { vertical: true, at, label: label.into(), color, dash, width: 1.5 }
+    }
+    pub fn horizontal(at: f64, label: impl Into<String>, color: RGBColor, dash: &'static str) -> Self {
+        Self { vertical: false, ..Self::vertical(at, label, color, dash) }
     }
 }
 
@@ -73,6 +146,10 @@ pub(crate) struct Panel {
     pub x: Axis,
     pub y: Axis,
     pub curves: Vec<Curve>,
+    /// Shaded bands, under everything else.
+    pub bands: Vec<Band>,
+    /// Guide lines, over the curves.
+    pub guides: Vec<Guide>,
     /// Dashed horizontal reference line at this y, with its legend label.
     pub reference: Option<(f64, String)>,
     /// Shown in the middle of an empty panel (no rows, a failed model, …).
@@ -81,7 +158,16 @@ pub(crate) struct Panel {
 
 impl Panel {
     pub fn new(title: impl Into<String>, x: Axis, y: Axis) -> Self {
-        Self { title: title.into(), x, y, curves: vec![], reference: None, message: None }
+        Self {
+            title: title.into(),
+            x,
+            y,
+            curves: vec![],
+            bands: vec![],
+            guides: vec![],
+            reference: None,
+            message: None,
+        }
     }
 
     pub fn unconverged(&self) -> usize {
@@ -95,9 +181,23 @@ impl Panel {
     /// Entries of the legend, for sizing.
     fn legend_entries(&self) -> usize {
         self.curves.len()
+            + self.extra_labels().len()
             + usize::from(self.unconverged() > 0)
             + usize::from(self.failed() > 0)
             + usize::from(self.reference.is_some())
+    }
+
+    /// Legend labels of the bands and guides, each once, in order (bands first).
+    pub fn extra_labels(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for l in
+            self.bands.iter().map(|b| b.label.as_str()).chain(self.guides.iter().map(|g| g.label.as_str()))
+        {
+            if !l.is_empty() && !out.contains(&l) {
+                out.push(l);
+            }
+        }
+        out
     }
 }
 
@@ -212,7 +312,20 @@ fn draw(p: &Panel, layout: &Layout, lines: usize, figure: &str) -> Result<Drawn,
     })?;
     let body = svg::chart_body(&doc);
     let mut out = String::with_capacity(body.len() + 2048);
+    for (b, poly) in p.bands.iter().zip(&geometry.bands) {
+        svg::band(&mut out, b.color, poly);
+    }
     out.push_str(&svg::dedup_points(body));
+    for (c, pts) in p.curves.iter().zip(&geometry.markers) {
+        if let Style::Points(m) = c.style {
+            svg::markers(&mut out, c.color, m, c.width, pts);
+        }
+    }
+    for (g, line) in p.guides.iter().zip(&geometry.guides) {
+        if let Some((x0, y0, x1, y1)) = *line {
+            svg::guide(&mut out, g, (x0, y0, x1, y1));
+        }
+    }
     let (px, py) = &geometry.plot;
     svg::panel_title(&mut out, &title, (px.start + px.end) / 2);
     if let Some((x0, x1, y)) = geometry.reference {

@@ -2,7 +2,9 @@
 //! body cut out of plotters' document with repeated points dropped; the title, reference line,
 //! message and legend written beside it.
 
-use super::{FAILED_LABEL, LEGEND_PITCH, LEGEND_PX, Panel, TITLE_PX, UNCONVERGED_LABEL};
+use super::{
+    FAILED_LABEL, Guide, LEGEND_PITCH, LEGEND_PX, Marker, Panel, Style, TITLE_PX, UNCONVERGED_LABEL,
+};
 use plotters::style::RGBColor;
 use std::fmt::Write as _;
 
@@ -76,6 +78,78 @@ pub(super) fn reference_line(out: &mut String, x0: i32, x1: i32, y: i32) {
     );
 }
 
+/// A shaded band (light, under the curves).
+pub(super) fn band(out: &mut String, color: RGBColor, outline: &[(i32, i32)]) {
+    if outline.len() < 3 {
+        return;
+    }
+    let mut pts = String::with_capacity(outline.len() * 9);
+    for (x, y) in outline {
+        let _ = write!(pts, "{x},{y} ");
+    }
+    let _ = writeln!(
+        out,
+        r#"<polygon class="band" points="{}" fill="{}" fill-opacity="{BAND_OPACITY}" stroke="none"/>"#,
+        pts.trim_end(),
+        hex(color)
+    );
+}
+
+/// Opacity of a band's fill.
+const BAND_OPACITY: f64 = 0.16;
+
+/// The path data of `marker` at each pixel (`M x y h0`, a zero-length segment, drawn as a dot
+/// by a round cap; a square as a closed path).
+fn marker_path(marker: Marker, size: u32, pixels: &[(i32, i32)]) -> String {
+    let mut d = String::with_capacity(pixels.len() * 12);
+    let h = (size as i32 / 2).max(2);
+    for &(x, y) in pixels {
+        let _ = match marker {
+            Marker::Dot => write!(d, "M{x} {y}h0"),
+            Marker::Square => write!(d, "M{} {}h{}v{}h-{}z", x - h, y - h, 2 * h, 2 * h, 2 * h),
+        };
+    }
+    d
+}
+
+/// A curve's markers as one path.
+pub(super) fn markers(out: &mut String, color: RGBColor, marker: Marker, size: u32, pixels: &[(i32, i32)]) {
+    if pixels.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "{}",
+        marker_element(color, marker, size, &marker_path(marker, size, pixels), "points")
+    );
+}
+
+fn marker_element(color: RGBColor, marker: Marker, size: u32, d: &str, class: &str) -> String {
+    match marker {
+        Marker::Dot => format!(
+            r#"<path class="{class}" data-points="{}" d="{d}" stroke="{}" stroke-width="{size}" stroke-linecap="round" fill="none"/>"#,
+            d.matches('M').count(),
+            hex(color)
+        ),
+        Marker::Square => format!(
+            r#"<path class="{class}" data-points="{}" d="{d}" stroke="{}" stroke-width="1.5" fill="none"/>"#,
+            d.matches('M').count(),
+            hex(color)
+        ),
+    }
+}
+
+/// A guide line between two pixels.
+pub(super) fn guide(out: &mut String, g: &Guide, (x0, y0, x1, y1): (i32, i32, i32, i32)) {
+    let _ = writeln!(
+        out,
+        r#"<line class="guide" x1="{x0}" y1="{y0}" x2="{x1}" y2="{y1}" stroke="{}" stroke-width="{}"{}/>"#,
+        hex(g.color),
+        g.width,
+        if g.dash.is_empty() { String::new() } else { format!(r#" stroke-dasharray="{}""#, g.dash) }
+    );
+}
+
 /// A message in place of the data, centred on `(cx, cy)`.
 pub(super) fn message(out: &mut String, text: &str, (cx, cy): (i32, i32)) {
     let _ = writeln!(
@@ -87,7 +161,9 @@ pub(super) fn message(out: &mut String, text: &str, (cx, cy): (i32, i32)) {
 
 /// The sample drawn before a legend label.
 enum Sample {
-    Line { color: RGBColor, width: u32, dashed: bool },
+    Line { color: RGBColor, width: f64, dash: &'static str },
+    Marker { color: RGBColor, marker: Marker, size: u32 },
+    Band(RGBColor),
     Ring,
     Triangle,
 }
@@ -98,8 +174,22 @@ pub(super) fn legend(out: &mut String, p: &Panel, x: i32, y0: i32, wrap: Option<
     let mut entries: Vec<(Sample, &str)> = p
         .curves
         .iter()
-        .map(|c| (Sample::Line { color: c.color, width: c.width.max(2), dashed: false }, c.label.as_str()))
+        .map(|c| match c.style {
+            Style::Line => {
+                (Sample::Line { color: c.color, width: c.width.max(2) as f64, dash: "" }, c.label.as_str())
+            }
+            Style::Points(marker) => {
+                (Sample::Marker { color: c.color, marker, size: c.width }, c.label.as_str())
+            }
+        })
         .collect();
+    for label in p.extra_labels() {
+        if let Some(b) = p.bands.iter().find(|b| b.label == label) {
+            entries.push((Sample::Band(b.color), label));
+        } else if let Some(g) = p.guides.iter().find(|g| g.label == label) {
+            entries.push((Sample::Line { color: g.color, width: g.width.max(1.5), dash: g.dash }, label));
+        }
+    }
     if p.unconverged() > 0 {
         entries.push((Sample::Ring, UNCONVERGED_LABEL));
     }
@@ -107,7 +197,7 @@ pub(super) fn legend(out: &mut String, p: &Panel, x: i32, y0: i32, wrap: Option<
         entries.push((Sample::Triangle, FAILED_LABEL));
     }
     if let Some((_, label)) = &p.reference {
-        entries.push((Sample::Line { color: dark, width: 2, dashed: true }, label.as_str()));
+        entries.push((Sample::Line { color: dark, width: 2.0, dash: "7 5" }, label.as_str()));
     }
     out.push_str("<g class=\"legend\">\n");
     let (mut cx, mut y) = (x, y0);
@@ -121,12 +211,32 @@ pub(super) fn legend(out: &mut String, p: &Panel, x: i32, y0: i32, wrap: Option<
             y += LEGEND_PITCH;
         }
         let _ = match sample {
-            Sample::Line { color, width, dashed } => writeln!(
+            Sample::Line { color, width, dash } => writeln!(
                 out,
                 r#"<line class="sample" x1="{cx}" y1="{y}" x2="{}" y2="{y}" stroke="{}" stroke-width="{width}"{}/>"#,
                 cx + 26,
                 hex(color),
-                if dashed { r#" stroke-dasharray="7 5""# } else { "" }
+                if dash.is_empty() { String::new() } else { format!(r#" stroke-dasharray="{dash}""#) }
+            ),
+            Sample::Marker { color, marker, size } => {
+                writeln!(
+                    out,
+                    "{}",
+                    marker_element(
+                        color,
+                        marker,
+                        size,
+                        &marker_path(marker, size, &[(cx + 13, y)]),
+                        "sample"
+                    )
+                )
+            }
+            Sample::Band(color) => writeln!(
+                out,
+                r#"<rect class="sample" x="{cx}" y="{}" width="26" height="12" fill="{}" fill-opacity="{}"/>"#,
+                y - 6,
+                hex(color),
+                (BAND_OPACITY * 2.0).min(1.0)
             ),
             Sample::Ring => writeln!(
                 out,
