@@ -3,7 +3,10 @@
 //! TOML key.
 
 use crate::grid::expand;
-use crate::schema::{ConfigError, RawConfig, RawIntegrator};
+use crate::schema::{
+    ConfigError, RawConfig, RawFrequencyResponse, RawIntegrator, RawMotions, RawPhysics, RawReport,
+    RawSpectra, RawValidation,
+};
 use std::collections::BTreeMap;
 use std::path::Path;
 use study::{
@@ -93,161 +96,206 @@ impl RawConfig {
     /// Validate and expand. `path` is the file this came from: relative directories are joined
     /// to its directory, and every error names it with the offending key.
     pub fn resolve(&self, path: &Path) -> Result<Plan, ConfigError> {
-        let bad =
-            |key: &str, problem: String| ConfigError::Invalid { path: path.into(), key: key.into(), problem };
-        let positive = |key: &str, v: f64| {
-            if v > 0.0 && v.is_finite() {
-                Ok(v)
-            } else {
-                Err(bad(key, format!("{v} must be a finite number > 0")))
+        let c = Check { path };
+        Ok(Plan {
+            config_path: path.into(),
+            physics: self.physics.resolve(&c)?,
+            motions: self.motions.resolve(&c)?,
+            validation: self.validation.resolve(&c)?,
+            frequency_response: self.frequency_response.resolve(&c)?,
+            spectra: self.spectra.resolve(&c)?,
+            report: self.report.resolve(&c)?,
+        })
+    }
+}
+
+/// The checks every table's resolution uses; errors name the config file and the key.
+struct Check<'a> {
+    path: &'a Path,
+}
+
+impl Check<'_> {
+    fn bad(&self, key: &str, problem: String) -> ConfigError {
+        ConfigError::Invalid { path: self.path.into(), key: key.into(), problem }
+    }
+
+    fn positive(&self, key: &str, v: f64) -> Result<f64, ConfigError> {
+        if v > 0.0 && v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.bad(key, format!("{v} must be a finite number > 0")))
+        }
+    }
+
+    /// A grid (list or range) of finite positive values.
+    fn grid(&self, key: &str, v: &toml::Value) -> Result<Vec<f64>, ConfigError> {
+        let g = expand(v).map_err(|e| self.bad(key, e))?;
+        if let Some(x) = g.iter().find(|x| !(**x > 0.0 && x.is_finite())) {
+            return Err(self.bad(key, format!("{x} is not a finite number > 0")));
+        }
+        Ok(g)
+    }
+
+    /// Model names and the integrators chosen for them (`None`: the stage's default).
+    fn models(
+        &self,
+        key: &str,
+        names: &[String],
+        settings: &BTreeMap<String, RawIntegrator>,
+    ) -> Result<Vec<ModelChoice>, ConfigError> {
+        if names.is_empty() {
+            return Err(self.bad(key, "no models: name at least one".into()));
+        }
+        let mut out: Vec<ModelChoice> = Vec::new();
+        for (i, n) in names.iter().enumerate() {
+            let kind: DamperKind = n.parse().map_err(|e| self.bad(&format!("{key}[{i}]"), e))?;
+            out.push((kind, None));
+        }
+        let ikey = key.replace("models", "integrators");
+        for (name, raw) in settings {
+            let kind: DamperKind = name.parse().map_err(|e| self.bad(&format!("{ikey}.{name}"), e))?;
+            let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
+                .map_err(|e| self.bad(&format!("{ikey}.{name}.method"), e))?;
+            for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)] {
+                if let Some(v) = v {
+                    self.positive(&format!("{ikey}.{name}.{key_s}"), v)?;
+                }
             }
-        };
-        let p = &self.physics;
-        let physics = Physics {
-            mass_kg: positive("physics.mass_kg", p.mass_kg)?,
-            g_mps2: positive("physics.g_mps2", p.g_mps2)?,
-            xi: if (0.0..1.0).contains(&p.xi) {
-                p.xi
+            for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
+                slot.1 = Some(integ);
+            }
+        }
+        Ok(out)
+    }
+}
+
+impl RawPhysics {
+    fn resolve(&self, c: &Check<'_>) -> Result<Physics, ConfigError> {
+        Ok(Physics {
+            mass_kg: c.positive("physics.mass_kg", self.mass_kg)?,
+            g_mps2: c.positive("physics.g_mps2", self.g_mps2)?,
+            xi: if (0.0..1.0).contains(&self.xi) {
+                self.xi
             } else {
-                return Err(bad("physics.xi", format!("{} must be in [0, 1)", p.xi)));
+                return Err(c.bad("physics.xi", format!("{} must be in [0, 1)", self.xi)));
             },
-            alpha_s_per_m: positive("physics.alpha_s_per_m", p.alpha_s_per_m)?,
-        };
-        let m = &self.motions;
-        let config_dir = path.parent().unwrap_or(Path::new("."));
-        let dir = config_dir.join(&m.dir);
-        let records = match &m.records {
+            alpha_s_per_m: c.positive("physics.alpha_s_per_m", self.alpha_s_per_m)?,
+        })
+    }
+}
+
+impl RawMotions {
+    fn resolve(&self, c: &Check<'_>) -> Result<MotionsPlan, ConfigError> {
+        let dir = c.path.parent().unwrap_or(Path::new(".")).join(&self.dir);
+        let records = match &self.records {
             RecordSelection::List(l) if l.is_empty() => {
-                return Err(bad("motions.records", "the list is empty; name at least one AT2 file".into()));
+                return Err(c.bad("motions.records", "the list is empty; name at least one AT2 file".into()));
             }
             RecordSelection::List(l) => l.clone(),
-            RecordSelection::Pattern(p) => matching_files(&dir, p).map_err(|e| bad("motions.records", e))?,
+            RecordSelection::Pattern(p) => {
+                matching_files(&dir, p).map_err(|e| c.bad("motions.records", e))?
+            }
         };
-        let motions = MotionsPlan {
-            dir_as_written: m.dir.clone(),
+        Ok(MotionsPlan {
+            dir_as_written: self.dir.clone(),
             dir,
-            selection: m.records.clone(),
+            selection: self.records.clone(),
             records,
-            synthetic_fallback: m.synthetic_fallback,
-            target_pga_g: positive("motions.target_pga_g", m.target_pga_g)?,
-        };
-        let grid = |key: &str, v: &toml::Value| -> Result<Vec<f64>, ConfigError> {
-            let g = expand(v).map_err(|e| bad(key, e))?;
-            if let Some(x) = g.iter().find(|x| !(**x > 0.0 && x.is_finite())) {
-                return Err(bad(key, format!("{x} is not a finite number > 0")));
-            }
-            Ok(g)
-        };
-        let models = |key: &str, names: &[String], settings: &BTreeMap<String, RawIntegrator>| {
-            let mut out: Vec<ModelChoice> = Vec::new();
-            if names.is_empty() {
-                return Err(bad(key, "no models: name at least one".into()));
-            }
-            for (i, n) in names.iter().enumerate() {
-                let kind: DamperKind = n.parse().map_err(|e| bad(&format!("{key}[{i}]"), e))?;
-                out.push((kind, None));
-            }
-            let ikey = key.replace("models", "integrators");
-            for (name, raw) in settings {
-                let kind: DamperKind = name.parse().map_err(|e| bad(&format!("{ikey}.{name}"), e))?;
-                let integ = Integrator::from_parts(&raw.method, raw.dt_s, raw.rtol, raw.max_step_s)
-                    .map_err(|e| bad(&format!("{ikey}.{name}.method"), e))?;
-                for (key_s, v) in [("dt_s", raw.dt_s), ("rtol", raw.rtol), ("max_step_s", raw.max_step_s)] {
-                    if let Some(v) = v {
-                        positive(&format!("{ikey}.{name}.{key_s}"), v)?;
-                    }
-                }
-                for slot in out.iter_mut().filter(|(k, _)| *k == kind) {
-                    slot.1 = Some(integ);
-                }
-            }
-            Ok(out)
-        };
-        let v = &self.validation;
-        let validation = ValidationPlan {
-            omega_rad_s: positive("validation.omega_rad_s", v.omega_rad_s)?,
-            slip_force_n: positive("validation.slip_force_n", v.slip_force_n)?,
-            gamma2: positive("validation.gamma2", v.gamma2)?,
-            force_amplitude_n: positive("validation.force_amplitude_n", v.force_amplitude_n)?,
-            forcing_rad_s: positive("validation.forcing_rad_s", v.forcing_rad_s)?,
-            t_end_s: positive("validation.t_end_s", v.t_end_s)?,
-            models: models("validation.models", &v.models, &v.integrators)?,
-            output_interval_s: if v.output_interval_s >= 0.0 {
-                v.output_interval_s
+            synthetic_fallback: self.synthetic_fallback,
+            target_pga_g: c.positive("motions.target_pga_g", self.target_pga_g)?,
+        })
+    }
+}
+
+impl RawValidation {
+    fn resolve(&self, c: &Check<'_>) -> Result<ValidationPlan, ConfigError> {
+        Ok(ValidationPlan {
+            omega_rad_s: c.positive("validation.omega_rad_s", self.omega_rad_s)?,
+            slip_force_n: c.positive("validation.slip_force_n", self.slip_force_n)?,
+            gamma2: c.positive("validation.gamma2", self.gamma2)?,
+            force_amplitude_n: c.positive("validation.force_amplitude_n", self.force_amplitude_n)?,
+            forcing_rad_s: c.positive("validation.forcing_rad_s", self.forcing_rad_s)?,
+            t_end_s: c.positive("validation.t_end_s", self.t_end_s)?,
+            models: c.models("validation.models", &self.models, &self.integrators)?,
+            output_interval_s: if self.output_interval_s >= 0.0 {
+                self.output_interval_s
             } else {
-                return Err(bad("validation.output_interval_s", "must be >= 0".into()));
+                return Err(c.bad("validation.output_interval_s", "must be >= 0".into()));
             },
-        };
-        let f = &self.frequency_response;
-        let st = &f.steady;
+        })
+    }
+}
+
+impl RawFrequencyResponse {
+    fn resolve(&self, c: &Check<'_>) -> Result<FrequencyPlan, ConfigError> {
+        let st = &self.steady;
         if !(st.rel_tol >= 1e-12 && st.rel_tol < 1.0) {
-            return Err(bad(
+            return Err(c.bad(
                 "frequency_response.steady.rel_tol",
-                format!("{} is outside [1e-12, 1): the integrators run at a tenth of it", st.rel_tol),
+                format!("{} is outside [1e-12, 1): the integrators run at a fraction of it", st.rel_tol),
             ));
         }
         if st.max_cycles < st.min_cycles || st.window_cycles == 0 {
-            return Err(bad(
+            return Err(c.bad(
                 "frequency_response.steady",
                 "need window_cycles >= 1 and max_cycles >= min_cycles".into(),
             ));
         }
-        let frequency_response = FrequencyPlan {
-            force_amplitude_n: positive("frequency_response.force_amplitude_n", f.force_amplitude_n)?,
-            forcing_rad_s: positive("frequency_response.forcing_rad_s", f.forcing_rad_s)?,
-            beta: grid("frequency_response.beta", &f.beta)?,
-            gamma2: grid("frequency_response.gamma2", &f.gamma2)?,
-            tau: grid("frequency_response.tau", &f.tau)?,
-            models: models("frequency_response.models", &f.models, &f.integrators)?,
+        Ok(FrequencyPlan {
+            force_amplitude_n: c.positive("frequency_response.force_amplitude_n", self.force_amplitude_n)?,
+            forcing_rad_s: c.positive("frequency_response.forcing_rad_s", self.forcing_rad_s)?,
+            beta: c.grid("frequency_response.beta", &self.beta)?,
+            gamma2: c.grid("frequency_response.gamma2", &self.gamma2)?,
+            tau: c.grid("frequency_response.tau", &self.tau)?,
+            models: c.models("frequency_response.models", &self.models, &self.integrators)?,
             steady: SteadyPlan {
-                rel_tol: positive("frequency_response.steady.rel_tol", st.rel_tol)?,
+                rel_tol: c.positive("frequency_response.steady.rel_tol", st.rel_tol)?,
                 window_cycles: st.window_cycles,
                 min_cycles: st.min_cycles,
                 max_cycles: st.max_cycles,
                 extrapolate: st.extrapolate,
             },
-        };
-        let s = &self.spectra;
-        let spectra = SpectraPlan {
-            periods_s: grid("spectra.periods_s", &s.periods_s)?,
-            gamma2: grid("spectra.gamma2", &s.gamma2)?,
-            tau: grid("spectra.tau", &s.tau)?,
-            models: models("spectra.models", &s.models, &s.integrators)?,
-            max_step_fraction: match s.max_step_fraction {
+        })
+    }
+}
+
+impl RawSpectra {
+    fn resolve(&self, c: &Check<'_>) -> Result<SpectraPlan, ConfigError> {
+        Ok(SpectraPlan {
+            periods_s: c.grid("spectra.periods_s", &self.periods_s)?,
+            gamma2: c.grid("spectra.gamma2", &self.gamma2)?,
+            tau: c.grid("spectra.tau", &self.tau)?,
+            models: c.models("spectra.models", &self.models, &self.integrators)?,
+            max_step_fraction: match self.max_step_fraction {
                 x if x > 0.0 && x <= 0.5 => x,
-                x => return Err(bad("spectra.max_step_fraction", format!("{x} must be in (0, 0.5]"))),
+                x => return Err(c.bad("spectra.max_step_fraction", format!("{x} must be in (0, 0.5]"))),
             },
-            peak: match s.peak.as_str() {
+            peak: match self.peak.as_str() {
                 "continuous" => PeakReading::Continuous,
                 "samples" => PeakReading::Samples,
                 other => {
-                    return Err(bad(
+                    return Err(c.bad(
                         "spectra.peak",
                         format!("\"{other}\": expected \"continuous\" or \"samples\""),
                     ));
                 }
             },
-        };
-        let r = &self.report;
-        let report = ReportPlan {
-            fig05_gamma2: r.fig05_gamma2,
-            fig06_gamma2: r.fig06_gamma2.clone(),
-            fig06_tau: r.fig06_tau.clone(),
-            spectra_gamma2: r.spectra_gamma2.clone(),
-            figure_records: if r.figure_records > 0 {
-                r.figure_records
+        })
+    }
+}
+
+impl RawReport {
+    fn resolve(&self, c: &Check<'_>) -> Result<ReportPlan, ConfigError> {
+        Ok(ReportPlan {
+            fig05_gamma2: self.fig05_gamma2,
+            fig06_gamma2: self.fig06_gamma2.clone(),
+            fig06_tau: self.fig06_tau.clone(),
+            spectra_gamma2: self.spectra_gamma2.clone(),
+            figure_records: if self.figure_records > 0 {
+                self.figure_records
             } else {
-                return Err(bad("report.figure_records", "must be at least 1".into()));
+                return Err(c.bad("report.figure_records", "must be at least 1".into()));
             },
-        };
-        Ok(Plan {
-            config_path: path.into(),
-            physics,
-            motions,
-            validation,
-            frequency_response,
-            spectra,
-            report,
         })
     }
 }

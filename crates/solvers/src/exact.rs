@@ -36,6 +36,12 @@
 //! A history sink gets the motion at the instants it asks for from the closed form, and the
 //! state before and after every event; every slip phase entered is reported to the sink
 //! ([`Sink::slip_started`]).
+//!
+//! One file (about 650 lines of code, the rest tests): the driver's step, event location and
+//! phase switching share its state (phase, trajectory, caches, sums) and read as one state
+//! machine against the table above; the root finders are in `roots.rs`, the closed forms in
+//! `phase.rs`. Its natural next cut is the event location (`velocity_dip`, `find_yield`,
+//! `find_slip_end`, `switch`, `stick_step`) into `exact/events.rs`.
 
 pub use crate::phase::Forcing;
 use crate::phase::{Oscillator, Trajectory, Trig, WorkCoeffs};

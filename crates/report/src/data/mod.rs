@@ -2,7 +2,8 @@
 //!
 //! Each type has `from_tables` (for tables already in memory, as the tests build them) and
 //! `read` (the stage directory's Parquet files, reading only the columns used). Column names and
-//! units are those of `results/README.md`. The `analysis` stage's tables are in [`analysis`].
+//! units are those of `results/README.md`. The `analysis` stage's tables are in [`analysis`];
+//! the others stay here together (one short reader per table, about 500 lines with tests).
 
 mod analysis;
 
