@@ -10,10 +10,9 @@
 use crate::error::CaseError;
 use crate::par::{SweepReport, par_map};
 use crate::progress::OnProgress;
-use crate::spectra::RecordInput;
-use crate::studies::{damper_at, slip_tolerance};
-use models::{DamperKind, Frame, GroundMotion};
-use solvers::{Case, Excitation, Integrator, PeakSink};
+use crate::spectra::{RecordInput, record_case};
+use models::DamperKind;
+use solvers::Integrator;
 use study::Physics;
 
 /// Points of the log-spaced scan over [τ*/1000, τ*].
@@ -65,17 +64,9 @@ fn normalized_peak(
     c: &OptimumCase,
     tau: f64,
 ) -> Result<f64, CaseError> {
-    let frame = Frame::with_period(physics.mass_kg, c.period_s, physics.xi)?;
-    let damper = damper_at(physics, DamperKind::ElastoPlastic, c.gamma2, tau);
-    let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2)?;
-    let case = Case {
-        frame,
-        damper,
-        excitation: Excitation::Ground(g),
-        t_end_s: g.duration(),
-        integrator: Integrator::Exact { max_step_s: None },
-    };
-    let mut peak = PeakSink::new(damper.slip_force_n, slip_tolerance(DamperKind::ElastoPlastic));
+    let exact = Integrator::Exact { max_step_s: None };
+    let (case, mut peak) =
+        record_case(physics, rec, c.period_s, DamperKind::ElastoPlastic, c.gamma2, tau, exact)?;
     solvers::simulate(&case, &mut peak)?;
     Ok(peak.peak_disp / c.bare_peak_m)
 }

@@ -85,6 +85,24 @@ struct SpecCase {
     period: usize,
 }
 
+/// One run of a spectra grid point: the frame of period `period_s` with damper `kind` (γ², τ)
+/// under the whole record, from rest, and the peak sink that reads it.
+pub fn record_case<'a>(
+    physics: &Physics,
+    rec: &RecordInput<'a>,
+    period_s: f64,
+    kind: DamperKind,
+    gamma2: f64,
+    tau: f64,
+    integrator: Integrator,
+) -> Result<(Case<'a>, PeakSink), CaseError> {
+    let frame = Frame::with_period(physics.mass_kg, period_s, physics.xi)?;
+    let damper = damper_at(physics, kind, gamma2, tau);
+    let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2)?;
+    let case = Case { frame, damper, excitation: Excitation::Ground(g), t_end_s: g.duration(), integrator };
+    Ok((case, PeakSink::new(damper.slip_force_n, slip_tolerance(kind))))
+}
+
 /// The bare frame's peaks per record and period: the displacement is the normaliser, the
 /// velocity the scale of Π_α. Progress (`bare spectra`) is reported a record at a time.
 pub fn bare_spectra(
@@ -130,20 +148,16 @@ pub fn spectra(
         }
     }
     // the case and its peak sink, or why it cannot run
-    let setup = |c: &SpecCase| -> Result<(Case<'_>, PeakSink), CaseError> {
-        let rec = &records[c.record];
-        let period = plan.periods_s[c.period];
-        let frame = Frame::with_period(physics.mass_kg, period, physics.xi)?;
-        let damper = damper_at(physics, c.model, c.gamma2, c.tau);
-        let g = GroundMotion::new(physics.mass_kg, rec.dt_s, rec.accel_mps2)?;
-        let case = Case {
-            frame,
-            damper,
-            excitation: Excitation::Ground(g),
-            t_end_s: g.duration(),
-            integrator: c.integrator,
-        };
-        Ok((case, PeakSink::new(damper.slip_force_n, slip_tolerance(c.model))))
+    let setup = |c: &SpecCase| {
+        record_case(
+            physics,
+            &records[c.record],
+            plan.periods_s[c.period],
+            c.model,
+            c.gamma2,
+            c.tau,
+            c.integrator,
+        )
     };
     let row = |c: &SpecCase, peaks: &PeakSink, stats: RunStats| {
         let bare_peak = bare[c.record][c.period].disp_m;
