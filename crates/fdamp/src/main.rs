@@ -31,6 +31,8 @@ enum Command {
     },
     /// Run one pipeline stage (unconditionally; `cargo xtask stage` skips fresh ones).
     Stage(stages::StageArgs),
+    /// Merge the parts of a sharded sweep stage (`fdamp stage NAME --shard K/N`) into its tables.
+    Merge(stages::MergeArgs),
     /// Run one simulation and print its peaks, energy residual and work counters.
     Simulate(Box<simulate::SimulateArgs>),
 }
@@ -53,6 +55,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::At2 { command: At2Command::Info { files, json } } => at2::info(&files, json),
         Command::Stage(args) => stages::run(&args),
+        Command::Merge(args) => stages::merge(&args),
         Command::Simulate(args) => simulate::run(&args),
     };
     match result {

@@ -23,6 +23,7 @@ pub mod orchestrate;
 mod params;
 mod resolve;
 mod schema;
+pub mod shard;
 mod stage;
 pub mod status;
 pub mod time;

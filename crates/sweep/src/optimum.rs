@@ -161,6 +161,26 @@ fn golden(
     Ok(if f1 <= f2 { (x1.exp(), f1) } else { (x2.exp(), f2) })
 }
 
+/// The estimated cost of each search of [`optimal_slip`]: about 70 runs of the exact integrator
+/// each (the count varies little), so a run's cost ([`crate::cost::record_run`]).
+pub fn optimum_costs(records: &[RecordInput<'_>], cases: &[OptimumCase]) -> Vec<f64> {
+    let exact = Integrator::Exact { max_step_s: None };
+    cases
+        .iter()
+        .map(|c| {
+            let r = &records[c.record];
+            70.0 * crate::cost::record_run(
+                exact,
+                r.accel_mps2.len(),
+                r.dt_s,
+                c.period_s,
+                c.gamma2,
+                c.tau_star,
+            )
+        })
+        .collect()
+}
+
 /// [`search`] over every case, in parallel (results in case order; a failing case is a failure).
 pub fn optimal_slip(
     physics: &Physics,

@@ -32,6 +32,14 @@ pub struct SweepReport<R> {
 }
 
 impl<R> SweepReport<R> {
+    /// The report of a sweep over cases `start..` of a longer list: case indices shifted by
+    /// `start`, so they index the whole list.
+    pub fn offset(mut self, start: usize) -> Self {
+        self.rows.iter_mut().for_each(|(i, _)| *i += start);
+        self.failures.iter_mut().for_each(|f| f.index += start);
+        self
+    }
+
     /// `cases, failures, wall time, cases per second` as one line.
     pub fn summary_line(&self, label: &str) -> String {
         format!(

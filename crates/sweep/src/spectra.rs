@@ -72,8 +72,9 @@ pub struct SpectrumRow {
     pub pi_alpha: f64,
 }
 
-/// Cases run together by the interleaving kernel.
-const LANES: usize = 4;
+/// Cases run together by the interleaving kernel; a part of the case list that starts at a
+/// multiple of it groups its cases as the whole list does.
+pub const LANES: usize = 4;
 
 #[derive(Clone, Copy, Debug)]
 struct SpecCase {
@@ -126,16 +127,10 @@ pub fn bare_spectra(
     bare
 }
 
-/// The spectra over the plan's grid, in the order record, model, γ², τ, period.
-pub fn spectra(
-    plan: &SpectraPlan,
-    physics: &Physics,
-    records: &[RecordInput<'_>],
-    progress: OnProgress<'_>,
-) -> SweepReport<SpectrumRow> {
-    let bare = bare_spectra(plan, physics, records, progress);
+/// The spectra's case list, in the order record, model, γ², τ, period.
+fn cases(plan: &SpectraPlan, records: usize) -> Vec<SpecCase> {
     let mut cases = Vec::new();
-    for record in 0..records.len() {
+    for record in 0..records {
         for &(model, choice) in &plan.models {
             let integrator = choice.unwrap_or_else(|| solvers::default_integrator(model));
             for &gamma2 in &plan.gamma2 {
@@ -147,6 +142,57 @@ pub fn spectra(
             }
         }
     }
+    cases
+}
+
+/// The estimated cost of each case of [`spectra`], in case order ([`crate::cost::record_run`]).
+pub fn spectra_costs(plan: &SpectraPlan, records: &[RecordInput<'_>]) -> Vec<f64> {
+    cases(plan, records.len())
+        .iter()
+        .map(|c| {
+            let r = &records[c.record];
+            crate::cost::record_run(
+                c.integrator,
+                r.accel_mps2.len(),
+                r.dt_s,
+                plan.periods_s[c.period],
+                c.gamma2,
+                c.tau,
+            )
+        })
+        .collect()
+}
+
+/// The spectra over the plan's grid, in the order record, model, γ², τ, period.
+pub fn spectra(
+    plan: &SpectraPlan,
+    physics: &Physics,
+    records: &[RecordInput<'_>],
+    progress: OnProgress<'_>,
+) -> SweepReport<SpectrumRow> {
+    spectra_part(plan, physics, records, 0..usize::MAX, progress)
+}
+
+/// The cases `range` of [`spectra`]'s list (clipped to it), with their indices in the whole
+/// list: the same rows, bit for bit, as the whole sweep gives them (start the range at a
+/// multiple of [`LANES`] to group the cases as it does).
+pub fn spectra_part(
+    plan: &SpectraPlan,
+    physics: &Physics,
+    records: &[RecordInput<'_>],
+    range: std::ops::Range<usize>,
+    progress: OnProgress<'_>,
+) -> SweepReport<SpectrumRow> {
+    let all = cases(plan, records.len());
+    let range = range.start.min(all.len())..range.end.min(all.len());
+    let cases = &all[range.clone()];
+    let mut needed = vec![false; records.len()];
+    cases.iter().for_each(|c| needed[c.record] = true);
+    let used: Vec<RecordInput<'_>> =
+        records.iter().zip(&needed).filter(|(_, n)| **n).map(|(r, _)| r.clone()).collect();
+    let mut bare_used = bare_spectra(plan, physics, &used, progress).into_iter();
+    let bare: Vec<Vec<ElasticPeaks>> =
+        needed.iter().map(|&n| if n { bare_used.next().unwrap_or_default() } else { Vec::new() }).collect();
     // the case and its peak sink, or why it cannot run
     let setup = |c: &SpecCase| {
         record_case(
@@ -186,7 +232,7 @@ pub fn spectra(
     par_map_grouped(
         "spectra",
         progress,
-        &cases,
+        cases,
         LANES,
         |c| {
             format!(
@@ -222,4 +268,5 @@ pub fn spectra(
                 .collect()
         },
     )
+    .offset(range.start)
 }

@@ -124,13 +124,9 @@ struct FreqCase {
     beta: f64,
 }
 
-/// The frequency response over the plan's grid, in the order model, γ², τ, β.
-pub fn frequency_response(
-    plan: &FrequencyPlan,
-    physics: &Physics,
-    progress: OnProgress<'_>,
-) -> SweepReport<FrequencyRow> {
-    // friction_only does not depend on γ²: compute it once and repeat its rows
+/// The frequency response's case list, in the order model, γ², τ, β (friction_only, which
+/// does not depend on γ², at the first γ² only).
+fn frequency_cases(plan: &FrequencyPlan) -> Vec<FreqCase> {
     let mut cases = Vec::new();
     for &(model, choice) in &plan.models {
         let integrator =
@@ -144,12 +140,43 @@ pub fn frequency_response(
             }
         }
     }
+    cases
+}
+
+/// The estimated cost of each case of [`frequency_response_part`]'s list, in case order
+/// ([`crate::cost::steady_case`]).
+pub fn frequency_costs(plan: &FrequencyPlan) -> Vec<f64> {
+    frequency_cases(plan).iter().map(|c| crate::cost::steady_case(c.model, c.gamma2, c.tau, c.beta)).collect()
+}
+
+/// The frequency response over the plan's grid, in the order model, γ², τ, β.
+pub fn frequency_response(
+    plan: &FrequencyPlan,
+    physics: &Physics,
+    progress: OnProgress<'_>,
+) -> SweepReport<FrequencyRow> {
+    let report = frequency_response_part(plan, physics, 0..usize::MAX, progress);
+    expand_unstaged(report, &plan.gamma2)
+}
+
+/// The cases `range` (clipped) of the frequency response's case list, with their indices in
+/// it, before friction_only's rows are repeated for every γ² ([`unstaged_expansion`] says how
+/// [`frequency_response`] does that).
+pub fn frequency_response_part(
+    plan: &FrequencyPlan,
+    physics: &Physics,
+    range: std::ops::Range<usize>,
+    progress: OnProgress<'_>,
+) -> SweepReport<FrequencyRow> {
+    let all = frequency_cases(plan);
+    let range = range.start.min(all.len())..range.end.min(all.len());
+    let cases = &all[range.clone()];
     let lambda = plan.forcing_rad_s;
     let amp = plan.force_amplitude_n;
-    let report = par_map(
+    par_map(
         "frequency_response",
         progress,
-        &cases,
+        cases,
         |c| format!("model {}, gamma2 {}, tau {}, beta {}", c.model, c.gamma2, c.tau, c.beta),
         |c| {
             let frame = Frame::new(physics.mass_kg, lambda / c.beta, physics.xi)?;
@@ -185,34 +212,48 @@ pub fn frequency_response(
                 energy_residual: s.stats.energy.relative_residual(),
             })
         },
-    );
-    expand_unstaged(report, &plan.gamma2)
+    )
+    .offset(range.start)
 }
 
-/// Repeat the rows (and failures) of models without staging for every γ², in table order.
-fn expand_unstaged(r: SweepReport<FrequencyRow>, gamma2: &[f64]) -> SweepReport<FrequencyRow> {
-    let mut rows = Vec::new();
-    let mut block: Vec<(usize, FrequencyRow)> = Vec::new();
-    let flush = |block: &mut Vec<(usize, FrequencyRow)>, rows: &mut Vec<(usize, FrequencyRow)>| {
-        for &g in gamma2 {
-            for (i, row) in block.iter() {
-                rows.push((*i, FrequencyRow { gamma2: g, ..row.clone() }));
-            }
+/// How the rows of models without staging are repeated for every γ², in table order: for
+/// rows of models `models` (in case order), the list of (row, `Some(k)`: with γ² number k /
+/// `None`: as it is) that makes the table. A run of consecutive rows of one unstaged model is
+/// repeated whole for each γ² in turn.
+pub fn unstaged_expansion(models: &[DamperKind], n_gamma2: usize) -> Vec<(usize, Option<usize>)> {
+    let mut out = Vec::new();
+    let mut block: Vec<usize> = Vec::new();
+    let flush = |block: &mut Vec<usize>, out: &mut Vec<(usize, Option<usize>)>| {
+        for g in 0..n_gamma2 {
+            out.extend(block.iter().map(|&i| (i, Some(g))));
         }
         block.clear();
     };
-    for (i, row) in r.rows {
-        if row.model.has_staging() {
-            flush(&mut block, &mut rows);
-            rows.push((i, row));
+    for (i, m) in models.iter().enumerate() {
+        if m.has_staging() {
+            flush(&mut block, &mut out);
+            out.push((i, None));
         } else {
-            if block.last().is_some_and(|(_, b)| b.model != row.model) {
-                flush(&mut block, &mut rows);
+            if block.last().is_some_and(|&b| models[b] != *m) {
+                flush(&mut block, &mut out);
             }
-            block.push((i, row));
+            block.push(i);
         }
     }
-    flush(&mut block, &mut rows);
+    flush(&mut block, &mut out);
+    out
+}
+
+/// Repeat the rows of models without staging for every γ², in table order.
+fn expand_unstaged(r: SweepReport<FrequencyRow>, gamma2: &[f64]) -> SweepReport<FrequencyRow> {
+    let models: Vec<DamperKind> = r.rows.iter().map(|(_, row)| row.model).collect();
+    let rows: Vec<(usize, FrequencyRow)> = unstaged_expansion(&models, gamma2.len())
+        .into_iter()
+        .map(|(k, g)| {
+            let (i, row) = &r.rows[k];
+            (*i, FrequencyRow { gamma2: g.map_or(row.gamma2, |g| gamma2[g]), ..row.clone() })
+        })
+        .collect();
     let n_extra = rows.len() + r.failures.len();
     SweepReport { rows, failures: r.failures, cases: n_extra.max(r.cases), wall_s: r.wall_s }
 }

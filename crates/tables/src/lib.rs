@@ -170,6 +170,106 @@ impl Table {
         }
     }
 
+    /// The table without column `name` (unchanged if there is none).
+    pub fn without(mut self, name: &str) -> Self {
+        if let Some(i) = self.names.iter().position(|n| n == name) {
+            self.names.remove(i);
+            self.columns.remove(i);
+        }
+        self
+    }
+
+    /// Replace column `name`'s values (same length, any type).
+    pub fn replace(mut self, name: &str, column: Column) -> Result<Self, TableError> {
+        let i = self.names.iter().position(|n| n == name).ok_or_else(|| TableError::Shape {
+            name: name.into(),
+            problem: "no such column to replace".into(),
+        })?;
+        if column.len() != self.rows() {
+            return Err(TableError::Shape {
+                name: name.into(),
+                problem: format!("{} rows, but the table has {}", column.len(), self.rows()),
+            });
+        }
+        self.columns[i] = column;
+        Ok(self)
+    }
+
+    /// The rows at `indices`, in that order (an index may repeat). Panics on an index out of
+    /// range (a caller's bug, not a data error).
+    pub fn take(&self, indices: &[usize]) -> Self {
+        fn pick<T: Clone>(v: &[T], ix: &[usize]) -> Vec<T> {
+            ix.iter().map(|&i| v[i].clone()).collect()
+        }
+        let columns = self
+            .columns
+            .iter()
+            .map(|c| match c {
+                Column::F64(v) => Column::F64(pick(v, indices)),
+                Column::OptF64(v) => Column::OptF64(pick(v, indices)),
+                Column::I64(v) => Column::I64(pick(v, indices)),
+                Column::Bool(v) => Column::Bool(pick(v, indices)),
+                Column::Str(v) => Column::Str(pick(v, indices)),
+            })
+            .collect();
+        Self { names: self.names.clone(), columns, origin: self.origin.clone() }
+    }
+
+    /// The rows of `parts` one after another. Every part must have the same column names in the
+    /// same order and the same types (a float column with missing values joins a plain one).
+    /// No parts: an empty table.
+    pub fn concat(parts: &[Table]) -> Result<Table, TableError> {
+        let Some(first) = parts.first() else { return Ok(Table::new()) };
+        let mut out = Table { names: first.names.clone(), columns: Vec::new(), origin: String::new() };
+        for (i, name) in first.names.iter().enumerate() {
+            let mut col = first.columns[i].clone();
+            for p in &parts[1..] {
+                let shape = |problem: String| TableError::Shape { name: name.clone(), problem };
+                if p.names != first.names {
+                    return Err(shape(format!(
+                        "{} has columns {}, {} has {}",
+                        p.origin,
+                        p.names.join(", "),
+                        first.origin,
+                        first.names.join(", ")
+                    )));
+                }
+                col = match (col, &p.columns[i]) {
+                    (Column::F64(mut a), Column::F64(b)) => {
+                        a.extend_from_slice(b);
+                        Column::F64(a)
+                    }
+                    (Column::OptF64(mut a), Column::OptF64(b)) => {
+                        a.extend_from_slice(b);
+                        Column::OptF64(a)
+                    }
+                    (Column::F64(a), Column::OptF64(b)) => {
+                        Column::OptF64(a.into_iter().map(Some).chain(b.iter().copied()).collect())
+                    }
+                    (Column::OptF64(mut a), Column::F64(b)) => {
+                        a.extend(b.iter().copied().map(Some));
+                        Column::OptF64(a)
+                    }
+                    (Column::I64(mut a), Column::I64(b)) => {
+                        a.extend_from_slice(b);
+                        Column::I64(a)
+                    }
+                    (Column::Bool(mut a), Column::Bool(b)) => {
+                        a.extend_from_slice(b);
+                        Column::Bool(a)
+                    }
+                    (Column::Str(mut a), Column::Str(b)) => {
+                        a.extend_from_slice(b);
+                        Column::Str(a)
+                    }
+                    _ => return Err(shape(format!("{} has another type than {}", p.origin, first.origin))),
+                };
+            }
+            out.columns.push(col);
+        }
+        Ok(out)
+    }
+
     fn to_frame(&self) -> Result<DataFrame, TableError> {
         let cols: Vec<PlColumn> = self
             .names
@@ -296,6 +396,35 @@ mod tests {
         // no temporary file left behind
         let files: Vec<_> = std::fs::read_dir(dir.path()).expect("dir").collect();
         assert_eq!(files.len(), 1);
+    }
+
+    #[test]
+    fn concat_take_without_and_replace() {
+        let a = Table::new()
+            .with("i", Column::I64(vec![1, 2]))
+            .and_then(|t| t.with("x", Column::F64(vec![0.5, 1.5])))
+            .expect("valid");
+        let b = Table::new()
+            .with("i", Column::I64(vec![3]))
+            .and_then(|t| t.with("x", Column::OptF64(vec![None])))
+            .expect("valid");
+        let c = Table::concat(&[a.clone(), b]).expect("same columns");
+        assert_eq!(c.i64s("i").expect("col"), &[1, 2, 3]);
+        assert_eq!(c.opt_f64s("x").expect("col"), vec![Some(0.5), Some(1.5), None]);
+        let t = c.take(&[2, 0, 0]).without("x");
+        assert_eq!(t.names(), &["i"]);
+        assert_eq!(t.i64s("i").expect("col"), &[3, 1, 1]);
+        let t = t.replace("i", Column::Bool(vec![true, false, true])).expect("same length");
+        assert_eq!(t.bools("i").expect("col"), &[true, false, true]);
+        assert!(t.clone().replace("i", Column::Bool(vec![])).is_err());
+        let other = Table::new().with("j", Column::I64(vec![1])).expect("valid");
+        assert!(Table::concat(&[a.clone(), other]).is_err_and(|e| e.to_string().contains("columns")));
+        let wrong = Table::new()
+            .with("i", Column::Str(vec!["1".into()]))
+            .and_then(|t| t.with("x", Column::F64(vec![1.0])))
+            .expect("valid");
+        assert!(Table::concat(&[a, wrong]).is_err_and(|e| e.to_string().contains("type")));
+        assert_eq!(Table::concat(&[]).expect("empty").rows(), 0);
     }
 
     #[test]

@@ -2,15 +2,17 @@
 //! (`spectra.parquet`), from the scaled records of stage `motions`.
 
 use super::Outcome;
-use super::tables_out::{bools, f64s, failure_notes, i64s, strs, write_failures};
+use super::shards::{CASE_INDEX, Rows, Slice};
+use super::tables_out::{bools, f64s, failure_notes, failures_table, i64s, strs, write_failures};
 use anyhow::{Context, Result};
+use pipeline::shard::Shard;
 use pipeline::{Plan, Stage};
 use report::schema::{self, motions_records, motions_summary, spectra};
 use serde_json::json;
 use solvers::spectrum::PeakReading;
 use std::path::Path;
 use sweep::spectra::RecordInput;
-use tables::{Table, read_parquet, write_parquet};
+use tables::{Column, Table, read_parquet, write_parquet};
 
 /// Scaled records as written by stage `motions`.
 pub struct Records {
@@ -65,11 +67,28 @@ fn dissipation_ratio(r: &sweep::spectra::SpectrumRow) -> f64 {
 }
 
 pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
+    finish(plan, results, sweep(plan, results, None)?.0, out)
+}
+
+/// The spectra of `shard`'s cases (all when `None`): `spectra.parquet`'s columns and
+/// `case_index`. Parts start at a multiple of the kernel's lane count, so cases are grouped as
+/// in the whole sweep.
+pub fn sweep(plan: &Plan, results: &Path, shard: Option<Shard>) -> Result<(Rows, Slice)> {
     let recs = read_records(results).context("reading the output of stage motions")?;
     let inputs = recs.inputs();
-    let report = sweep::spectra::spectra(&plan.spectra, &plan.physics, &inputs, &crate::progress::draw);
+    let costs = sweep::spectra::spectra_costs(&plan.spectra, &inputs);
+    let slice = Slice::select(&costs, shard, sweep::spectra::LANES);
+    let report = sweep::spectra::spectra_part(
+        &plan.spectra,
+        &plan.physics,
+        &inputs,
+        slice.range.clone(),
+        &crate::progress::draw,
+    );
+    eprintln!("{}", report.summary_line("spectra"));
     let rows = &report.rows;
     let t = Table::new()
+        .with(CASE_INDEX, Column::I64(rows.iter().map(|(i, _)| *i as i64).collect()))?
         .with(schema::spectra::RECORD, strs(rows, |r| recs.names[r.record].clone()))?
         .with(schema::spectra::SYNTHETIC, bools(rows, |r| recs.synthetic[r.record]))?
         .with(schema::spectra::MODEL, strs(rows, |r| r.model.as_str().into()))?
@@ -89,11 +108,23 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         .with(schema::spectra::PI_ALPHA, f64s(rows, |r| r.pi_alpha))?
         .with(schema::spectra::INPUT_ENERGY_J, f64s(rows, |r| r.input_energy_j))?
         .with(schema::spectra::DISSIPATION_RATIO, f64s(rows, dissipation_ratio))?;
-    write_parquet(&t, &out.join(spectra::FILE))?;
-    write_failures(out, &report.failures)?;
-    eprintln!("{}", report.summary_line("spectra"));
-    let synthetic = recs.synthetic.iter().any(|&s| s);
-    let mut notes = failure_notes("spectra", &report.failures);
+    let failures = failures_table(&report.failures)?;
+    Ok((Rows { rows: t, failures, wall_s: report.wall_s }, slice))
+}
+
+/// `spectra.parquet` and `failures.parquet` from the rows of every case, and the manifest's
+/// notes and summary.
+pub fn finish(plan: &Plan, results: &Path, rows: Rows, out: &Path) -> Result<Outcome> {
+    let names = read_parquet(
+        &results.join(Stage::Motions.name()).join(motions_summary::FILE),
+        Some(&[motions_summary::RECORD, motions_summary::SYNTHETIC]),
+    )
+    .context("reading the output of stage motions")?;
+    let cases = rows.rows.rows() + rows.failures.rows();
+    write_parquet(&rows.rows.without(CASE_INDEX), &out.join(spectra::FILE))?;
+    write_failures(out, &rows.failures)?;
+    let synthetic = names.bools(motions_summary::SYNTHETIC)?.iter().any(|&s| s);
+    let mut notes = failure_notes("spectra", &rows.failures)?;
     if synthetic {
         notes.push("computed from SYNTHETIC records (no listed PEER record was present)".into());
     }
@@ -104,9 +135,9 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     Ok(Outcome {
         synthetic,
         notes,
-        summary: json!({ "cases": report.cases, "failures": report.failures.len(), "wall_s": report.wall_s,
-                         "cases_per_s": report.cases as f64 / report.wall_s.max(1e-9),
-                         "records": recs.names, "input": "linear between samples; bare spectrum sub-stepped to <= max_step_fraction x period; exact integrators on a grid of a quarter of the shortest period (results independent of it)",
+        summary: json!({ "cases": cases, "failures": rows.failures.rows(), "wall_s": rows.wall_s,
+                         "cases_per_s": cases as f64 / rows.wall_s.max(1e-9),
+                         "records": names.strs(motions_summary::RECORD)?, "input": "linear between samples; bare spectrum sub-stepped to <= max_step_fraction x period; exact integrators on a grid of a quarter of the shortest period (results independent of it)",
                          "peak_reading": peak }),
     })
 }

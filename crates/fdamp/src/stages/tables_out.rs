@@ -6,27 +6,32 @@ use std::path::Path;
 use sweep::Failure;
 use tables::{Column, Table, write_parquet};
 
-/// `failures.parquet`: one row per failed case (`case_index`, `case`, `error`); written even
-/// when empty, so readers can rely on it.
-pub fn write_failures(dir: &Path, failures: &[Failure]) -> Result<()> {
-    let t = Table::new()
+/// `failures.parquet`'s table: one row per failed case (`case_index`, `case`, `error`).
+pub fn failures_table(failures: &[Failure]) -> Result<Table> {
+    Ok(Table::new()
         .with(schema::failures::CASE_INDEX, Column::I64(failures.iter().map(|f| f.index as i64).collect()))?
         .with(schema::failures::CASE, Column::Str(failures.iter().map(|f| f.case.clone()).collect()))?
-        .with(schema::failures::ERROR, Column::Str(failures.iter().map(|f| f.error.to_string()).collect()))?;
-    write_parquet(&t, &dir.join(failures::FILE))?;
+        .with(schema::failures::ERROR, Column::Str(failures.iter().map(|f| f.error.to_string()).collect()))?)
+}
+
+/// Write `failures.parquet` (a [`failures_table`]) into `dir`; written even when empty, so
+/// readers can rely on it.
+pub fn write_failures(dir: &Path, failures: &Table) -> Result<()> {
+    write_parquet(failures, &dir.join(failures::FILE))?;
     Ok(())
 }
 
-/// Notes for failures: a count and the first few.
-pub fn failure_notes(label: &str, failures: &[Failure]) -> Vec<String> {
-    if failures.is_empty() {
-        return vec![];
+/// Notes for failures (a [`failures_table`]): a count and the first few.
+pub fn failure_notes(label: &str, failures: &Table) -> Result<Vec<String>> {
+    if failures.rows() == 0 {
+        return Ok(vec![]);
     }
-    let mut notes = vec![format!("{label}: {} cases failed (see failures.parquet)", failures.len())];
-    for f in failures.iter().take(3) {
-        notes.push(format!("  {}: {}", f.case, f.error));
+    let (case, error) = (failures.strs(schema::failures::CASE)?, failures.strs(schema::failures::ERROR)?);
+    let mut notes = vec![format!("{label}: {} cases failed (see failures.parquet)", failures.rows())];
+    for (c, e) in case.iter().zip(error).take(3) {
+        notes.push(format!("  {c}: {e}"));
     }
-    notes
+    Ok(notes)
 }
 
 /// A column builder: `col(&rows, |r| r.x)`.

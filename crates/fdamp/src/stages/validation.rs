@@ -2,7 +2,7 @@
 //! (`histories.parquet`) and per-model peaks (`summary.parquet`).
 
 use super::Outcome;
-use super::tables_out::{f64s, failure_notes, i64s, strs, write_failures};
+use super::tables_out::{f64s, failure_notes, failures_table, i64s, strs, write_failures};
 use anyhow::Result;
 use pipeline::Plan;
 use report::schema::{self, validation_histories, validation_summary};
@@ -52,13 +52,14 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
         .with(schema::validation_summary::STEPS, i64s(rows, |r| r.stats.work.steps as i64))?
         .with(schema::validation_summary::RHS_EVALS, i64s(rows, |r| r.stats.work.rhs_evals as i64))?;
     write_parquet(&summary, &out.join(validation_summary::FILE))?;
-    write_failures(out, &report.failures)?;
+    let failures = failures_table(&report.failures)?;
+    write_failures(out, &failures)?;
     eprintln!("{}", report.summary_line("validation"));
     let peaks: serde_json::Map<String, serde_json::Value> =
         rows.iter().map(|(_, r)| (r.model.as_str().to_string(), json!(r.peaks.peak_disp))).collect();
     Ok(Outcome {
         synthetic: false,
-        notes: failure_notes("validation", &report.failures),
+        notes: failure_notes("validation", &failures)?,
         summary: json!({ "cases": report.cases, "failures": report.failures.len(), "wall_s": report.wall_s,
                          "peak_disp_m": peaks }),
     })

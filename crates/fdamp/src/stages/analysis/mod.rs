@@ -11,8 +11,10 @@
 mod claims;
 
 use super::Outcome;
+use super::shards::{CASE_INDEX, Rows, Slice};
 use super::spectra::read_records;
 use anyhow::{Context, Result};
+use pipeline::shard::Shard;
 use pipeline::{Plan, Stage};
 use serde_json::json;
 use std::path::Path;
@@ -28,40 +30,84 @@ const BAND: f64 = 0.05;
 
 pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let t0 = std::time::Instant::now();
-    let read = |stage: Stage, file: &str| {
-        read_parquet(&results.join(stage.name()).join(file), None)
-            .with_context(|| format!("reading the output of stage {stage}"))
-    };
-    let spectra = read(Stage::Spectra, "spectra.parquet")?;
-    let response = read(Stage::FrequencyResponse, "response.parquet")?;
+    let inputs = Inputs::read(plan, results)?;
+    let (mut rows, _) = sweep_with(plan, &inputs, None)?;
+    rows.wall_s = t0.elapsed().as_secs_f64();
+    finish_with(plan, results, &inputs, rows, out)
+}
+
+/// What every step of the stage reads: the upstream tables, the records and the thresholds τ*.
+struct Inputs {
+    spectra: Table,
+    response: Table,
+    recs: super::spectra::Records,
+    /// `stars[record][gamma2][period]`.
+    stars: Vec<Vec<Vec<NoSlip>>>,
+}
+
+impl Inputs {
+    fn read(plan: &Plan, results: &Path) -> Result<Self> {
+        let read = |stage: Stage, file: &str| {
+            read_parquet(&results.join(stage.name()).join(file), None)
+                .with_context(|| format!("reading the output of stage {stage}"))
+        };
+        let spectra = read(Stage::Spectra, "spectra.parquet")?;
+        let response = read(Stage::FrequencyResponse, "response.parquet")?;
+        let recs = read_records(results).context("reading the output of stage motions")?;
+        let sp = &plan.spectra;
+        let stars = recs
+            .inputs()
+            .iter()
+            .map(|r| no_slip_thresholds(&plan.physics, r, &sp.gamma2, &sp.periods_s, sp.max_step_fraction))
+            .collect();
+        Ok(Self { spectra, response, recs, stars })
+    }
+}
+
+/// The optimum search (the stage's one costly sweep) over `shard`'s cases (all when `None`):
+/// the elasto_plastic rows of `optimal_slip.parquet` with `case_index` and `runs` (exact runs
+/// the search made).
+pub fn sweep(plan: &Plan, results: &Path, shard: Option<Shard>) -> Result<(Rows, Slice)> {
+    sweep_with(plan, &Inputs::read(plan, results)?, shard)
+}
+
+/// `optimal_slip.parquet` and every other table of the stage from the search's rows of every
+/// case, and the manifest's notes and summary.
+pub fn finish(plan: &Plan, results: &Path, rows: Rows, out: &Path) -> Result<Outcome> {
+    let t0 = std::time::Instant::now();
+    let inputs = Inputs::read(plan, results)?;
+    let mut rows = rows;
+    rows.wall_s += t0.elapsed().as_secs_f64();
+    finish_with(plan, results, &inputs, rows, out)
+}
+
+fn finish_with(plan: &Plan, results: &Path, inputs: &Inputs, rows: Rows, out: &Path) -> Result<Outcome> {
+    let t0 = std::time::Instant::now();
     let mut notes = Vec::new();
-    let recs = read_records(results).context("reading the output of stage motions")?;
-    let inputs = recs.inputs();
-    let sp = &plan.spectra;
-    let stars: Vec<Vec<Vec<NoSlip>>> = inputs
-        .iter()
-        .map(|r| no_slip_thresholds(&plan.physics, r, &sp.gamma2, &sp.periods_s, sp.max_step_fraction))
-        .collect();
-    let (n_inconsistent, synthetic) = no_slip(plan, &inputs, &stars, &spectra, out)?;
+    let recs = inputs.recs.inputs();
+    let (spectra, response, stars) = (&inputs.spectra, &inputs.response, &inputs.stars);
+    let (n_inconsistent, synthetic) = no_slip(plan, &recs, stars, spectra, out)?;
     if n_inconsistent > 0 {
         notes.push(format!(
             "no_slip.parquet: {n_inconsistent} rows where the exact threshold τ* does not lie between the grid's \
              last slipping and first sticking τ (column consistent = false)"
         ));
     }
-    let boundary_rows = no_slip_boundary(plan, &response, out)?;
-    let agreement_rows = model_agreement(&spectra, &response, out)?;
-    let (optimum_rows, runs, failures) = optimal_slip_table(plan, &inputs, &stars, &spectra, out)?;
-    notes.extend(super::tables_out::failure_notes("analysis", &failures));
-    super::tables_out::write_failures(out, &failures)?;
-    let n_claims = claims::write(plan, results, out, &inputs)?;
+    let boundary_rows = no_slip_boundary(plan, response, out)?;
+    let agreement_rows = model_agreement(spectra, response, out)?;
+    let runs: i64 = rows.rows.i64s(RUNS)?.iter().sum();
+    let optimum_rows = optimal_slip_table(plan, &recs, stars, spectra, rows.rows, out)?;
+    notes.extend(super::tables_out::failure_notes("analysis", &rows.failures)?);
+    super::tables_out::write_failures(out, &rows.failures)?;
+    let n_claims = claims::write(plan, results, out, &recs)?;
+    let failures = rows.failures.rows();
     Ok(Outcome {
         synthetic,
         notes,
         summary: json!({ "no_slip_inconsistent_rows": n_inconsistent, "no_slip_boundary_rows": boundary_rows,
                          "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows, "optimum_exact_runs": runs, "claims": n_claims,
-                         "cases": optimum_rows + failures.len(), "failures": failures.len(),
-                         "wall_s": t0.elapsed().as_secs_f64() }),
+                         "cases": optimum_rows + failures, "failures": failures,
+                         "wall_s": rows.wall_s + t0.elapsed().as_secs_f64() }),
     })
 }
 
@@ -295,26 +341,16 @@ struct SummaryColumns {
     within: [Vec<f64>; 3],
 }
 
-/// `optimal_slip.parquet`: per record, model, γ² and period, the τ of the smallest normalised
-/// peak — elasto_plastic by a continuous search with the exact integrator over (0, τ*],
-/// damper_assembly on the spectra grid — its 5 % band and τ_opt/τ*.
-fn optimal_slip_table(
+/// The cases of the optimum search: each record, γ² and period that the spectra have.
+fn optimum_cases(
     plan: &Plan,
     recs: &[RecordInput<'_>],
     stars: &[Vec<Vec<NoSlip>>],
     spectra: &Table,
-    out: &Path,
-) -> Result<(usize, usize, Vec<sweep::Failure>)> {
+) -> Result<Vec<OptimumCase>> {
     let sp = &plan.spectra;
-    let (rec, model, g2, tau, period, norm, bare) = (
-        spectra.strs("record")?,
-        spectra.strs("model")?,
-        spectra.f64s("gamma2")?,
-        spectra.f64s("tau")?,
-        spectra.f64s("period_s")?,
-        spectra.f64s("normalized")?,
-        spectra.f64s("bare_peak_disp_m")?,
-    );
+    let (rec, period, bare) =
+        (spectra.strs("record")?, spectra.f64s("period_s")?, spectra.f64s("bare_peak_disp_m")?);
     // the bare frame's peak of each (record, period), as the spectra stage normalised by it
     let bare_of =
         |r: &str, t: f64| (0..spectra.rows()).find(|&k| rec[k] == r && period[k] == t).map(|k| bare[k]);
@@ -334,7 +370,19 @@ fn optimal_slip_table(
             }
         }
     }
-    let report = optimal_slip(&plan.physics, recs, &cases, BAND, &crate::progress::draw);
+    Ok(cases)
+}
+
+/// The part's column of exact runs per search (summed into the manifest, not a table column).
+const RUNS: &str = "runs";
+
+fn sweep_with(plan: &Plan, inputs: &Inputs, shard: Option<Shard>) -> Result<(Rows, Slice)> {
+    let recs = inputs.recs.inputs();
+    let cases = optimum_cases(plan, &recs, &inputs.stars, &inputs.spectra)?;
+    let slice = Slice::select(&sweep::optimum::optimum_costs(&recs, &cases), shard, 1);
+    let report =
+        optimal_slip(&plan.physics, &recs, &cases[slice.range.clone()], BAND, &crate::progress::draw)
+            .offset(slice.range.start);
     eprintln!("{}", report.summary_line("analysis: optimal slip (elasto_plastic, continuous)"));
     let mut c = OptimumColumns::default();
     for (i, o) in &report.rows {
@@ -349,6 +397,36 @@ fn optimal_slip_table(
             [o.tau_opt, o.normalized_at_opt, o.tau_band_lo, o.tau_band_hi],
         );
     }
+    let t = c
+        .table()?
+        .with(CASE_INDEX, Column::I64(report.rows.iter().map(|(i, _)| *i as i64).collect()))?
+        .with(RUNS, Column::I64(report.rows.iter().map(|(_, o)| o.runs as i64).collect()))?;
+    let failures = super::tables_out::failures_table(&report.failures)?;
+    Ok((Rows { rows: t, failures, wall_s: report.wall_s }, slice))
+}
+
+/// `optimal_slip.parquet`: per record, model, γ² and period, the τ of the smallest normalised
+/// peak — elasto_plastic by a continuous search with the exact integrator over (0, τ*] (the
+/// search's `rows`, in case order), damper_assembly on the spectra grid — its 5 % band and
+/// τ_opt/τ*. Returns its row count.
+fn optimal_slip_table(
+    plan: &Plan,
+    recs: &[RecordInput<'_>],
+    stars: &[Vec<Vec<NoSlip>>],
+    spectra: &Table,
+    rows: Table,
+    out: &Path,
+) -> Result<usize> {
+    let sp = &plan.spectra;
+    let (rec, model, g2, tau, period, norm) = (
+        spectra.strs("record")?,
+        spectra.strs("model")?,
+        spectra.f64s("gamma2")?,
+        spectra.f64s("tau")?,
+        spectra.f64s("period_s")?,
+        spectra.f64s("normalized")?,
+    );
+    let mut c = OptimumColumns::default();
     // damper_assembly on the grid
     for (ri, r) in recs.iter().enumerate() {
         for (gi, &g) in sp.gamma2.iter().enumerate() {
@@ -374,22 +452,9 @@ fn optimal_slip_table(
             }
         }
     }
-    let n = c.record.len();
-    let t = Table::new()
-        .with("record", Column::Str(c.record))?
-        .with("model", Column::Str(c.model))?
-        .with("gamma2", Column::F64(c.gamma2))?
-        .with("period_s", Column::F64(c.period_s))?
-        .with("tau_opt", Column::F64(c.tau_opt))?
-        .with("normalized_at_opt", Column::F64(c.normalized))?
-        .with("tau_star", Column::F64(c.tau_star))?
-        .with("tau_opt_over_tau_star", Column::F64(c.ratio))?
-        .with("tau_band_lo", Column::F64(c.band_lo))?
-        .with("tau_band_hi", Column::F64(c.band_hi))?
-        .with("method", Column::Str(c.method))?;
+    let t = Table::concat(&[rows.without(CASE_INDEX).without(RUNS), c.table()?])?;
     write_parquet(&t, &out.join("optimal_slip.parquet"))?;
-    let runs = report.rows.iter().map(|(_, o)| o.runs).sum();
-    Ok((n, runs, report.failures))
+    Ok(t.rows())
 }
 
 #[derive(Default)]
@@ -408,6 +473,22 @@ struct OptimumColumns {
 }
 
 impl OptimumColumns {
+    /// `optimal_slip.parquet`'s columns.
+    fn table(self) -> Result<Table> {
+        Ok(Table::new()
+            .with("record", Column::Str(self.record))?
+            .with("model", Column::Str(self.model))?
+            .with("gamma2", Column::F64(self.gamma2))?
+            .with("period_s", Column::F64(self.period_s))?
+            .with("tau_opt", Column::F64(self.tau_opt))?
+            .with("normalized_at_opt", Column::F64(self.normalized))?
+            .with("tau_star", Column::F64(self.tau_star))?
+            .with("tau_opt_over_tau_star", Column::F64(self.ratio))?
+            .with("tau_band_lo", Column::F64(self.band_lo))?
+            .with("tau_band_hi", Column::F64(self.band_hi))?
+            .with("method", Column::Str(self.method))?)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
