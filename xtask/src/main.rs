@@ -7,9 +7,12 @@
 //! - `status`: each stage fresh or dirty, with the reason.
 //! - `archive [--verify FILE]`: pack results with a top-level manifest; verify an archive.
 //! - `bench`: the performance figures, as a table.
+//! - `merge NAME [--only-missing]`: merge a sharded stage's parts (running missing ones here).
+//! - `slurm --stages … --shards N [--submit] | --status`: the sharded stages as Slurm jobs.
 
 mod archive;
 mod orchestrate;
+mod slurm;
 mod tidy;
 
 use clap::{Parser, Subcommand};
@@ -60,6 +63,62 @@ enum Command {
         #[arg(long)]
         verify: Option<PathBuf>,
     },
+    /// Merge the N parts of a sharded sweep stage into its tables (with the release fdamp).
+    Merge {
+        /// frequency_response, spectra or analysis.
+        name: String,
+        /// N (default: the one split under results/.parts-NAME/).
+        #[arg(long, value_name = "N")]
+        shards: Option<usize>,
+        /// First run the parts that are missing, failed or stale, here, one after another
+        /// (needs --shards N when no part exists yet).
+        #[arg(long)]
+        only_missing: bool,
+    },
+    /// Write (and with --submit, submit) Slurm jobs that run sweep stages in N parts: a job
+    /// array per stage (task K runs part K/N), a merge job after it (afterok), then the stages
+    /// downstream. The jobs run the release fdamp by absolute path on the results directory,
+    /// which must be on a filesystem the compute nodes share. With --status: which parts exist.
+    ///
+    /// Example: cargo xtask slurm --stages spectra --shards 8 --partition short --time 00:30:00 --submit
+    #[command(verbatim_doc_comment)]
+    Slurm {
+        /// Stages to split, comma-separated: frequency_response, spectra, analysis.
+        #[arg(long, value_delimiter = ',', value_parser = parse_stage, required_unless_present = "status")]
+        stages: Vec<pipeline::Stage>,
+        /// The number of parts N of each (one array task each).
+        #[arg(long, value_name = "N", required_unless_present = "status")]
+        shards: Option<usize>,
+        /// `#SBATCH --partition` of every job (default: the cluster's).
+        #[arg(long, value_name = "P")]
+        partition: Option<String>,
+        /// `#SBATCH --time` of every job, HH:MM:SS (default: the partition's).
+        #[arg(long, value_name = "HH:MM:SS", value_parser = slurm::parse_time)]
+        time: Option<String>,
+        /// `#SBATCH --cpus-per-task` of every job; each task runs that many threads
+        /// (default: Slurm's, and the task uses every CPU of its node).
+        #[arg(long, value_name = "C")]
+        cpus_per_task: Option<usize>,
+        /// Another `#SBATCH` line for every job, verbatim (repeatable): --sbatch-arg=--account=x
+        #[arg(long = "sbatch-arg", value_name = "ARG", allow_hyphen_values = true)]
+        sbatch_args: Vec<String>,
+        /// Array tasks only for the parts that are missing, failed or stale (of the first
+        /// stage; every task skips a part that is already there in any case).
+        #[arg(long)]
+        only_missing: bool,
+        /// Where the scripts go (default: <results>/.slurm/).
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// The fdamp binary the jobs run (default: the release build, built now).
+        #[arg(long, value_name = "PATH")]
+        fdamp: Option<PathBuf>,
+        /// Submit the jobs with sbatch and print their ids.
+        #[arg(long, conflicts_with = "status")]
+        submit: bool,
+        /// Instead: the parts of each sweep stage (or of --stages) and their state.
+        #[arg(long)]
+        status: bool,
+    },
     /// Run the benchmarks and print the performance figures: the kernels (divan), then every
     /// stage on the full grids of the config, timed, into a scratch results directory.
     Bench {
@@ -70,6 +129,10 @@ enum Command {
         #[arg(long)]
         grids_only: bool,
     },
+}
+
+fn parse_stage(s: &str) -> Result<pipeline::Stage, String> {
+    s.parse()
 }
 
 fn main() -> ExitCode {
@@ -87,6 +150,38 @@ fn main() -> ExitCode {
         Command::Status => ctx.status(),
         Command::Archive { verify: None } => archive::create_archive(&ctx),
         Command::Archive { verify: Some(f) } => archive::verify(&f),
+        Command::Merge { name, shards, only_missing } => name
+            .parse()
+            .map_err(anyhow::Error::msg)
+            .and_then(|stage| slurm::merge(&ctx, stage, shards, only_missing)),
+        Command::Slurm { status: true, stages, .. } => slurm::status(&ctx, &stages),
+        Command::Slurm {
+            stages,
+            shards,
+            partition,
+            time,
+            cpus_per_task,
+            sbatch_args,
+            only_missing,
+            out,
+            fdamp,
+            submit,
+            status: false,
+        } => slurm::slurm(
+            &ctx,
+            &slurm::SlurmOptions {
+                stages,
+                shards: shards.unwrap_or(1),
+                partition,
+                time,
+                cpus_per_task,
+                sbatch_args,
+                only_missing,
+                out: out.unwrap_or_else(|| ctx.results.join(".slurm")),
+                fdamp,
+                submit,
+            },
+        ),
         Command::Bench { kernels_only, grids_only } => orchestrate::bench(&ctx, !grids_only, !kernels_only),
     };
     match result {

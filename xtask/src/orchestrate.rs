@@ -38,7 +38,7 @@ impl Context {
     }
 
     /// Build the release `fdamp` (incremental; the first build compiles polars, several minutes).
-    fn fdamp(&self) -> anyhow::Result<PathBuf> {
+    pub fn fdamp(&self) -> anyhow::Result<PathBuf> {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         eprintln!("xtask: building fdamp (release; the first build takes several minutes)");
         let status = Command::new(cargo)
