@@ -96,7 +96,7 @@ enum Command {
         #[arg(long, value_name = "HH:MM:SS", value_parser = slurm::parse_time)]
         time: Option<String>,
         /// `#SBATCH --cpus-per-task` of every job; each task runs that many threads
-        /// (default: Slurm's, and the task uses every CPU of its node).
+        /// (default: Slurm's, and a task uses the CPUs it can see).
         #[arg(long, value_name = "C")]
         cpus_per_task: Option<usize>,
         /// Another `#SBATCH` line for every job, verbatim (repeatable): --sbatch-arg=--account=x
@@ -115,6 +115,10 @@ enum Command {
         /// Submit the jobs with sbatch and print their ids.
         #[arg(long, conflicts_with = "status")]
         submit: bool,
+        /// Stop the chain after the last merge: no jobs for the stages downstream (analysis,
+        /// report); run them later with `cargo xtask reproduce`.
+        #[arg(long)]
+        no_downstream: bool,
         /// Instead: the parts of each sweep stage (or of --stages) and their state.
         #[arg(long)]
         status: bool,
@@ -166,6 +170,7 @@ fn main() -> ExitCode {
             out,
             fdamp,
             submit,
+            no_downstream,
             status: false,
         } => slurm::slurm(
             &ctx,
@@ -180,6 +185,7 @@ fn main() -> ExitCode {
                 out: out.unwrap_or_else(|| ctx.results.join(".slurm")),
                 fdamp,
                 submit,
+                no_downstream,
             },
         ),
         Command::Bench { kernels_only, grids_only } => orchestrate::bench(&ctx, !grids_only, !kernels_only),

@@ -40,6 +40,8 @@ pub struct SlurmOptions {
     pub fdamp: Option<PathBuf>,
     /// Submit with sbatch.
     pub submit: bool,
+    /// Stop after the last merge (no jobs for the stages downstream).
+    pub no_downstream: bool,
 }
 
 /// One job of the chain.
@@ -97,7 +99,8 @@ pub fn plan_jobs(ctx: &Context, plan: &Plan, fdamp: &Path, opts: &SlurmOptions) 
     // stages downstream of a sharded one run after it, always (their inputs are being made);
     // every other stage they or the sharded ones need runs first, in one job, if stale now
     let downstream = |s: Stage| !sharded.contains(&s) && sharded.iter().any(|x| upstream_of(*x, s));
-    let after: Vec<Stage> = Stage::ALL.into_iter().filter(|s| downstream(*s)).collect();
+    let after: Vec<Stage> =
+        Stage::ALL.into_iter().filter(|s| downstream(*s) && !opts.no_downstream).collect();
     let mut wanted = sharded.clone();
     wanted.extend(&after);
     let others: Vec<Stage> = pipeline::orchestrate::with_upstream(&wanted)
@@ -419,6 +422,7 @@ mod tests {
             out: dir.path().join("slurm"),
             fdamp: None,
             submit: false,
+            no_downstream: false,
         };
         let jobs = plan_jobs(&ctx, &plan, Path::new("/opt/fdamp"), &opts).expect("jobs");
         let files: Vec<&str> = jobs.iter().map(|j| j.file.as_str()).collect();

@@ -1,4 +1,4 @@
-//! `fdamp at2 info`.
+//! `fdamp at2 info` and `fdamp at2 synth`.
 
 use serde_json::json;
 use std::path::PathBuf;
@@ -47,4 +47,26 @@ pub fn info(files: &[PathBuf], as_json: bool) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE })
+}
+
+/// Write `count` synthetic records into `out`: the four presets in turn, each with its own seed
+/// (`seed` + index), named `SUITE<index>_<preset>.AT2` — a record suite for studies that outgrow
+/// the paper's four records (`[motions] dir = OUT, records = "*.AT2"`).
+pub fn synth(count: usize, out: &std::path::Path, seed: u64) -> anyhow::Result<ExitCode> {
+    use anyhow::Context;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let presets = motion::SyntheticSpec::preset_set();
+    let width = count.max(1).to_string().len().max(3);
+    for i in 0..count {
+        let mut spec = presets[i % presets.len()].clone();
+        spec.seed = seed.wrapping_add(i as u64);
+        let kind = spec.name.split_once('_').map_or(spec.name.clone(), |(_, rest)| rest.to_string());
+        spec.name = format!("SUITE{i:0width$}_{kind}");
+        let record = motion::try_synthesize(&spec).with_context(|| format!("record {}", spec.name))?;
+        let path = out.join(format!("{}.AT2", spec.name));
+        std::fs::write(&path, motion::write_at2(&record))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    eprintln!("wrote {count} synthetic records to {}", out.display());
+    Ok(ExitCode::SUCCESS)
 }

@@ -48,12 +48,27 @@ enum At2Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write N synthetic records (the four stand-in presets in turn, each with its own seed),
+    /// for a record-suite study: `[motions] dir = "DIR"`, `records = "*.AT2"`. Their headers say
+    /// SYNTHETIC (the tables' `synthetic` column marks only the built-in fallback set).
+    Synth {
+        /// How many records.
+        #[arg(long, default_value_t = 100)]
+        count: usize,
+        /// Where to write them (created).
+        #[arg(long)]
+        out: PathBuf,
+        /// Seed of the first record (the others follow).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::At2 { command: At2Command::Info { files, json } } => at2::info(&files, json),
+        Command::At2 { command: At2Command::Synth { count, out, seed } } => at2::synth(count, &out, seed),
         Command::Stage(args) => stages::run(&args),
         Command::Merge(args) => stages::merge(&args),
         Command::Simulate(args) => simulate::run(&args),

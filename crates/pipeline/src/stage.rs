@@ -81,6 +81,7 @@ impl Stage {
             "crates/pipeline/src",
             "crates/tables/src",
             "crates/fdamp/src/stages/mod.rs",
+            "crates/fdamp/src/stages/shards.rs",
             "crates/fdamp/src/stages/tables_out.rs",
         ];
         const NUMERICS: [&str; 3] = ["crates/models/src", "crates/solvers/src", "crates/sweep/src"];

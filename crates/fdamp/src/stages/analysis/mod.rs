@@ -17,6 +17,7 @@ use anyhow::{Context, Result};
 use pipeline::shard::Shard;
 use pipeline::{Plan, Stage};
 use serde_json::json;
+use std::collections::HashMap;
 use std::path::Path;
 use sweep::analysis::{NoSlip, beta_no_slip, bracket, grid_peak_and_no_slip, no_slip_thresholds};
 use sweep::optimum::{OptimumCase, optimal_slip};
@@ -111,6 +112,32 @@ fn finish_with(plan: &Plan, results: &Path, inputs: &Inputs, rows: Rows, out: &P
     })
 }
 
+/// The rows of the spectra table at each grid point (record, model, γ², period), in table
+/// order: one pass over the table instead of a scan per grid point (a record suite has 10⁶
+/// rows and 10⁵ grid points).
+struct GridIndex {
+    rows: HashMap<(String, String, u64, u64), Vec<usize>>,
+}
+
+impl GridIndex {
+    fn new(rec: &[String], model: &[String], gamma2: &[f64], period: &[f64]) -> Self {
+        let mut rows: HashMap<_, Vec<usize>> = HashMap::new();
+        for k in 0..rec.len() {
+            rows.entry((rec[k].clone(), model[k].clone(), gamma2[k].to_bits(), period[k].to_bits()))
+                .or_default()
+                .push(k);
+        }
+        Self { rows }
+    }
+
+    /// The rows at (record, model, γ², period), in table order (none: empty).
+    fn rows(&self, record: &str, model: &str, gamma2: f64, period: f64) -> &[usize] {
+        self.rows
+            .get(&(record.to_string(), model.to_string(), gamma2.to_bits(), period.to_bits()))
+            .map_or(&[], Vec::as_slice)
+    }
+}
+
 /// `no_slip.parquet` from the thresholds `stars[record][gamma2][period]`; returns the number of
 /// inconsistent rows and whether any record is synthetic.
 fn no_slip(
@@ -129,15 +156,14 @@ fn no_slip(
         spectra.f64s("period_s")?,
         spectra.i64s("slip_count")?,
     );
+    let by_point = GridIndex::new(rec, model, g2, period);
     let mut c = NoSlipColumns::default();
     for (ri, input) in recs.iter().enumerate() {
         let (name, star) = (&input.name, &stars[ri]);
         for (gi, &g) in sp.gamma2.iter().enumerate() {
             for (pi, &t) in sp.periods_s.iter().enumerate() {
-                let runs: Vec<(f64, bool)> = (0..spectra.rows())
-                    .filter(|&k| &rec[k] == name && model[k] == EP && g2[k] == g && period[k] == t)
-                    .map(|k| (tau[k], slips[k] > 0))
-                    .collect();
+                let runs: Vec<(f64, bool)> =
+                    by_point.rows(name, EP, g, t).iter().map(|&k| (tau[k], slips[k] > 0)).collect();
                 let s = star[gi][pi];
                 let b = bracket(s.tau_star, &runs);
                 c.record.push(name.clone());
@@ -352,8 +378,12 @@ fn optimum_cases(
     let (rec, period, bare) =
         (spectra.strs("record")?, spectra.f64s("period_s")?, spectra.f64s("bare_peak_disp_m")?);
     // the bare frame's peak of each (record, period), as the spectra stage normalised by it
-    let bare_of =
-        |r: &str, t: f64| (0..spectra.rows()).find(|&k| rec[k] == r && period[k] == t).map(|k| bare[k]);
+    // (from its first row)
+    let mut first: HashMap<(&str, u64), usize> = HashMap::new();
+    for k in 0..spectra.rows() {
+        first.entry((rec[k].as_str(), period[k].to_bits())).or_insert(k);
+    }
+    let bare_of = |r: &str, t: f64| first.get(&(r, t.to_bits())).map(|&k| bare[k]);
     let mut cases = Vec::new();
     for (ri, r) in recs.iter().enumerate() {
         for (gi, &g) in sp.gamma2.iter().enumerate() {
@@ -426,15 +456,14 @@ fn optimal_slip_table(
         spectra.f64s("period_s")?,
         spectra.f64s("normalized")?,
     );
+    let by_point = GridIndex::new(rec, model, g2, period);
     let mut c = OptimumColumns::default();
     // damper_assembly on the grid
     for (ri, r) in recs.iter().enumerate() {
         for (gi, &g) in sp.gamma2.iter().enumerate() {
             for (pi, &t) in sp.periods_s.iter().enumerate() {
-                let mut runs: Vec<(f64, f64)> = (0..spectra.rows())
-                    .filter(|&k| rec[k] == r.name && model[k] == DA && g2[k] == g && period[k] == t)
-                    .map(|k| (tau[k], norm[k]))
-                    .collect();
+                let mut runs: Vec<(f64, f64)> =
+                    by_point.rows(&r.name, DA, g, t).iter().map(|&k| (tau[k], norm[k])).collect();
                 runs.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let Some(best) = (0..runs.len()).min_by(|&a, &b| runs[a].1.total_cmp(&runs[b].1)) else {
                     continue;
