@@ -110,6 +110,20 @@ fn the_study_runs_and_reruns_only_what_changed() {
     for col in ["model", "t_s", "disp_m", "vel_mps", "damper_force_n", "slip_disp_m"] {
         h.f64s(col).map(|_| ()).or_else(|_| h.strs(col).map(|_| ())).unwrap_or_else(|e| panic!("{e}"));
     }
+    let e = table(&s, "validation", "energy.parquet");
+    let (input, residual) = (e.f64s("input_energy_j").expect("col"), e.f64s("residual_energy_j").expect("col"));
+    let parts: Vec<&[f64]> = ["kinetic_energy_j", "strain_energy_j", "viscous_energy_j", "damper_energy_j"]
+        .iter()
+        .map(|c| e.f64s(c).expect("col"))
+        .collect();
+    assert!(e.rows() > 4, "an energy history per model");
+    let scale = input.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    for i in 0..e.rows() {
+        // the residual column is what it says, and the integrators close the balance
+        let rest: f64 = parts.iter().map(|p| p[i]).sum();
+        assert!((input[i] - rest - residual[i]).abs() <= 1e-12 * input[i].abs().max(1.0), "row {i}");
+        assert!(residual[i].abs() <= 1e-3 * scale, "row {i}: residual {} of {scale} J", residual[i]);
+    }
     let fr = table(&s, "frequency_response", "response.parquet");
     let (models, tau, beta, norm) = (
         fr.strs("model").expect("col"),
@@ -164,6 +178,7 @@ fn the_study_runs_and_reruns_only_what_changed() {
     for fig in [
         "fig01_friction_law.svg",
         "fig03_validation_histories.svg",
+        "validation_energy.svg",
         "fig05_freq_response_tau.svg",
         "analysis_no_slip_threshold.svg",
         "analysis_optimal_slip.svg",

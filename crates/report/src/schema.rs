@@ -88,6 +88,22 @@ table!(
 );
 
 table!(
+    /// `validation/energy.parquet`: each model's energy account over its run, at the
+    /// integrator's step ends (the first at or after each output instant).
+    validation_energy, "energy.parquet", {
+        /// Model.
+        MODEL = "model", /// Time, s.
+        T_S = "t_s", /// Input work ∫ f u̇ dt, J.
+        INPUT_ENERGY_J = "input_energy_j", /// ½ m u̇², J.
+        KINETIC_ENERGY_J = "kinetic_energy_j", /// Frame and damper-spring strain energy, J.
+        STRAIN_ENERGY_J = "strain_energy_j", /// ∫ c u̇² dt, J.
+        VISCOUS_ENERGY_J = "viscous_energy_j", /// Slider dissipation, J.
+        DAMPER_ENERGY_J = "damper_energy_j", /// input − (kinetic + strain + viscous + damper), J.
+        RESIDUAL_ENERGY_J = "residual_energy_j",
+    }
+);
+
+table!(
     /// `frequency_response/response.parquet`: one row per model, γ², τ, β.
     response, "response.parquet", {
         /// Model.

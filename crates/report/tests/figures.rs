@@ -69,6 +69,34 @@ fn fig03_has_displacement_and_velocity_panels_per_model() {
 }
 
 #[test]
+fn the_energy_figure_has_an_account_and_a_residual_panel_per_model() {
+    let dir = tempfile::tempdir().unwrap();
+    let drawn = &VALIDATION_MODELS[..3];
+    let v = validation(drawn, &["coulomb"]);
+    let fig = figures::energy_balance(&v, "ω = 1 rad/s", dir.path()).unwrap();
+    assert_eq!(fig.file, "validation_energy.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2 * drawn.len() + 1, "two panels a model, one for the failed");
+    for (i, p) in ps.iter().take(2 * drawn.len()).enumerate() {
+        assert!(panel_title(*p).starts_with(drawn[i / 2]), "{}", panel_title(*p));
+        let labels = legend_labels(*p);
+        if i % 2 == 0 {
+            assert_eq!(labels, ["input ∫f u̇ dt", "kinetic + strain", "viscous ∫c u̇² dt", "damper"]);
+            assert!(texts(*p).iter().any(|s| s == "energy (J)"));
+        } else {
+            assert_eq!(labels, ["input − (stored + viscous + damper)"]);
+            // the fixture's residual grows to 1e-9 × 100 s
+            assert!(panel_title(*p).contains("1.0e-7 J"), "{}", panel_title(*p));
+        }
+        assert!(curves(*p).iter().all(|c| point_count(*c) == 201), "every kept step end drawn");
+    }
+    assert!(fig.caption.contains("validation/energy.parquet"));
+    assert!(fig.notes.iter().any(|n| n.contains("coulomb failed")));
+}
+
+#[test]
 fn fig03_and_fig04_show_a_failed_model_as_a_message() {
     let dir = tempfile::tempdir().unwrap();
     let v = validation(&["friction_only", "elasto_plastic"], &["damper_assembly"]);

@@ -293,6 +293,16 @@ impl Driver<'_> {
         }
     }
 
+    /// Record the state at a step's end (forcing `p`), and its energy account for a sink that
+    /// keeps one.
+    #[inline]
+    fn record<S: Sink>(&self, p: f64, sink: &mut S) {
+        sink.record(&self.observe(p));
+        if sink.wants_energy() {
+            sink.energy(self.t, &self.energy(p));
+        }
+    }
+
     /// Pass the sink the motion at each instant it asks for up to `t1`, along `tr` (no event
     /// before `t1`; the state is still at the step's start).
     #[inline]
@@ -448,7 +458,7 @@ impl Driver<'_> {
                     self.advance(&tr, (tb, u1, v1), (p0, p1), trig, sink);
                     self.work.steps += 1;
                     self.step_end = Some(StepEnd { t: tb, slot, f0, forcing, particular, p: p1 });
-                    sink.record(&self.observe(p1));
+                    self.record(p1, sink);
                 }
                 Some(te) => {
                     let tt = osc.trig(te - self.t);
@@ -707,7 +717,7 @@ impl Driver<'_> {
                 self.samples(&tr, tb, sink);
                 self.t = tb;
                 self.work.steps += 1;
-                sink.record(&self.observe(forcing.value(tb)));
+                self.record(forcing.value(tb), sink);
                 false
             }
             Some(t_hi) => {
@@ -785,7 +795,7 @@ fn run<L: ExactLoad, S: Sink>(
         step_end: None,
     };
     sink.slips_reported();
-    sink.record(&dr.observe(p0));
+    dr.record(p0, sink);
     if let Phase::Slip(_) = phase {
         sink.slip_started(0.0);
     }

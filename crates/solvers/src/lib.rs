@@ -37,5 +37,5 @@ pub use ode::{
     rosenbrock, rosenbrock_lanes,
 };
 pub use simulate::{Case, Excitation, Integrator, RunStats, default_integrator, simulate, simulate_lanes};
-pub use sink::{HistorySink, NullSink, Pair, PeakSink, Sink, hermite, hermite_extremum};
+pub use sink::{EnergyHistorySink, HistorySink, NullSink, Pair, PeakSink, Sink, hermite, hermite_extremum};
 pub use work::Work;

@@ -56,6 +56,10 @@ pub fn elasto_plastic<L: Load, S: Sink>(
     let mut a = (p - c * v - k * u - fd) / m;
     let mut work = Work::default();
     let (mut e_in, mut e_visc, mut e_damp) = (0.0, 0.0, 0.0);
+    let account = |u: f64, v: f64, fd: f64, input: f64, viscous: f64, damper: f64| {
+        let spring = if kb > 0.0 { 0.5 * fd * fd / kb } else { 0.0 };
+        EnergyAccount { input, kinetic: 0.5 * m * v * v, strain: 0.5 * k * u * u + spring, viscous, damper }
+    };
     sink.record(&Observation {
         t,
         disp: u,
@@ -65,6 +69,9 @@ pub fn elasto_plastic<L: Load, S: Sink>(
         slip_vel: 0.0,
         dissipated: e_damp,
     });
+    if sink.wants_energy() {
+        sink.energy(t, &account(u, v, fd, e_in, e_visc, e_damp));
+    }
     // the direction of the last step's slip (0: none): a slip starts on a step that slips
     // after one that did not, or the other way
     let mut slipping = 0.0;
@@ -144,17 +151,13 @@ pub fn elasto_plastic<L: Load, S: Sink>(
             slip_vel,
             dissipated: e_damp,
         });
+        if sink.wants_energy() {
+            sink.energy(t, &account(u, v, fd, e_in, e_visc, e_damp));
+        }
         if sink.done() {
             break;
         }
     }
-    let spring = if kb > 0.0 { 0.5 * fd * fd / kb } else { 0.0 };
-    let energy = EnergyAccount {
-        input: e_in,
-        kinetic: 0.5 * m * v * v,
-        strain: 0.5 * k * u * u + spring,
-        viscous: e_visc,
-        damper: e_damp,
-    };
+    let energy = account(u, v, fd, e_in, e_visc, e_damp);
     Ok(NewmarkRun { t, disp: u, vel: v, energy, work })
 }

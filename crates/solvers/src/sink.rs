@@ -3,7 +3,7 @@
 //! which asks for the motion at regular instants ([`Sink::next_sample`]) so that a history is
 //! the motion, not the integrator's step points.
 
-use models::Observation;
+use models::{EnergyAccount, Observation};
 
 /// Receives a run as it happens.
 pub trait Sink {
@@ -57,6 +57,16 @@ pub trait Sink {
     fn adjust(&mut self, _t: f64, _y: &mut [f64]) -> bool {
         false
     }
+    /// Does the sink keep the energy account over time? Only then do the integrators build it
+    /// at t = 0 and at every accepted step end and pass it to [`Sink::energy`]. Default: no, so
+    /// sinks that keep no energy history pay nothing.
+    #[inline]
+    fn wants_energy(&self) -> bool {
+        false
+    }
+    /// The energy account at `t` (t = 0 and every accepted step end; only if
+    /// [`Sink::wants_energy`]). Default: ignored.
+    fn energy(&mut self, _t: f64, _account: &EnergyAccount) {}
 }
 
 /// Discards everything.
@@ -263,6 +273,68 @@ impl<A: Sink, B: Sink> Sink for Pair<'_, A, B> {
     fn slip_started(&mut self, t: f64) {
         self.0.slip_started(t);
         self.1.slip_started(t);
+    }
+    fn wants_energy(&self) -> bool {
+        self.0.wants_energy() || self.1.wants_energy()
+    }
+    fn energy(&mut self, t: f64, account: &EnergyAccount) {
+        if self.0.wants_energy() {
+            self.0.energy(t, account);
+        }
+        if self.1.wants_energy() {
+            self.1.energy(t, account);
+        }
+    }
+}
+
+/// Keeps the energy account over a run: at t = 0, then at the first accepted step end at or
+/// after each multiple of the interval (every step end with interval 0), and the last one.
+/// Step ends, not interpolated instants: the account is what the integrator booked there.
+#[derive(Clone, Debug, Default)]
+pub struct EnergyHistorySink {
+    /// (t, account) in time order.
+    pub points: Vec<(f64, EnergyAccount)>,
+    interval: f64,
+    next: f64,
+    last: Option<(f64, EnergyAccount)>,
+}
+
+impl EnergyHistorySink {
+    /// Keep about one account every `interval` seconds (0: every step end).
+    pub fn new(interval: f64) -> Self {
+        let interval = if interval > 0.0 && interval.is_finite() { interval } else { 0.0 };
+        Self { points: Vec::new(), interval, next: 0.0, last: None }
+    }
+
+    /// Add the last step end (call once the run is over).
+    pub fn finish(mut self) -> Vec<(f64, EnergyAccount)> {
+        if let Some(p) = self.last.take()
+            && self.points.last().is_none_or(|q| p.0 > q.0)
+        {
+            self.points.push(p);
+        }
+        self.points
+    }
+}
+
+impl Sink for EnergyHistorySink {
+    fn record(&mut self, _obs: &Observation) {}
+    fn needs_extremum(&self, _approx_disp: f64) -> bool {
+        false
+    }
+    fn wants_energy(&self) -> bool {
+        true
+    }
+    fn energy(&mut self, t: f64, account: &EnergyAccount) {
+        if t >= self.next {
+            self.points.push((t, *account));
+            self.last = None;
+            // the next multiple of the interval strictly after t
+            self.next =
+                if self.interval > 0.0 { ((t / self.interval).floor() + 1.0) * self.interval } else { t };
+        } else {
+            self.last = Some((t, *account));
+        }
     }
 }
 

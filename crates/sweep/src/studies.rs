@@ -4,8 +4,8 @@ use crate::par::{SweepReport, par_map};
 use crate::progress::OnProgress;
 use crate::steady::steady_state;
 use models::linear::steady_amplitude;
-use models::{DamperKind, DamperSpec, Frame, Harmonic, Observation};
-use solvers::{Case, Excitation, HistorySink, Integrator, Pair, PeakSink, RunStats};
+use models::{DamperKind, DamperSpec, EnergyAccount, Frame, Harmonic, Observation};
+use solvers::{Case, EnergyHistorySink, Excitation, HistorySink, Integrator, Pair, PeakSink, RunStats};
 use study::{FrequencyPlan, Physics, ValidationPlan};
 
 /// Relative distance to f_s that counts as slipping: exact for the rate-independent models; the
@@ -33,6 +33,8 @@ pub struct ValidationRun {
     pub integrator: Integrator,
     /// The history, thinned to the plan's output interval.
     pub points: Vec<Observation>,
+    /// The energy account at t = 0 and about every output interval (step ends).
+    pub energy: Vec<(f64, EnergyAccount)>,
     /// Peaks over the run.
     pub peaks: PeakSink,
     /// Work and energy.
@@ -70,8 +72,16 @@ pub fn validation(
             };
             let mut hist = HistorySink::new(plan.output_interval_s);
             let mut peaks = PeakSink::new(plan.slip_force_n, slip_tolerance(model));
-            let stats = solvers::simulate(&case, &mut Pair(&mut hist, &mut peaks))?;
-            Ok(ValidationRun { model, integrator, points: hist.finish(), peaks, stats })
+            let mut energy = EnergyHistorySink::new(plan.output_interval_s);
+            let stats = solvers::simulate(&case, &mut Pair(&mut hist, &mut Pair(&mut peaks, &mut energy)))?;
+            Ok(ValidationRun {
+                model,
+                integrator,
+                points: hist.finish(),
+                energy: energy.finish(),
+                peaks,
+                stats,
+            })
         },
     )
 }

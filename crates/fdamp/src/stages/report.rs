@@ -118,6 +118,7 @@ fn draw_figures(plan: &Plan, t: &Tables, out: &Path) -> Result<Vec<Figure>> {
         figures::friction_law(&alphas, ph.alpha_s_per_m, "", out)?,
         figures::validation_histories(&t.validation, &validation_setup, out)?,
         figures::hysteresis(&t.validation, &validation_setup, out)?,
+        figures::energy_balance(&t.validation, &validation_setup, out)?,
         figures::freq_response_tau(&t.frequency, boundary, rp.fig05_gamma2, &frequency_setup, out)?,
         figures::freq_response_models(
             &t.frequency,

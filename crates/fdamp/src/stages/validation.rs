@@ -1,11 +1,12 @@
 //! Stage `validation`: the paper's validation case (Figs 3–4) for each model, as time histories
-//! (`histories.parquet`) and per-model peaks (`summary.parquet`).
+//! (`histories.parquet`), the energy account over each run (`energy.parquet`) and per-model
+//! peaks (`summary.parquet`).
 
 use super::Outcome;
 use super::tables_out::{f64s, failure_notes, i64s, strs, write_failures};
 use anyhow::Result;
 use pipeline::Plan;
-use report::schema::{self, validation_histories, validation_summary};
+use report::schema::{self, validation_energy, validation_histories, validation_summary};
 use serde_json::json;
 use std::path::Path;
 use tables::{Column, Table, write_parquet};
@@ -35,6 +36,7 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
         .with(schema::validation_histories::SLIP_VEL_MPS, Column::F64(sv))?
         .with(schema::validation_histories::DISSIPATED_ENERGY_J, Column::F64(e))?;
     write_parquet(&hist, &out.join(validation_histories::FILE))?;
+    write_parquet(&energy_table(&report.rows)?, &out.join(validation_energy::FILE))?;
     let rows = &report.rows;
     let summary = Table::new()
         .with(schema::validation_summary::MODEL, strs(rows, |r| r.model.as_str().into()))?
@@ -62,4 +64,30 @@ pub fn run(plan: &Plan, out: &Path) -> Result<Outcome> {
         summary: json!({ "cases": report.cases, "failures": report.failures.len(), "wall_s": report.wall_s,
                          "peak_disp_m": peaks }),
     })
+}
+
+/// Every model's energy account over its run, one row per kept step end.
+fn energy_table(rows: &[(usize, sweep::studies::ValidationRun)]) -> Result<Table> {
+    let mut model = Vec::new();
+    let mut c = [(); 7].map(|_| Vec::new());
+    for (_, r) in rows {
+        for (t, e) in &r.energy {
+            model.push(r.model.as_str().to_string());
+            for (col, v) in
+                c.iter_mut().zip([*t, e.input, e.kinetic, e.strain, e.viscous, e.damper, e.residual()])
+            {
+                col.push(v);
+            }
+        }
+    }
+    let [t, input, kinetic, strain, viscous, damper, residual] = c;
+    Ok(Table::new()
+        .with(validation_energy::MODEL, Column::Str(model))?
+        .with(validation_energy::T_S, Column::F64(t))?
+        .with(validation_energy::INPUT_ENERGY_J, Column::F64(input))?
+        .with(validation_energy::KINETIC_ENERGY_J, Column::F64(kinetic))?
+        .with(validation_energy::STRAIN_ENERGY_J, Column::F64(strain))?
+        .with(validation_energy::VISCOUS_ENERGY_J, Column::F64(viscous))?
+        .with(validation_energy::DAMPER_ENERGY_J, Column::F64(damper))?
+        .with(validation_energy::RESIDUAL_ENERGY_J, Column::F64(residual))?)
 }

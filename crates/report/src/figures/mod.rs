@@ -3,7 +3,8 @@
 //! for the page).
 //!
 //! File names are stable contracts ([`FIG01`], [`FIG03`] … [`FIG07`], [`spectra_file_name`],
-//! and the analysis figures [`NO_SLIP_THRESHOLD`], [`OPTIMAL_SLIP`], [`MODEL_AGREEMENT`],
+//! the validation case's energy balance [`VALIDATION_ENERGY`], and the analysis figures
+//! [`NO_SLIP_THRESHOLD`], [`OPTIMAL_SLIP`], [`MODEL_AGREEMENT`],
 //! [`DISSIPATION_RATIO`], named by content since the spectra figures' numbers follow the
 //! `[report]` list). Every
 //! function takes a `setup` line (the parameters that produced the table, as the caller wants
@@ -27,7 +28,7 @@ pub use friction::friction_law;
 pub use motions::ground_motions;
 pub(crate) use panel::esc;
 pub use spectra::spectra;
-pub use validation::{hysteresis, validation_histories};
+pub use validation::{energy_balance, hysteresis, validation_histories};
 
 /// Fig. 1: the regularised friction law against sgn(v).
 pub const FIG01: &str = "fig01_friction_law.svg";
@@ -39,6 +40,8 @@ pub const OPTIMAL_SLIP: &str = "analysis_optimal_slip.svg";
 pub const MODEL_AGREEMENT: &str = "analysis_model_agreement.svg";
 /// Analysis: E_D/E_I spectra.
 pub const DISSIPATION_RATIO: &str = "analysis_dissipation_ratio.svg";
+/// The validation case's energy account over time, per model.
+pub const VALIDATION_ENERGY: &str = "validation_energy.svg";
 /// Fig. 3: displacement and velocity histories of the validation case.
 pub const FIG03: &str = "fig03_validation_histories.svg";
 /// Fig. 4: hysteresis loops and friction force against velocity.

@@ -1,8 +1,9 @@
 //! Figs 3 and 4: the validation case's time histories, hysteresis loops and force–velocity
-//! plots, one row (Fig. 3) or column (Fig. 4) per model.
+//! plots, one row (Fig. 3) or column (Fig. 4) per model; and its energy account over time
+//! ([`VALIDATION_ENERGY`]), one row per model.
 
 use super::panel::{self, Axis, Curve, Layout, LegendPlace, Panel};
-use super::{FIG03, FIG04, Figure, MAX_POINTS, setup_lines};
+use super::{FIG03, FIG04, Figure, MAX_POINTS, VALIDATION_ENERGY, setup_lines};
 use crate::ReportError;
 use crate::data::{Validation, ValidationModel};
 use plotters::style::RGBColor;
@@ -147,4 +148,78 @@ pub fn hysteresis(v: &Validation, setup: &str, dir: &Path) -> Result<Figure, Rep
     );
     let notes = failed.into_iter().map(|(m, e)| format!("validation: model {m} failed: {e}")).collect();
     Figure { file: FIG04.into(), title: title.into(), caption, svg, notes }.write(dir, setup)
+}
+
+/// The energy account of the validation case over time, one row per model: input work, stored
+/// (kinetic + strain), viscous and damper dissipation (left), and the residual input − (stored +
+/// viscous + damper) on its own scale (right), which shows how far each integrator is from
+/// closing the balance.
+pub fn energy_balance(v: &Validation, setup: &str, dir: &Path) -> Result<Figure, ReportError> {
+    let all = |f: fn(&ValidationModel) -> &[f64]| -> Vec<f64> {
+        v.models.iter().flat_map(|m| f(m).iter().copied()).collect()
+    };
+    let t_range = panel::span(all(|m| &m.energy.t_s), 0.0, (0.0, 1.0));
+    let e_range = panel::span(all(|m| &m.energy.input_j), 0.06, (0.0, 1.0));
+    let e_range = (e_range.0.min(0.0), e_range.1);
+    let mut panels = Vec::new();
+    for m in &v.models {
+        let e = &m.energy;
+        let stored: Vec<f64> = e.kinetic_j.iter().zip(&e.strain_j).map(|(k, s)| k + s).collect();
+        let mut p = Panel::new(
+            format!("{}: energy", model_title(m)),
+            Axis::linear("time t (s)", t_range),
+            Axis::linear("energy (J)", e_range),
+        );
+        for (label, color, values) in [
+            ("input ∫f u̇ dt", RGBColor(0, 0, 0), &e.input_j),
+            ("kinetic + strain", RGBColor(31, 119, 180), &stored),
+            ("viscous ∫c u̇² dt", RGBColor(44, 160, 44), &e.viscous_j),
+            ("damper", RGBColor(214, 39, 40), &e.damper_j),
+        ] {
+            let pts = panel::thin_minmax(&zip(&e.t_s, values), MAX_POINTS);
+            p.curves.push(Curve::new(label, color, 2, pts));
+        }
+        panels.push(p);
+        let r_range = panel::span(e.residual_j.clone(), 0.1, (-1e-12, 1e-12));
+        let worst = e.residual_j.iter().fold(0.0f64, |a, r| a.max(r.abs()));
+        let last_input = e.input_j.last().copied().unwrap_or(0.0);
+        let mut p = Panel::new(
+            format!(
+                "{}: residual (largest |r| {worst:.1e} J, {:.1e} of the input)",
+                m.model,
+                worst / last_input.abs().max(f64::MIN_POSITIVE)
+            ),
+            Axis::linear("time t (s)", t_range),
+            Axis::linear("residual (J)", r_range),
+        );
+        let pts = panel::thin_minmax(&zip(&e.t_s, &e.residual_j), MAX_POINTS);
+        p.curves.push(Curve::new("input − (stored + viscous + damper)", RGBColor(110, 110, 110), 2, pts));
+        panels.push(p);
+    }
+    for (model, error) in failed_models(v) {
+        let mut p = Panel::new(
+            format!("{model}: failed"),
+            Axis::linear("time t (s)", t_range),
+            Axis::linear("energy (J)", e_range),
+        );
+        p.message = Some(format!("no energy history: {error}"));
+        panels.push(p);
+    }
+    let layout = Layout { width: 600, height: 310, legend: LegendPlace::Bottom(50), cols: 2 };
+    let title = "Validation case: energy balance over time";
+    let drawn = panel::draw_all(&panels, &layout, VALIDATION_ENERGY)?;
+    let svg = panel::compose(title, &setup_lines(setup), &drawn, &layout);
+    let models: Vec<String> = v.models.iter().map(model_title).collect();
+    let caption = format!(
+        "The energy account of the validation case over time, one row per model ({}), from \
+         validation/energy.parquet: input work ∫f u̇ dt, energy stored in the frame and the damper's \
+         spring (kinetic + strain), viscous dissipation ∫c u̇² dt and the slider's dissipation (left); \
+         the residual input − (stored + viscous + damper) on its own scale (right): round-off for the \
+         exact integrators, the quadrature and integration error for the others. Values at the \
+         integrator's step ends, the first at or after each output instant.",
+        models.join(", ")
+    );
+    let notes =
+        failed_models(v).into_iter().map(|(m, e)| format!("validation: model {m} failed: {e}")).collect();
+    Figure { file: VALIDATION_ENERGY.into(), title: title.into(), caption, svg, notes }.write(dir, setup)
 }

@@ -64,7 +64,35 @@ pub fn validation(models: &[&str], failed: &[&str]) -> Validation {
             FailedCase::new(i as i64, &format!("model {m}, integrator rk4"), "step size underflow at t = 3")
         })
         .collect();
-    Validation::from_tables(&summary, &hist, failures).unwrap()
+    // an energy account that closes up to a small drift
+    let mut e: [Vec<f64>; 7] = Default::default();
+    let mut model = Vec::new();
+    for m in models {
+        for i in 0..=200 {
+            let t = 0.5 * i as f64;
+            let (input, viscous, damper) = (0.12 * t, 0.02 * t, 0.095 * t);
+            let (kinetic, strain) = (0.002 * (1.0 + (0.8 * t).cos()), 0.003 * (1.0 - (0.8 * t).cos()));
+            let residual = 1e-9 * t;
+            let stored = kinetic + strain;
+            model.push(*m);
+            let row = [t, input + stored + residual, kinetic, strain, viscous, damper, residual];
+            for (c, x) in e.iter_mut().zip(row) {
+                c.push(x);
+            }
+        }
+    }
+    let [t, input, kinetic, strain, viscous, damper, residual] = e;
+    let energy = Table::new()
+        .with("model", s(model))
+        .and_then(|x| x.with("t_s", f(t)))
+        .and_then(|x| x.with("input_energy_j", f(input)))
+        .and_then(|x| x.with("kinetic_energy_j", f(kinetic)))
+        .and_then(|x| x.with("strain_energy_j", f(strain)))
+        .and_then(|x| x.with("viscous_energy_j", f(viscous)))
+        .and_then(|x| x.with("damper_energy_j", f(damper)))
+        .and_then(|x| x.with("residual_energy_j", f(residual)))
+        .unwrap();
+    Validation::from_tables(&summary, &hist, &energy, failures).unwrap()
 }
 
 pub const FR_MODELS: [&str; 3] = ["friction_only", "damper_assembly", "elasto_plastic"];

@@ -4,7 +4,7 @@
 
 use super::control::{AdaptiveConfig, Controller, initial_step};
 use super::energy::EnergySum;
-use super::{OdeRun, axpy, observe, offer_jump, samples, with_dissipation};
+use super::{OdeRun, axpy, observe, offer_jump, report_energy, samples, with_dissipation};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
 use models::ode::{OdeModel, Powers};
@@ -156,6 +156,7 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     let mut work = Work::default();
     let mut e = EnergySum::default();
     sink.record(&observe(model, t, &y, &e));
+    report_energy(model, sink, t, &y, &e);
     let mut p = load.force(t);
     let mut k1 = model.rhs(&y, p);
     work.rhs_evals += 1;
@@ -192,6 +193,7 @@ pub fn dopri5<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             work.steps += 1;
             (t, y, p, k1) = (t1, y1, p1, k7);
             sink.record(&with_dissipation(a.end.1, &e));
+            report_energy(model, sink, t, &y, &e);
             offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
         } else {
             work.rejected += 1;

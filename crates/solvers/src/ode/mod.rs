@@ -49,6 +49,20 @@ fn observe<const N: usize, M: OdeModel<N>>(model: &M, t: f64, y: &[f64; N], e: &
     with_dissipation(model.observe(t, y), e)
 }
 
+/// Pass the energy account to a sink that keeps it ([`Sink::wants_energy`]).
+#[inline(always)]
+fn report_energy<const N: usize, M: OdeModel<N>, S: Sink>(
+    model: &M,
+    sink: &mut S,
+    t: f64,
+    y: &[f64; N],
+    e: &EnergySum,
+) {
+    if sink.wants_energy() {
+        sink.energy(t, &e.account(model, y));
+    }
+}
+
 #[inline]
 fn with_dissipation(o: Observation, e: &EnergySum) -> Observation {
     Observation { dissipated: e.damper, ..o }
@@ -139,4 +153,5 @@ fn finish_step<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         }
     }
     sink.record(&with_dissipation(ob1, e));
+    report_energy(model, sink, t1, y1, e);
 }

@@ -2,7 +2,7 @@
 //! reproduces the step-size finding (a stage that overshoots the tan pole diverges).
 
 use super::energy::EnergySum;
-use super::{OdeRun, axpy, check_finite, observe, offer_jump, samples, with_dissipation};
+use super::{OdeRun, axpy, check_finite, observe, offer_jump, report_energy, samples, with_dissipation};
 use crate::sink::{Sink, hermite, hermite_extremum};
 use crate::{SolveError, Work};
 use models::Load;
@@ -25,6 +25,7 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     let mut work = Work::default();
     let mut e = EnergySum::default();
     sink.record(&observe(model, t, &y, &e));
+    report_energy(model, sink, t, &y, &e);
     let mut p = load.force(t);
     let mut k1 = model.rhs(&y, p);
     work.rhs_evals += 1;
@@ -50,6 +51,7 @@ pub fn rk4<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         samples(model, sink, (t, t1), (d0, e.damper), |ts| hermite(y, k1, y1, f1, h, (ts - t) / h));
         (y, t, p, k1) = (y1, t1, p1, f1);
         sink.record(&with_dissipation(ob1, &e));
+        report_energy(model, sink, t, &y, &e);
         offer_jump(model, sink, t, &mut y, p, &mut k1, &mut e, &mut work);
         if sink.done() {
             break;

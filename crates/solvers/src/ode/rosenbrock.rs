@@ -10,7 +10,7 @@
 
 use super::control::{AdaptiveConfig, Controller, initial_step};
 use super::energy::EnergySum;
-use super::{OdeRun, finish_step, observe, offer_jump};
+use super::{OdeRun, finish_step, observe, offer_jump, report_energy};
 use crate::linalg::Inverse;
 use crate::sink::Sink;
 use crate::{SolveError, Work};
@@ -348,6 +348,7 @@ pub fn rosenbrock_lanes<
         let y = model.at_rest();
         let e = EnergySum::default();
         sinks[l].record(&observe(model, 0.0, &y, &e));
+        report_energy(model, &mut *sinks[l], 0.0, &y, &e);
         let p0 = load.force(0.0);
         let fy0 = model.rhs(&y, p0);
         Lane {

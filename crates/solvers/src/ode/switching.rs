@@ -5,7 +5,7 @@ use super::control::{AdaptiveConfig, Controller, initial_step};
 use super::dopri5::dopri5_attempt;
 use super::energy::EnergySum;
 use super::rosenbrock::{RODAS4, Rodas4, iteration_matrix, linearise, rosenbrock_combine, rosenbrock_stage};
-use super::{OdeRun, finish_step, observe, offer_jump};
+use super::{OdeRun, finish_step, observe, offer_jump, report_energy};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
 use models::Load;
@@ -80,6 +80,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     let mut work = Work::default();
     let mut e = EnergySum::default();
     sink.record(&observe(model, t, &y, &e));
+    report_energy(model, sink, t, &y, &e);
     let mut p0 = load.force(t);
     let mut fy0 = model.rhs(&y, p0);
     work.rhs_evals += 1;
