@@ -111,7 +111,8 @@ fn the_study_runs_and_reruns_only_what_changed() {
         h.f64s(col).map(|_| ()).or_else(|_| h.strs(col).map(|_| ())).unwrap_or_else(|e| panic!("{e}"));
     }
     let e = table(&s, "validation", "energy.parquet");
-    let (input, residual) = (e.f64s("input_energy_j").expect("col"), e.f64s("residual_energy_j").expect("col"));
+    let (input, residual) =
+        (e.f64s("input_energy_j").expect("col"), e.f64s("residual_energy_j").expect("col"));
     let parts: Vec<&[f64]> = ["kinetic_energy_j", "strain_energy_j", "viscous_energy_j", "damper_energy_j"]
         .iter()
         .map(|c| e.f64s(c).expect("col"))

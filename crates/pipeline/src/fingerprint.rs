@@ -62,7 +62,7 @@ impl Fingerprinter {
 /// and the SHA-256 of its contents.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub struct SourceFile {
-    /// `crates/solvers/src/exact.rs`.
+    /// `crates/solvers/src/exact/mod.rs`.
     pub path: String,
     /// SHA-256 of the contents, hex.
     pub sha256: String,

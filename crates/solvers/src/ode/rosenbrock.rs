@@ -316,12 +316,132 @@ struct LaneAttempt<const N: usize> {
     inv: Inverse<N>,
 }
 
+impl<const N: usize> Lane<N> {
+    /// A run at rest at t = 0, recorded in its sink.
+    #[inline(always)]
+    fn start<M: OdeModel<N>, L: Load, S: Sink>(
+        model: &M,
+        load: &L,
+        t_end: f64,
+        cfg: AdaptiveConfig,
+        error_order: f64,
+        sink: &mut S,
+    ) -> Self {
+        let y = model.at_rest();
+        let e = EnergySum::default();
+        sink.record(&observe(model, 0.0, &y, &e));
+        report_energy(model, sink, 0.0, &y, &e);
+        let p0 = load.force(0.0);
+        let fy0 = model.rhs(&y, p0);
+        Lane {
+            t: 0.0,
+            y,
+            p0,
+            fy0,
+            h: initial_step(t_end, cfg.h_max),
+            ctl: Controller::new(model, cfg, error_order),
+            work: Work { rhs_evals: 1, ..Work::default() },
+            e,
+            lin: None,
+            result: None,
+        }
+    }
+
+    /// Decide this round's attempt: none if the run has its result (finished now, or failed:
+    /// too many steps, step underflow) or its iteration matrix is singular (the step is halved
+    /// and counted as rejected); otherwise the step and the iteration matrix's inverse.
+    #[inline(always)]
+    fn plan<M: OdeModel<N>, L: Load, S: Sink>(
+        &mut self,
+        model: &M,
+        load: &L,
+        t_end: f64,
+        cfg: &AdaptiveConfig,
+        gamma: f64,
+        sink: &S,
+    ) -> Option<LaneAttempt<N>> {
+        if self.result.is_some() {
+            return None;
+        }
+        if self.t >= t_end || sink.done() {
+            let y = self.y;
+            self.result =
+                Some(Ok(OdeRun { t: self.t, state: y, energy: self.e.account(model, &y), work: self.work }));
+            return None;
+        }
+        if self.work.steps + self.work.rejected >= cfg.max_steps {
+            let w = self.work;
+            self.result =
+                Some(Err(SolveError::TooManySteps { t: self.t, steps: w.steps, limit: cfg.max_steps }));
+            return None;
+        }
+        let (jac, _) = *self.lin.get_or_insert_with(|| {
+            self.work.jacobian_evals += 1;
+            linearise(model, load, self.t, &self.y, self.p0)
+        });
+        let stop = load.next_breakpoint(self.t).min(t_end);
+        let (hh, lands) = self.ctl.clip(self.t, self.h, stop);
+        if hh <= 1e-14 * self.t.abs().max(1.0) {
+            self.result = Some(Err(SolveError::StepUnderflow { t: self.t, h: hh }));
+            return None;
+        }
+        self.work.lu_decompositions += 1;
+        match iteration_matrix(&jac, hh, gamma) {
+            Some(inv) => Some(LaneAttempt { hh, t1: if lands { stop } else { self.t + hh }, inv }),
+            None => {
+                self.work.rejected += 1;
+                self.h *= 0.5;
+                None
+            }
+        }
+    }
+
+    /// Accept or reject the attempt whose stages are `k`: on acceptance, book the step (energy,
+    /// extremum, samples, record), move to its end and offer the state to the sink.
+    #[inline(always)]
+    fn conclude<const ST: usize, R: RosenbrockMethod<ST>, M: OdeModel<N>, L: Load, S: Sink>(
+        &mut self,
+        model: &M,
+        load: &L,
+        a: &LaneAttempt<N>,
+        k: &[[f64; N]; ST],
+        sink: &mut S,
+    ) {
+        let (y1, err) = rosenbrock_combine::<N, ST, R>(&self.y, k);
+        let en =
+            if y1.iter().all(|x| x.is_finite()) { self.ctl.norm(&self.y, &y1, &err) } else { f64::INFINITY };
+        self.h = self.ctl.propose(a.hh, en);
+        if en > 1.0 {
+            self.work.rejected += 1;
+            return;
+        }
+        let (t, t1) = (self.t, a.t1);
+        let p1 = load.force(t1);
+        let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
+        self.work.rhs_evals += 1;
+        finish_step(
+            model,
+            load,
+            (t, &self.y, &self.fy0, self.p0),
+            (t1, &y1, &fy1),
+            (pw1, ob1),
+            None,
+            &mut self.e,
+            sink,
+        );
+        self.ctl.accept(&y1);
+        self.work.steps += 1;
+        (self.t, self.y, self.p0, self.fy0) = (t1, y1, p1, fy1);
+        offer_jump(model, sink, self.t, &mut self.y, self.p0, &mut self.fy0, &mut self.e, &mut self.work);
+        self.lin = None;
+    }
+}
+
 /// `LN` independent runs of the same Rosenbrock `method` (each with its own model, load, sink,
 /// steps and rejections), advanced together one attempt a round and, inside an attempt, one
 /// stage at a time across the lanes. Every run is exactly what [`rosenbrock`] computes for it
 /// (the same operations in the same order); interleaving only lets the processor overlap the
 /// lanes' dependency chains.
-#[allow(clippy::too_many_lines)]
 pub fn rosenbrock_lanes<
     const N: usize,
     const ST: usize,
@@ -344,74 +464,13 @@ pub fn rosenbrock_lanes<
         return std::array::from_fn(|_| Err(e.clone()));
     }
     let mut lanes: [Lane<N>; LN] = std::array::from_fn(|l| {
-        let (model, load) = (models[l], loads[l]);
-        let y = model.at_rest();
-        let e = EnergySum::default();
-        sinks[l].record(&observe(model, 0.0, &y, &e));
-        report_energy(model, &mut *sinks[l], 0.0, &y, &e);
-        let p0 = load.force(0.0);
-        let fy0 = model.rhs(&y, p0);
-        Lane {
-            t: 0.0,
-            y,
-            p0,
-            fy0,
-            h: initial_step(t_end[l], cfg.h_max),
-            ctl: Controller::new(model, cfg, tab.error_order),
-            work: Work { rhs_evals: 1, ..Work::default() },
-            e,
-            lin: None,
-            result: None,
-        }
+        Lane::start(models[l], loads[l], t_end[l], cfg, tab.error_order, &mut *sinks[l])
     });
     loop {
-        // plan this round's attempts
-        let mut plan: [Option<LaneAttempt<N>>; LN] = std::array::from_fn(|_| None);
-        let mut running = false;
-        for l in 0..LN {
-            let (model, load, lane) = (models[l], loads[l], &mut lanes[l]);
-            if lane.result.is_some() {
-                continue;
-            }
-            if lane.t >= t_end[l] || sinks[l].done() {
-                let y = lane.y;
-                lane.result = Some(Ok(OdeRun {
-                    t: lane.t,
-                    state: y,
-                    energy: lane.e.account(model, &y),
-                    work: lane.work,
-                }));
-                continue;
-            }
-            running = true;
-            if lane.work.steps + lane.work.rejected >= cfg.max_steps {
-                let w = lane.work;
-                lane.result =
-                    Some(Err(SolveError::TooManySteps { t: lane.t, steps: w.steps, limit: cfg.max_steps }));
-                continue;
-            }
-            let (jac, _) = *lane.lin.get_or_insert_with(|| {
-                lane.work.jacobian_evals += 1;
-                linearise(model, load, lane.t, &lane.y, lane.p0)
-            });
-            let stop = load.next_breakpoint(lane.t).min(t_end[l]);
-            let (hh, lands) = lane.ctl.clip(lane.t, lane.h, stop);
-            if hh <= 1e-14 * lane.t.abs().max(1.0) {
-                lane.result = Some(Err(SolveError::StepUnderflow { t: lane.t, h: hh }));
-                continue;
-            }
-            lane.work.lu_decompositions += 1;
-            match iteration_matrix(&jac, hh, tab.gamma) {
-                Some(inv) => {
-                    plan[l] = Some(LaneAttempt { hh, t1: if lands { stop } else { lane.t + hh }, inv })
-                }
-                None => {
-                    lane.work.rejected += 1;
-                    lane.h *= 0.5;
-                }
-            }
-        }
-        if !running {
+        let plan: [Option<LaneAttempt<N>>; LN] = std::array::from_fn(|l| {
+            lanes[l].plan(models[l], loads[l], t_end[l], &cfg, tab.gamma, &*sinks[l])
+        });
+        if lanes.iter().all(|lane| lane.result.is_some()) {
             break;
         }
         // the attempts, stage by stage across the lanes
@@ -433,50 +492,9 @@ pub fn rosenbrock_lanes<
                 );
             }
         }
-        // accept or reject each
         for l in 0..LN {
-            let Some(a) = &plan[l] else { continue };
-            let (model, load) = (models[l], loads[l]);
-            let lane = &mut lanes[l];
-            let (y1, err) = rosenbrock_combine::<N, ST, R>(&lane.y, &k[l]);
-            let en = if y1.iter().all(|x| x.is_finite()) {
-                lane.ctl.norm(&lane.y, &y1, &err)
-            } else {
-                f64::INFINITY
-            };
-            lane.h = lane.ctl.propose(a.hh, en);
-            if en <= 1.0 {
-                let (t, t1) = (lane.t, a.t1);
-                let p1 = load.force(t1);
-                let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
-                lane.work.rhs_evals += 1;
-                let sink = &mut *sinks[l];
-                finish_step(
-                    model,
-                    load,
-                    (t, &lane.y, &lane.fy0, lane.p0),
-                    (t1, &y1, &fy1),
-                    (pw1, ob1),
-                    None,
-                    &mut lane.e,
-                    sink,
-                );
-                lane.ctl.accept(&y1);
-                lane.work.steps += 1;
-                (lane.t, lane.y, lane.p0, lane.fy0) = (t1, y1, p1, fy1);
-                offer_jump(
-                    model,
-                    sink,
-                    lane.t,
-                    &mut lane.y,
-                    lane.p0,
-                    &mut lane.fy0,
-                    &mut lane.e,
-                    &mut lane.work,
-                );
-                lane.lin = None;
-            } else {
-                lane.work.rejected += 1;
+            if let Some(a) = &plan[l] {
+                lanes[l].conclude::<ST, R, M, L, S>(models[l], loads[l], a, &k[l], &mut *sinks[l]);
             }
         }
     }

@@ -2,14 +2,14 @@
 //! and BDF, for the regularised sliders: stiff only while slipping.
 
 use super::control::{AdaptiveConfig, Controller, initial_step};
-use super::dopri5::dopri5_attempt;
+use super::dopri5::{DenseStep, dopri5_attempt};
 use super::energy::EnergySum;
 use super::rosenbrock::{RODAS4, Rodas4, iteration_matrix, linearise, rosenbrock_combine, rosenbrock_stage};
 use super::{OdeRun, finish_step, observe, offer_jump, report_energy};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
-use models::Load;
-use models::ode::OdeModel;
+use models::ode::{OdeModel, Powers};
+use models::{Load, Observation};
 
 /// Spectral radius of `J`, estimated by power iteration on `B = D⁻¹ J D` (D: the running
 /// scales of the state, which balance the units; eigenvalues do not change under the
@@ -44,6 +44,75 @@ fn spectral_radius<const N: usize>(jac: &[[f64; N]; N], scale: &[f64; N]) -> f64
     }
     // (‖B⁶x‖² / ‖B²x‖²)^(1/8)
     (n6 / n2).sqrt().sqrt().sqrt()
+}
+
+/// An attempted step of either method: the end state and its derivative, what an accepted step
+/// books (`end`: powers, observation and force at t1; `None` if rejected), the error norm, and
+/// the Dormand–Prince dense output where an accepted step has samples to give.
+struct Tried<const N: usize> {
+    y1: [f64; N],
+    fy1: [f64; N],
+    end: Option<(Powers, Observation, f64)>,
+    en: f64,
+    dense: Option<DenseStep<N>>,
+}
+
+/// A RODAS4 attempt with the Jacobian and ∂F/∂t at the step's start (`None`: the iteration
+/// matrix is singular).
+#[inline(always)]
+fn rodas4_attempt<const N: usize, M: OdeModel<N>, L: Load>(
+    model: &M,
+    load: &L,
+    (t, y, fy0): (f64, &[f64; N], &[f64; N]),
+    (hh, t1): (f64, f64),
+    (jac, dfdt): (&[[f64; N]; N], &[f64; N]),
+    ctl: &Controller<N>,
+    work: &mut Work,
+) -> Option<Tried<N>> {
+    work.lu_decompositions += 1;
+    let lu = iteration_matrix(jac, hh, RODAS4.gamma)?;
+    let (mut k, mut fs) = ([[0.0; N]; 6], *fy0);
+    for st in 0..6 {
+        rosenbrock_stage::<N, 6, Rodas4, M, L>(
+            st,
+            (model, load),
+            (t, y, t1, hh),
+            &lu,
+            dfdt,
+            &mut fs,
+            &mut k,
+            work,
+        );
+    }
+    let (y1, err) = rosenbrock_combine::<N, 6, Rodas4>(y, &k);
+    let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(y, &y1, &err) } else { f64::INFINITY };
+    if en > 1.0 {
+        return Some(Tried { y1, fy1: *fy0, end: None, en, dense: None });
+    }
+    work.rhs_evals += 1;
+    let p1 = load.force(t1);
+    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
+    Some(Tried { y1, fy1, end: Some((pw1, ob1, p1)), en, dense: None })
+}
+
+/// A Dormand–Prince attempt (the dense output only if accepted with a sample before `t1`,
+/// `next_sample`), and Hairer's stiffness estimate h·|λ| from its stages.
+#[inline(always)]
+fn dopri5_try<const N: usize, M: OdeModel<N>, L: Load>(
+    model: &M,
+    load: &L,
+    (t, y, fy0): (f64, &[f64; N], &[f64; N]),
+    (hh, t1): (f64, f64),
+    ctl: &Controller<N>,
+    next_sample: f64,
+    work: &mut Work,
+) -> (Tried<N>, f64) {
+    let a = dopri5_attempt(model, load, (t, y, fy0), hh, t1);
+    work.rhs_evals += 6;
+    let en = if a.y1.iter().all(|x| x.is_finite()) { ctl.norm(y, &a.y1, &a.err) } else { f64::INFINITY };
+    let dense = (en <= 1.0 && next_sample <= t1).then(|| a.dense(t, hh, y, fy0));
+    let end = (en <= 1.0).then_some((a.end.0, a.end.1, a.p1));
+    (Tried { y1: a.y1, fy1: a.k7, end, en, dense }, a.h_lambda(hh))
 }
 
 /// Adaptive with automatic stiffness switching, as LSODA does between Adams and BDF:
@@ -104,62 +173,30 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 return Err(SolveError::StepUnderflow { t, h: hh });
             }
             let t1 = if lands { stop } else { t + hh };
-            let mut dense = None;
-            let (y1, fy1, end, en) = if let Some((jac, dfdt)) = &jac_dfdt {
-                work.lu_decompositions += 1;
-                let Some(lu) = iteration_matrix(jac, hh, RODAS4.gamma) else {
+            let Tried { y1, fy1, end, en, dense } = if let Some((jac, dfdt)) = &jac_dfdt {
+                let Some(tried) =
+                    rodas4_attempt(model, load, (t, &y, &fy0), (hh, t1), (jac, dfdt), ctl, &mut work)
+                else {
                     work.rejected += 1;
                     h *= 0.5;
                     continue;
                 };
-                let (mut k, mut fs) = ([[0.0; N]; 6], fy0);
-                for st in 0..6 {
-                    rosenbrock_stage::<N, 6, Rodas4, M, L>(
-                        st,
-                        (model, load),
-                        (t, &y, t1, hh),
-                        &lu,
-                        dfdt,
-                        &mut fs,
-                        &mut k,
-                        &mut work,
-                    );
-                }
-                let (y1, err) = rosenbrock_combine::<N, 6, Rodas4>(&y, &k);
-                let en =
-                    if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
-                let (fy1, end) = if en <= 1.0 {
-                    work.rhs_evals += 1;
-                    let p1 = load.force(t1);
-                    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
-                    (fy1, Some((pw1, ob1, p1)))
-                } else {
-                    (fy0, None)
-                };
-                (y1, fy1, end, en)
+                tried
             } else {
-                let a = dopri5_attempt(model, load, (t, &y, &fy0), hh, t1);
-                work.rhs_evals += 6;
-                let en = if a.y1.iter().all(|x| x.is_finite()) {
-                    ctl.norm(&y, &a.y1, &a.err)
-                } else {
-                    f64::INFINITY
-                };
-                if en <= 1.0 && sink.next_sample() <= t1 {
-                    dense = Some(a.dense(t, hh, &y, &fy0));
-                }
-                if a.h_lambda(hh) > TO_STIFF {
+                let (tried, h_lambda) =
+                    dopri5_try(model, load, (t, &y, &fy0), (hh, t1), ctl, sink.next_sample(), &mut work);
+                if h_lambda > TO_STIFF {
                     // limited by stability: the next attempt is a Rosenbrock one
                     stiff = true;
                     calm = 0;
                 }
-                (a.y1, a.k7, Some((a.end.0, a.end.1, a.p1)), en)
+                tried
             };
             h = ctl.propose(hh, en);
             if !h.is_finite() {
                 return Err(SolveError::Diverged { t, what: "step size" });
             }
-            if let (true, Some((pw1, ob1, p1))) = (en <= 1.0, end) {
+            if let Some((pw1, ob1, p1)) = end {
                 finish_step(
                     model,
                     load,
