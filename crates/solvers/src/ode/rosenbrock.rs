@@ -467,9 +467,11 @@ pub fn rosenbrock_lanes<
         Lane::start(models[l], loads[l], t_end[l], cfg, tab.error_order, &mut *sinks[l])
     });
     loop {
-        let plan: [Option<LaneAttempt<N>>; LN] = std::array::from_fn(|l| {
-            lanes[l].plan(models[l], loads[l], t_end[l], &cfg, tab.gamma, &*sinks[l])
-        });
+        // a loop, not `array::from_fn`, whose closure is not inlined
+        let mut plan: [Option<LaneAttempt<N>>; LN] = std::array::from_fn(|_| None);
+        for l in 0..LN {
+            plan[l] = lanes[l].plan(models[l], loads[l], t_end[l], &cfg, tab.gamma, &*sinks[l]);
+        }
         if lanes.iter().all(|lane| lane.result.is_some()) {
             break;
         }
