@@ -46,6 +46,40 @@ fn spectral_radius<const N: usize>(jac: &[[f64; N]; N], scale: &[f64; N]) -> f64
     (n6 / n2).sqrt().sqrt().sqrt()
 }
 
+/// Which method the next attempt uses, and how many RODAS4 steps in a row DOPRI5 would have
+/// been stable at.
+#[derive(Clone, Copy, Debug, Default)]
+struct Mode {
+    stiff: bool,
+    calm: u32,
+}
+
+impl Mode {
+    /// Hairer's h·|λ| above which a DOPRI5 step is limited by stability.
+    const TO_STIFF: f64 = 3.25;
+    /// h·ρ(J) below which DOPRI5 would be stable at the step RODAS4 proposes ...
+    const TO_NONSTIFF: f64 = 1.5;
+    /// ... on this many consecutive steps.
+    const CALM_STEPS: u32 = 3;
+
+    /// After a DOPRI5 attempt (accepted or not): limited by stability, the next is RODAS4.
+    #[inline(always)]
+    fn after_dopri5_attempt(&mut self, h_lambda: f64) {
+        if h_lambda > Self::TO_STIFF {
+            *self = Mode { stiff: true, calm: 0 };
+        }
+    }
+
+    /// After an accepted RODAS4 step, with h·ρ(J) for the step it proposes next.
+    #[inline(always)]
+    fn after_rodas4_step(&mut self, h_rho: f64) {
+        self.calm = if h_rho < Self::TO_NONSTIFF { self.calm + 1 } else { 0 };
+        if self.calm >= Self::CALM_STEPS {
+            *self = Mode { stiff: false, calm: 0 };
+        }
+    }
+}
+
 /// An attempted step of either method: the end state and its derivative, what an accepted step
 /// books (`end`: powers, observation and force at t1; `None` if rejected), the error norm, and
 /// the Dormand–Prince dense output where an accepted step has samples to give.
@@ -136,14 +170,10 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
-    const TO_STIFF: f64 = 3.25;
-    const TO_NONSTIFF: f64 = 1.5;
-    const CALM_STEPS: u32 = 3;
     cfg.validate()?;
     let mut ctl_dp = Controller::new(model, cfg, 5.0);
     let mut ctl_ro = Controller::new(model, cfg, RODAS4.error_order);
-    let mut stiff = false;
-    let mut calm = 0;
+    let mut mode = Mode::default();
     let mut y = model.at_rest();
     let mut t = 0.0;
     let mut work = Work::default();
@@ -159,7 +189,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
         }
         let stop = load.next_breakpoint(t).min(t_end);
-        let jac_dfdt = if stiff {
+        let jac_dfdt = if mode.stiff {
             work.jacobian_evals += 1;
             Some(linearise(model, load, t, &y, p0))
         } else {
@@ -167,7 +197,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         };
         // retry loop (with this Jacobian when stiff)
         loop {
-            let ctl = if stiff { &mut ctl_ro } else { &mut ctl_dp };
+            let ctl = if mode.stiff { &mut ctl_ro } else { &mut ctl_dp };
             let (hh, lands) = ctl.clip(t, h, stop);
             if hh <= 1e-14 * t.abs().max(1.0) {
                 return Err(SolveError::StepUnderflow { t, h: hh });
@@ -185,11 +215,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             } else {
                 let (tried, h_lambda) =
                     dopri5_try(model, load, (t, &y, &fy0), (hh, t1), ctl, sink.next_sample(), &mut work);
-                if h_lambda > TO_STIFF {
-                    // limited by stability: the next attempt is a Rosenbrock one
-                    stiff = true;
-                    calm = 0;
-                }
+                mode.after_dopri5_attempt(h_lambda);
                 tried
             };
             h = ctl.propose(hh, en);
@@ -211,13 +237,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 ctl_ro.accept(&y1);
                 work.steps += 1;
                 if let Some((jac, _)) = &jac_dfdt {
-                    // would DOPRI5 be stable at the step RODAS4 wants next?
-                    let rho = spectral_radius(jac, &ctl_ro.reference);
-                    calm = if h * rho < TO_NONSTIFF { calm + 1 } else { 0 };
-                    if calm >= CALM_STEPS {
-                        stiff = false;
-                        calm = 0;
-                    }
+                    mode.after_rodas4_step(h * spectral_radius(jac, &ctl_ro.reference));
                 }
                 (t, y, p0, fy0) = (t1, y1, p1, fy1);
                 offer_jump(model, sink, t, &mut y, p0, &mut fy0, &mut e, &mut work);
@@ -227,7 +247,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             if work.steps + work.rejected >= cfg.max_steps {
                 return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
             }
-            if stiff && jac_dfdt.is_none() {
+            if mode.stiff && jac_dfdt.is_none() {
                 // switched on a rejected DOPRI5 attempt: linearise before the retry
                 break;
             }

@@ -1,7 +1,7 @@
 //! plotters' part of a panel: the chart (axes with 1–2–5 log ticks, grid, curves, markers),
 //! drawn into an SVG string.
 
-use super::{DESC_FONT, Layout, LegendPlace, Panel, Style, TICK_FONT};
+use super::{Curve, DESC_FONT, Layout, LegendPlace, Panel, Style, TICK_FONT};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, KeyPointWeight, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -120,6 +120,49 @@ pub(super) struct Geometry {
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 pub(super) type DrawError = DrawingAreaErrorKind<std::io::Error>;
 
+/// The chart of a panel as plotters draws it.
+type Chart<'a, 'b, X, Y> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<X, Y>>;
+
+/// The panel's axis ranges, and what of the data falls inside them.
+struct Window {
+    /// the x range as given (a reference line runs from its first end to its second)
+    xr: (f64, f64),
+    /// (min, max) of each range
+    x: (f64, f64),
+    y: (f64, f64),
+    x_log: bool,
+    y_log: bool,
+}
+
+impl Window {
+    fn of(p: &Panel) -> Self {
+        let (xr, yr) = (p.x.range, p.y.range);
+        Self {
+            xr,
+            x: (xr.0.min(xr.1), xr.0.max(xr.1)),
+            y: (yr.0.min(yr.1), yr.0.max(yr.1)),
+            x_log: p.x.log,
+            y_log: p.y.log,
+        }
+    }
+
+    /// A finite point within the x range (and positive on a log axis); y is clamped, not
+    /// tested.
+    fn inside(&self, (a, b): (f64, f64)) -> bool {
+        a.is_finite()
+            && b.is_finite()
+            && (!self.x_log || a > 0.0)
+            && (!self.y_log || b > 0.0)
+            && a >= self.x.0
+            && a <= self.x.1
+    }
+
+    /// y into the plot (the bottom for non-positive values on a log axis).
+    fn clamp_y(&self, b: f64) -> f64 {
+        if self.y_log && b <= 0.0 { self.y.0 } else { b.clamp(self.y.0, self.y.1) }
+    }
+}
+
 fn draw_chart<X, Y>(area: &Area<'_>, p: &Panel, top: u32, x: X, y: Y) -> Result<Geometry, DrawError>
 where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
@@ -133,6 +176,31 @@ where
         .x_label_area_size(52)
         .y_label_area_size(78)
         .build_cartesian_2d(x, y)?;
+    draw_mesh(&mut chart, p)?;
+    let win = Window::of(p);
+    let markers = p.curves.iter().map(|c| marker_pixels(&chart, &win, c)).collect();
+    for c in p.curves.iter().filter(|c| c.style == Style::Line) {
+        draw_line(&mut chart, &win, c)?;
+    }
+    let plot = chart.plotting_area().get_pixel_range();
+    let reference = p.reference.as_ref().and_then(|(ry, _)| {
+        (*ry >= win.y.0 && *ry <= win.y.1).then(|| {
+            let (x0, py) = chart.backend_coord(&(win.xr.0, *ry));
+            let (x1, _) = chart.backend_coord(&(win.xr.1, *ry));
+            (x0, x1, py)
+        })
+    });
+    let bands = p.bands.iter().map(|b| band_outline(&chart, &win, &b.points)).collect();
+    let guides = p.guides.iter().map(|g| guide_ends(&chart, &win, g.at, g.vertical)).collect();
+    Ok(Geometry { plot, reference, markers, bands, guides })
+}
+
+/// Axes, tick labels and grid.
+fn draw_mesh<X, Y>(chart: &mut Chart<'_, '_, X, Y>, p: &Panel) -> Result<(), DrawError>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
     // plotters' linear ticks can land a rounding error off zero (-1.1e-16): snap to the span
     let (xs, ys) = ((p.x.range.1 - p.x.range.0).abs(), (p.y.range.1 - p.y.range.0).abs());
     let snap = |v: f64, span: f64| if v.abs() < 1e-9 * span { 0.0 } else { v };
@@ -152,112 +220,116 @@ where
         .bold_line_style(RGBColor(200, 200, 200).stroke_width(1))
         .light_line_style(RGBColor(236, 236, 236).stroke_width(1))
         .axis_style(RGBColor(60, 60, 60))
-        .draw()?;
-    let (xr, yr) = (p.x.range, p.y.range);
-    let inside = |(a, b): (f64, f64)| {
-        a.is_finite()
-            && b.is_finite()
-            && (!p.x.log || a > 0.0)
-            && (!p.y.log || b > 0.0)
-            && a >= xr.0.min(xr.1)
-            && a <= xr.0.max(xr.1)
-    };
-    let (ylo, yhi) = (yr.0.min(yr.1), yr.0.max(yr.1));
-    let mut markers = Vec::with_capacity(p.curves.len());
-    for c in &p.curves {
-        let mut px: Vec<(i32, i32)> = Vec::new();
-        if c.style != Style::Line {
-            let clamp_y = |b: f64| if p.y.log && b <= 0.0 { ylo } else { b.clamp(ylo, yhi) };
-            for &(a, b) in c.points.iter().filter(|&&(a, b)| b.is_finite() && inside((a, ylo))) {
-                px.push(chart.backend_coord(&(a, clamp_y(b))));
-            }
-            px.sort_unstable();
-            px.dedup();
-        }
-        markers.push(px);
+        .draw()
+}
+
+/// The pixels of a marker curve's points, each once (none for a line: drawn by plotters).
+fn marker_pixels<X, Y>(chart: &Chart<'_, '_, X, Y>, win: &Window, c: &Curve) -> Vec<(i32, i32)>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    if c.style == Style::Line {
+        return Vec::new();
     }
-    for c in p.curves.iter().filter(|c| c.style == Style::Line) {
-        let style = ShapeStyle { color: c.color.to_rgba(), filled: false, stroke_width: c.width };
-        // A non-finite or off-scale point, or a failed case between two points, breaks the line
-        // rather than joining across it.
-        let mut run: Vec<(f64, f64)> = Vec::new();
-        let clamp = |(a, b): (f64, f64)| (a, b.clamp(yr.0.min(yr.1), yr.0.max(yr.1)));
-        for &pt in &c.points {
-            let failed_between =
-                run.last().is_some_and(|&(x0, _)| c.failed_x.iter().any(|&fx| (fx - x0) * (fx - pt.0) < 0.0));
-            if failed_between {
-                chart.draw_series(LineSeries::new(std::mem::take(&mut run), style))?;
-            }
-            if inside(pt) {
-                run.push(clamp(pt));
-            } else if !run.is_empty() {
-                chart.draw_series(LineSeries::new(std::mem::take(&mut run), style))?;
-            }
+    let mut px: Vec<(i32, i32)> = c
+        .points
+        .iter()
+        .filter(|&&(a, b)| b.is_finite() && win.inside((a, win.y.0)))
+        .map(|&(a, b)| chart.backend_coord(&(a, win.clamp_y(b))))
+        .collect();
+    px.sort_unstable();
+    px.dedup();
+    px
+}
+
+/// A line curve: broken at non-finite or off-scale points and at failed cases between two
+/// points (never joined across them), with rings at unconverged rows and triangles on the
+/// bottom axis at failed cases.
+fn draw_line<X, Y>(chart: &mut Chart<'_, '_, X, Y>, win: &Window, c: &Curve) -> Result<(), DrawError>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let style = ShapeStyle { color: c.color.to_rgba(), filled: false, stroke_width: c.width };
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let clamp = |(a, b): (f64, f64)| (a, b.clamp(win.y.0, win.y.1));
+    for &pt in &c.points {
+        let failed_between =
+            run.last().is_some_and(|&(x0, _)| c.failed_x.iter().any(|&fx| (fx - x0) * (fx - pt.0) < 0.0));
+        if failed_between {
+            chart.draw_series(LineSeries::new(std::mem::take(&mut run), style))?;
         }
-        if !run.is_empty() {
-            chart.draw_series(LineSeries::new(run, style))?;
+        if win.inside(pt) {
+            run.push(clamp(pt));
+        } else if !run.is_empty() {
+            chart.draw_series(LineSeries::new(std::mem::take(&mut run), style))?;
         }
-        let ring = ShapeStyle { color: c.color.to_rgba(), filled: false, stroke_width: 2 };
-        chart.draw_series(
-            c.unconverged.iter().filter(|&&pt| inside(pt)).map(|&pt| Circle::new(clamp(pt), 5, ring)),
-        )?;
-        let fill = c.color.filled();
-        let y_floor = yr.0.min(yr.1);
-        chart.draw_series(
-            c.failed_x
-                .iter()
-                .filter(|&&fx| inside((fx, y_floor)))
-                .map(|&fx| EmptyElement::at((fx, y_floor)) + TriangleMarker::new((0, -8), 7, fill)),
-        )?;
     }
-    let plot = chart.plotting_area().get_pixel_range();
-    let reference = p.reference.as_ref().and_then(|(ry, _)| {
-        let (lo, hi) = (yr.0.min(yr.1), yr.0.max(yr.1));
-        (*ry >= lo && *ry <= hi).then(|| {
-            let (x0, py) = chart.backend_coord(&(xr.0, *ry));
-            let (x1, _) = chart.backend_coord(&(xr.1, *ry));
-            (x0, x1, py)
-        })
-    });
-    let bands = p
-        .bands
+    if !run.is_empty() {
+        chart.draw_series(LineSeries::new(run, style))?;
+    }
+    let ring = ShapeStyle { color: c.color.to_rgba(), filled: false, stroke_width: 2 };
+    chart.draw_series(
+        c.unconverged.iter().filter(|&&pt| win.inside(pt)).map(|&pt| Circle::new(clamp(pt), 5, ring)),
+    )?;
+    let fill = c.color.filled();
+    let y_floor = win.y.0;
+    chart.draw_series(
+        c.failed_x
+            .iter()
+            .filter(|&&fx| win.inside((fx, y_floor)))
+            .map(|&fx| EmptyElement::at((fx, y_floor)) + TriangleMarker::new((0, -8), 7, fill)),
+    )?;
+    Ok(())
+}
+
+/// A band's outline in pixels: its lower edge forward, its upper edge back.
+fn band_outline<X, Y>(
+    chart: &Chart<'_, '_, X, Y>,
+    win: &Window,
+    points: &[(f64, f64, f64)],
+) -> Vec<(i32, i32)>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let pts: Vec<_> = points
         .iter()
-        .map(|b| {
-            let pts: Vec<_> = b
-                .points
-                .iter()
-                .filter(|&&(a, lo, hi)| inside((a, ylo)) && lo.is_finite() && hi.is_finite())
-                .collect();
-            let clamp_y = |v: f64| if p.y.log && v <= 0.0 { ylo } else { v.clamp(ylo, yhi) };
-            let lower = pts.iter().map(|&&(a, lo, _)| chart.backend_coord(&(a, clamp_y(lo))));
-            let upper = pts.iter().rev().map(|&&(a, _, hi)| chart.backend_coord(&(a, clamp_y(hi))));
-            lower.chain(upper).collect()
-        })
+        .filter(|&&(a, lo, hi)| win.inside((a, win.y.0)) && lo.is_finite() && hi.is_finite())
         .collect();
-    let (xlo, xhi) = (xr.0.min(xr.1), xr.0.max(xr.1));
-    let guides = p
-        .guides
-        .iter()
-        .map(|g| {
-            if !g.at.is_finite() {
-                return None;
-            }
-            if g.vertical {
-                (g.at >= xlo && g.at <= xhi && (!p.x.log || g.at > 0.0)).then(|| {
-                    let (x, y0) = chart.backend_coord(&(g.at, ylo));
-                    let (_, y1) = chart.backend_coord(&(g.at, yhi));
-                    (x, y0, x, y1)
-                })
-            } else {
-                (g.at >= ylo && g.at <= yhi && (!p.y.log || g.at > 0.0)).then(|| {
-                    let (x0, y) = chart.backend_coord(&(xlo, g.at));
-                    let (x1, _) = chart.backend_coord(&(xhi, g.at));
-                    (x0, y, x1, y)
-                })
-            }
+    let lower = pts.iter().map(|&&(a, lo, _)| chart.backend_coord(&(a, win.clamp_y(lo))));
+    let upper = pts.iter().rev().map(|&&(a, _, hi)| chart.backend_coord(&(a, win.clamp_y(hi))));
+    lower.chain(upper).collect()
+}
+
+/// A guide line's ends in pixels, or `None` outside the plot.
+fn guide_ends<X, Y>(
+    chart: &Chart<'_, '_, X, Y>,
+    win: &Window,
+    at: f64,
+    vertical: bool,
+) -> Option<(i32, i32, i32, i32)>
+where
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    if !at.is_finite() {
+        return None;
+    }
+    if vertical {
+        (at >= win.x.0 && at <= win.x.1 && (!win.x_log || at > 0.0)).then(|| {
+            let (x, y0) = chart.backend_coord(&(at, win.y.0));
+            let (_, y1) = chart.backend_coord(&(at, win.y.1));
+            (x, y0, x, y1)
         })
-        .collect();
-    Ok(Geometry { plot, reference, markers, bands, guides })
+    } else {
+        (at >= win.y.0 && at <= win.y.1 && (!win.y_log || at > 0.0)).then(|| {
+            let (x0, y) = chart.backend_coord(&(win.x.0, at));
+            let (x1, _) = chart.backend_coord(&(win.x.1, at));
+            (x0, y, x1, y)
+        })
+    }
 }
 
 #[cfg(test)]
