@@ -190,115 +190,14 @@ pub struct AnalysisTables<'a> {
 impl Analysis {
     /// From the six tables.
     pub fn from_tables(t: &AnalysisTables<'_>) -> Result<Self, ReportError> {
-        let n = t.no_slip;
-        let (rec, syn, g, p) =
-            (n.strs(NS::RECORD)?, n.bools(NS::SYNTHETIC)?, n.f64s(NS::GAMMA2)?, n.f64s(NS::PERIOD_S)?);
-        let (ts, sl, st, c) = (
-            n.f64s(NS::TAU_STAR)?,
-            n.opt_f64s(NS::TAU_SLIPPED_MAX_GRID)?,
-            n.opt_f64s(NS::TAU_STUCK_MIN_GRID)?,
-            n.bools(NS::CONSISTENT)?,
-        );
-        let no_slip = (0..n.rows())
-            .map(|k| NoSlipRow {
-                record: rec[k].clone(),
-                synthetic: syn[k],
-                gamma2: g[k],
-                period_s: p[k],
-                tau_star: ts[k],
-                tau_slipped_max_grid: sl[k],
-                tau_stuck_min_grid: st[k],
-                consistent: c[k],
-            })
-            .collect();
-        let b = t.boundary;
-        let (g, ta, ex, ru, sq) = (
-            b.f64s(NB::GAMMA2)?,
-            b.f64s(NB::TAU)?,
-            b.opt_f64s(NB::BETA_NO_SLIP_EXACT)?,
-            b.f64s(NB::BETA_RULE_PAPER)?,
-            b.f64s(NB::SQRT_1_PLUS_GAMMA2)?,
-        );
-        let boundary = (0..b.rows())
-            .map(|k| BoundaryRow {
-                gamma2: g[k],
-                tau: ta[k],
-                beta_no_slip_exact: ex[k],
-                beta_rule_paper: ru[k],
-                sqrt_1_plus_gamma2: sq[k],
-            })
-            .collect();
-        let o = t.optimal;
-        let (rec, m, g, p) =
-            (o.strs(OS::RECORD)?, o.strs(OS::MODEL)?, o.f64s(OS::GAMMA2)?, o.f64s(OS::PERIOD_S)?);
-        let (opt, nat, star, ratio) = (
-            o.f64s(OS::TAU_OPT)?,
-            o.f64s(OS::NORMALIZED_AT_OPT)?,
-            o.f64s(OS::TAU_STAR)?,
-            o.f64s(OS::TAU_OPT_OVER_TAU_STAR)?,
-        );
-        let (lo, hi, me) = (o.f64s(OS::TAU_BAND_LO)?, o.f64s(OS::TAU_BAND_HI)?, o.strs(OS::METHOD)?);
-        let optimal = (0..o.rows())
-            .map(|k| OptimumRow {
-                record: rec[k].clone(),
-                model: m[k].clone(),
-                gamma2: g[k],
-                period_s: p[k],
-                tau_opt: opt[k],
-                normalized_at_opt: nat[k],
-                tau_star: star[k],
-                tau_opt_over_tau_star: ratio[k],
-                tau_band_lo: lo[k],
-                tau_band_hi: hi[k],
-                method: me[k].clone(),
-            })
-            .collect();
-        let a = t.agreement;
-        let (s, rec, g, ta) =
-            (a.strs(MA::STUDY)?, a.strs(MA::RECORD)?, a.f64s(MA::GAMMA2)?, a.f64s(MA::TAU)?);
-        let (pi, r) = (a.f64s(MA::PI_ALPHA)?, a.f64s(MA::ASSEMBLY_OVER_ELASTO_PLASTIC_MINUS_1)?);
-        let agreement = (0..a.rows())
-            .map(|k| Agreement {
-                study: s[k].clone(),
-                record: rec[k].clone(),
-                gamma2: g[k],
-                tau: ta[k],
-                pi_alpha: pi[k],
-                ratio_minus_1: r[k],
-            })
-            .collect();
-        let d = t.agreement_summary;
-        let (s, lo, hi, rows) = (
-            d.strs(MS::STUDY)?,
-            d.f64s(MS::PI_ALPHA_DECADE_LO)?,
-            d.f64s(MS::PI_ALPHA_DECADE_HI)?,
-            d.i64s(MS::ROWS)?,
-        );
-        let (w1, w5, w10) =
-            (d.f64s(MS::SHARE_WITHIN_1PCT)?, d.f64s(MS::SHARE_WITHIN_5PCT)?, d.f64s(MS::SHARE_WITHIN_10PCT)?);
-        let agreement_summary = (0..d.rows())
-            .map(|k| AgreementDecade {
-                study: s[k].clone(),
-                decade_lo: lo[k],
-                decade_hi: hi[k],
-                rows: rows[k],
-                within: [w1[k], w5[k], w10[k]],
-            })
-            .collect();
-        let c = t.claims;
-        let (id, se, cl) = (c.strs(C::ID)?, c.strs(C::SECTION)?, c.strs(C::CLAIM)?);
-        let (me, ve, fw) = (c.strs(C::MEASURED)?, c.strs(C::VERDICT)?, c.strs(C::FAILS_WHERE)?);
-        let claims = (0..c.rows())
-            .map(|k| ClaimRow {
-                id: id[k].clone(),
-                section: se[k].clone(),
-                claim: cl[k].clone(),
-                measured: me[k].clone(),
-                verdict: ve[k].clone(),
-                fails_where: fw[k].clone(),
-            })
-            .collect();
-        Ok(Self { no_slip, boundary, optimal, agreement, agreement_summary, claims })
+        Ok(Self {
+            no_slip: read_no_slip(t.no_slip)?,
+            boundary: read_boundary(t.boundary)?,
+            optimal: read_optimal(t.optimal)?,
+            agreement: read_agreement(t.agreement)?,
+            agreement_summary: read_agreement_summary(t.agreement_summary)?,
+            claims: read_claims(t.claims)?,
+        })
     }
 
     /// The six tables in `dir`.
@@ -325,4 +224,129 @@ impl Analysis {
     pub fn record_synthetic(&self, record: &str) -> bool {
         self.no_slip.iter().any(|r| r.record == record && r.synthetic)
     }
+}
+
+/// The rows of `no_slip` (`NoSlipRow`).
+fn read_no_slip(n: &Table) -> Result<Vec<NoSlipRow>, ReportError> {
+    let (rec, syn, g, p) =
+        (n.strs(NS::RECORD)?, n.bools(NS::SYNTHETIC)?, n.f64s(NS::GAMMA2)?, n.f64s(NS::PERIOD_S)?);
+    let (ts, sl, st, c) = (
+        n.f64s(NS::TAU_STAR)?,
+        n.opt_f64s(NS::TAU_SLIPPED_MAX_GRID)?,
+        n.opt_f64s(NS::TAU_STUCK_MIN_GRID)?,
+        n.bools(NS::CONSISTENT)?,
+    );
+    Ok((0..n.rows())
+        .map(|k| NoSlipRow {
+            record: rec[k].clone(),
+            synthetic: syn[k],
+            gamma2: g[k],
+            period_s: p[k],
+            tau_star: ts[k],
+            tau_slipped_max_grid: sl[k],
+            tau_stuck_min_grid: st[k],
+            consistent: c[k],
+        })
+        .collect())
+}
+
+/// The rows of `boundary` (`BoundaryRow`).
+fn read_boundary(b: &Table) -> Result<Vec<BoundaryRow>, ReportError> {
+    let (g, ta, ex, ru, sq) = (
+        b.f64s(NB::GAMMA2)?,
+        b.f64s(NB::TAU)?,
+        b.opt_f64s(NB::BETA_NO_SLIP_EXACT)?,
+        b.f64s(NB::BETA_RULE_PAPER)?,
+        b.f64s(NB::SQRT_1_PLUS_GAMMA2)?,
+    );
+    Ok((0..b.rows())
+        .map(|k| BoundaryRow {
+            gamma2: g[k],
+            tau: ta[k],
+            beta_no_slip_exact: ex[k],
+            beta_rule_paper: ru[k],
+            sqrt_1_plus_gamma2: sq[k],
+        })
+        .collect())
+}
+
+/// The rows of `optimal` (`OptimumRow`).
+fn read_optimal(o: &Table) -> Result<Vec<OptimumRow>, ReportError> {
+    let (rec, m, g, p) =
+        (o.strs(OS::RECORD)?, o.strs(OS::MODEL)?, o.f64s(OS::GAMMA2)?, o.f64s(OS::PERIOD_S)?);
+    let (opt, nat, star, ratio) = (
+        o.f64s(OS::TAU_OPT)?,
+        o.f64s(OS::NORMALIZED_AT_OPT)?,
+        o.f64s(OS::TAU_STAR)?,
+        o.f64s(OS::TAU_OPT_OVER_TAU_STAR)?,
+    );
+    let (lo, hi, me) = (o.f64s(OS::TAU_BAND_LO)?, o.f64s(OS::TAU_BAND_HI)?, o.strs(OS::METHOD)?);
+    Ok((0..o.rows())
+        .map(|k| OptimumRow {
+            record: rec[k].clone(),
+            model: m[k].clone(),
+            gamma2: g[k],
+            period_s: p[k],
+            tau_opt: opt[k],
+            normalized_at_opt: nat[k],
+            tau_star: star[k],
+            tau_opt_over_tau_star: ratio[k],
+            tau_band_lo: lo[k],
+            tau_band_hi: hi[k],
+            method: me[k].clone(),
+        })
+        .collect())
+}
+
+/// The rows of `agreement` (`Agreement`).
+fn read_agreement(a: &Table) -> Result<Vec<Agreement>, ReportError> {
+    let (s, rec, g, ta) = (a.strs(MA::STUDY)?, a.strs(MA::RECORD)?, a.f64s(MA::GAMMA2)?, a.f64s(MA::TAU)?);
+    let (pi, r) = (a.f64s(MA::PI_ALPHA)?, a.f64s(MA::ASSEMBLY_OVER_ELASTO_PLASTIC_MINUS_1)?);
+    Ok((0..a.rows())
+        .map(|k| Agreement {
+            study: s[k].clone(),
+            record: rec[k].clone(),
+            gamma2: g[k],
+            tau: ta[k],
+            pi_alpha: pi[k],
+            ratio_minus_1: r[k],
+        })
+        .collect())
+}
+
+/// The rows of `agreement_summary` (`AgreementDecade`).
+fn read_agreement_summary(d: &Table) -> Result<Vec<AgreementDecade>, ReportError> {
+    let (s, lo, hi, rows) = (
+        d.strs(MS::STUDY)?,
+        d.f64s(MS::PI_ALPHA_DECADE_LO)?,
+        d.f64s(MS::PI_ALPHA_DECADE_HI)?,
+        d.i64s(MS::ROWS)?,
+    );
+    let (w1, w5, w10) =
+        (d.f64s(MS::SHARE_WITHIN_1PCT)?, d.f64s(MS::SHARE_WITHIN_5PCT)?, d.f64s(MS::SHARE_WITHIN_10PCT)?);
+    Ok((0..d.rows())
+        .map(|k| AgreementDecade {
+            study: s[k].clone(),
+            decade_lo: lo[k],
+            decade_hi: hi[k],
+            rows: rows[k],
+            within: [w1[k], w5[k], w10[k]],
+        })
+        .collect())
+}
+
+/// The rows of `claims` (`ClaimRow`).
+fn read_claims(c: &Table) -> Result<Vec<ClaimRow>, ReportError> {
+    let (id, se, cl) = (c.strs(C::ID)?, c.strs(C::SECTION)?, c.strs(C::CLAIM)?);
+    let (me, ve, fw) = (c.strs(C::MEASURED)?, c.strs(C::VERDICT)?, c.strs(C::FAILS_WHERE)?);
+    Ok((0..c.rows())
+        .map(|k| ClaimRow {
+            id: id[k].clone(),
+            section: se[k].clone(),
+            claim: cl[k].clone(),
+            measured: me[k].clone(),
+            verdict: ve[k].clone(),
+            fails_where: fw[k].clone(),
+        })
+        .collect())
 }
