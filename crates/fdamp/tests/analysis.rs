@@ -77,6 +77,16 @@ fn check_optimum(dir: &Path) {
         opt.f64s("tau_opt").expect("col"),
     );
     assert!((0..opt.rows()).all(|i| lo[i] <= t[i] && t[i] <= hi[i]), "the band holds the optimum");
+    // an optimum at the search's floor sits next to the τ → 0 limit, the bare frame: its peak
+    // cannot be far below the bare frame's, and the flag marks exactly the lowest interval
+    let (floor, star) = (opt.bools("at_search_floor").expect("col"), opt.f64s("tau_star").expect("col"));
+    for i in (0..opt.rows()).filter(|&i| method[i] == "continuous") {
+        let lowest_interval = 1000f64.powf(1.0 / 31.0) * 1e-3 * star[i];
+        assert_eq!(floor[i], t[i] <= lowest_interval * (1.0 + 1e-12), "row {i}: τ_opt {} τ* {}", t[i], star[i]);
+        if floor[i] {
+            assert!(onorm[i] > 0.9, "row {i}: at the floor yet {} of the bare frame", onorm[i]);
+        }
+    }
 }
 
 fn run(dir: &Path, cfg: &str) -> (tables::Table, tables::Table) {

@@ -197,7 +197,8 @@ table!(
         TAU_OPT_OVER_TAU_STAR = "tau_opt_over_tau_star", /// Lower end of the 5 % band.
         TAU_BAND_LO = "tau_band_lo", /// Upper end of the 5 % band.
         TAU_BAND_HI = "tau_band_hi", /// `continuous` or `grid`.
-        METHOD = "method",
+        METHOD = "method", /// The minimum is in the search's lowest interval (or at the grid's smallest τ).
+        AT_SEARCH_FLOOR = "at_search_floor",
     }
 );
 

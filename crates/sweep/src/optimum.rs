@@ -53,6 +53,10 @@ pub struct Optimum {
     pub tau_band_lo: f64,
     /// Upper end of that range.
     pub tau_band_hi: f64,
+    /// The minimum lies in the lowest scan interval, (τ*/1000, its next point]: the smallest
+    /// peak may be below the searched range, where the response tends to the bare frame's
+    /// (normalised 1) as τ → 0; `tau_opt` is then the range's floor, not an optimum.
+    pub at_search_floor: bool,
     /// Runs made.
     pub runs: usize,
 }
@@ -131,6 +135,7 @@ pub fn search(
         normalized_at_opt: best,
         tau_band_lo: band_lo.min(best_tau),
         tau_band_hi: band_hi.max(best_tau),
+        at_search_floor: best_tau <= taus[1],
         runs,
     })
 }

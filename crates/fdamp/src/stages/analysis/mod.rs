@@ -14,6 +14,10 @@ use super::Outcome;
 use super::spectra::read_records;
 use anyhow::{Context, Result};
 use pipeline::{Plan, Stage};
+use report::schema::{
+    model_agreement as MA, model_agreement_summary as MS, no_slip as NS, no_slip_boundary as NB,
+    optimal_slip as OS,
+};
 use serde_json::json;
 use std::path::Path;
 use sweep::analysis::{NoSlip, beta_no_slip, bracket, grid_peak_and_no_slip, no_slip_thresholds};
@@ -109,16 +113,16 @@ fn no_slip(
     let bad = c.consistent.iter().filter(|x| !**x).count();
     let synthetic = recs.iter().any(|r| r.synthetic);
     let t = Table::new()
-        .with("record", Column::Str(c.record))?
-        .with("synthetic", Column::Bool(c.synthetic))?
-        .with("gamma2", Column::F64(c.gamma2))?
-        .with("period_s", Column::F64(c.period_s))?
-        .with("tau_star", Column::F64(c.tau_star))?
-        .with("psa_stiffened_g", Column::F64(c.psa))?
-        .with("tau_slipped_max_grid", Column::OptF64(c.slipped_max))?
-        .with("tau_stuck_min_grid", Column::OptF64(c.stuck_min))?
-        .with("consistent", Column::Bool(c.consistent))?;
-    write_parquet(&t, &out.join("no_slip.parquet"))?;
+        .with(NS::RECORD, Column::Str(c.record))?
+        .with(NS::SYNTHETIC, Column::Bool(c.synthetic))?
+        .with(NS::GAMMA2, Column::F64(c.gamma2))?
+        .with(NS::PERIOD_S, Column::F64(c.period_s))?
+        .with(NS::TAU_STAR, Column::F64(c.tau_star))?
+        .with(NS::PSA_STIFFENED_G, Column::F64(c.psa))?
+        .with(NS::TAU_SLIPPED_MAX_GRID, Column::OptF64(c.slipped_max))?
+        .with(NS::TAU_STUCK_MIN_GRID, Column::OptF64(c.stuck_min))?
+        .with(NS::CONSISTENT, Column::Bool(c.consistent))?;
+    write_parquet(&t, &out.join(NS::FILE))?;
     Ok((bad, synthetic))
 }
 
@@ -167,14 +171,14 @@ fn no_slip_boundary(plan: &Plan, response: &Table, out: &Path) -> Result<usize> 
     }
     let n = gs.len();
     let t = Table::new()
-        .with("gamma2", Column::F64(gs))?
-        .with("tau", Column::F64(ts))?
-        .with("beta_no_slip_exact", Column::OptF64(exact))?
-        .with("beta_rule_paper", Column::F64(rule))?
-        .with("beta_no_slip_grid", Column::OptF64(grid))?
-        .with("beta_peak_grid", Column::OptF64(peak))?
-        .with("sqrt_1_plus_gamma2", Column::F64(root))?;
-    write_parquet(&t, &out.join("no_slip_boundary.parquet"))?;
+        .with(NB::GAMMA2, Column::F64(gs))?
+        .with(NB::TAU, Column::F64(ts))?
+        .with(NB::BETA_NO_SLIP_EXACT, Column::OptF64(exact))?
+        .with(NB::BETA_RULE_PAPER, Column::F64(rule))?
+        .with(NB::BETA_NO_SLIP_GRID, Column::OptF64(grid))?
+        .with(NB::BETA_PEAK_GRID, Column::OptF64(peak))?
+        .with(NB::SQRT_1_PLUS_GAMMA2, Column::F64(root))?;
+    write_parquet(&t, &out.join(NB::FILE))?;
     Ok(n)
 }
 
@@ -249,18 +253,18 @@ fn model_agreement(spectra: &Table, response: &Table, out: &Path) -> Result<usiz
         }
     }
     let t = Table::new()
-        .with("study", Column::Str(pairs.iter().map(|p| p.study.to_string()).collect()))?
-        .with("record", Column::Str(pairs.iter().map(|p| p.record.clone()).collect()))?
-        .with("gamma2", Column::F64(pairs.iter().map(|p| p.gamma2).collect()))?
-        .with("tau", Column::F64(pairs.iter().map(|p| p.tau).collect()))?
-        .with("period_s", Column::OptF64(pairs.iter().map(|p| p.period_s).collect()))?
-        .with("beta", Column::OptF64(pairs.iter().map(|p| p.beta).collect()))?
-        .with("pi_alpha", Column::F64(pairs.iter().map(|p| p.pi_alpha).collect()))?
+        .with(MA::STUDY, Column::Str(pairs.iter().map(|p| p.study.to_string()).collect()))?
+        .with(MA::RECORD, Column::Str(pairs.iter().map(|p| p.record.clone()).collect()))?
+        .with(MA::GAMMA2, Column::F64(pairs.iter().map(|p| p.gamma2).collect()))?
+        .with(MA::TAU, Column::F64(pairs.iter().map(|p| p.tau).collect()))?
+        .with(MA::PERIOD_S, Column::OptF64(pairs.iter().map(|p| p.period_s).collect()))?
+        .with(MA::BETA, Column::OptF64(pairs.iter().map(|p| p.beta).collect()))?
+        .with(MA::PI_ALPHA, Column::F64(pairs.iter().map(|p| p.pi_alpha).collect()))?
         .with(
             "assembly_over_elasto_plastic_minus_1",
             Column::F64(pairs.iter().map(|p| p.ratio_minus_1).collect()),
         )?;
-    write_parquet(&t, &out.join("model_agreement.parquet"))?;
+    write_parquet(&t, &out.join(MA::FILE))?;
     let mut summary = SummaryColumns::default();
     for study in ["spectra", "frequency_response"] {
         let rows: Vec<(f64, f64)> =
@@ -275,14 +279,14 @@ fn model_agreement(spectra: &Table, response: &Table, out: &Path) -> Result<usiz
     }
     let [w1, w5, w10] = summary.within;
     let t = Table::new()
-        .with("study", Column::Str(summary.study))?
-        .with("pi_alpha_decade_lo", Column::F64(summary.lo))?
-        .with("pi_alpha_decade_hi", Column::F64(summary.hi))?
-        .with("rows", Column::I64(summary.rows))?
-        .with("share_within_1pct", Column::F64(w1))?
-        .with("share_within_5pct", Column::F64(w5))?
-        .with("share_within_10pct", Column::F64(w10))?;
-    write_parquet(&t, &out.join("model_agreement_summary.parquet"))?;
+        .with(MS::STUDY, Column::Str(summary.study))?
+        .with(MS::PI_ALPHA_DECADE_LO, Column::F64(summary.lo))?
+        .with(MS::PI_ALPHA_DECADE_HI, Column::F64(summary.hi))?
+        .with(MS::ROWS, Column::I64(summary.rows))?
+        .with(MS::SHARE_WITHIN_1PCT, Column::F64(w1))?
+        .with(MS::SHARE_WITHIN_5PCT, Column::F64(w5))?
+        .with(MS::SHARE_WITHIN_10PCT, Column::F64(w10))?;
+    write_parquet(&t, &out.join(MS::FILE))?;
     Ok(pairs.len())
 }
 
@@ -345,7 +349,7 @@ fn optimal_slip_table(
             k.gamma2,
             k.period_s,
             k.tau_star,
-            "continuous",
+            ("continuous", o.at_search_floor),
             [o.tau_opt, o.normalized_at_opt, o.tau_band_lo, o.tau_band_hi],
         );
     }
@@ -370,24 +374,34 @@ fn optimal_slip_table(
                     hi += 1;
                 }
                 let star = stars[ri][gi][pi].tau_star;
-                c.push(&r.name, DA, g, t, star, "grid", [runs[best].0, runs[best].1, runs[lo].0, runs[hi].0]);
+                let at_floor = best == 0;
+                c.push(
+                    &r.name,
+                    DA,
+                    g,
+                    t,
+                    star,
+                    ("grid", at_floor),
+                    [runs[best].0, runs[best].1, runs[lo].0, runs[hi].0],
+                );
             }
         }
     }
     let n = c.record.len();
     let t = Table::new()
-        .with("record", Column::Str(c.record))?
-        .with("model", Column::Str(c.model))?
-        .with("gamma2", Column::F64(c.gamma2))?
-        .with("period_s", Column::F64(c.period_s))?
-        .with("tau_opt", Column::F64(c.tau_opt))?
-        .with("normalized_at_opt", Column::F64(c.normalized))?
-        .with("tau_star", Column::F64(c.tau_star))?
-        .with("tau_opt_over_tau_star", Column::F64(c.ratio))?
-        .with("tau_band_lo", Column::F64(c.band_lo))?
-        .with("tau_band_hi", Column::F64(c.band_hi))?
-        .with("method", Column::Str(c.method))?;
-    write_parquet(&t, &out.join("optimal_slip.parquet"))?;
+        .with(OS::RECORD, Column::Str(c.record))?
+        .with(OS::MODEL, Column::Str(c.model))?
+        .with(OS::GAMMA2, Column::F64(c.gamma2))?
+        .with(OS::PERIOD_S, Column::F64(c.period_s))?
+        .with(OS::TAU_OPT, Column::F64(c.tau_opt))?
+        .with(OS::NORMALIZED_AT_OPT, Column::F64(c.normalized))?
+        .with(OS::TAU_STAR, Column::F64(c.tau_star))?
+        .with(OS::TAU_OPT_OVER_TAU_STAR, Column::F64(c.ratio))?
+        .with(OS::TAU_BAND_LO, Column::F64(c.band_lo))?
+        .with(OS::TAU_BAND_HI, Column::F64(c.band_hi))?
+        .with(OS::METHOD, Column::Str(c.method))?
+        .with(OS::AT_SEARCH_FLOOR, Column::Bool(c.at_floor))?;
+    write_parquet(&t, &out.join(OS::FILE))?;
     let runs = report.rows.iter().map(|(_, o)| o.runs).sum();
     Ok((n, runs, report.failures))
 }
@@ -405,6 +419,7 @@ struct OptimumColumns {
     band_lo: Vec<f64>,
     band_hi: Vec<f64>,
     method: Vec<String>,
+    at_floor: Vec<bool>,
 }
 
 impl OptimumColumns {
@@ -416,9 +431,10 @@ impl OptimumColumns {
         gamma2: f64,
         period_s: f64,
         tau_star: f64,
-        method: &str,
+        (method, at_floor): (&str, bool),
         [opt, norm, lo, hi]: [f64; 4],
     ) {
+        self.at_floor.push(at_floor);
         self.record.push(record.into());
         self.model.push(model.into());
         self.gamma2.push(gamma2);

@@ -15,6 +15,7 @@ mod spectra;
 use anyhow::Result;
 use frequency::{fr_min_at_beta_1, fr_new_peak, fr_tau_no_effect, fr_trends, friction_only};
 use pipeline::Plan;
+use report::schema::claims as C;
 use rk4::rk4_claim;
 use spectra::{consistent_reduction, gamma_sensitivity, model_agreement, no_slip_identity, optimum_pattern};
 use std::path::Path;
@@ -141,12 +142,12 @@ pub fn write(plan: &Plan, results: &Path, out: &Path, records: &[RecordInput<'_>
     let n = claims.len();
     let col = |f: fn(&Claim) -> String| Column::Str(claims.iter().map(f).collect());
     let t = Table::new()
-        .with("id", col(|c| c.id.into()))?
-        .with("section", col(|c| c.section.into()))?
-        .with("claim", col(|c| c.claim.into()))?
-        .with("measured", col(|c| c.measured.clone()))?
-        .with("verdict", col(|c| c.verdict.into()))?
-        .with("fails_where", col(|c| c.fails_where.clone()))?;
-    write_parquet(&t, &out.join("claims.parquet"))?;
+        .with(C::ID, col(|c| c.id.into()))?
+        .with(C::SECTION, col(|c| c.section.into()))?
+        .with(C::CLAIM, col(|c| c.claim.into()))?
+        .with(C::MEASURED, col(|c| c.measured.clone()))?
+        .with(C::VERDICT, col(|c| c.verdict.into()))?
+        .with(C::FAILS_WHERE, col(|c| c.fails_where.clone()))?;
+    write_parquet(&t, &out.join(C::FILE))?;
     Ok(n)
 }

@@ -171,8 +171,12 @@ pub(super) fn optimum_pattern(d: &Data<'_>) -> Result<Vec<Claim>> {
     let optimum = &d.optimum;
     let mut claims = Vec::new();
     let (omodel, oratio) = (optimum.strs("model")?, optimum.f64s("tau_opt_over_tau_star")?);
-    let mut r: Vec<f64> =
-        (0..optimum.rows()).filter(|&k| omodel[k] == "elasto_plastic").map(|k| oratio[k]).collect();
+    let floor = optimum.bools("at_search_floor")?;
+    let ep = |k: &usize| omodel[*k] == "elasto_plastic";
+    // an optimum at the search's floor is no optimum (no slip load in the range does better
+    // than the τ → 0 limit, the bare frame): left out of the quartiles, and counted
+    let at_floor = (0..optimum.rows()).filter(ep).filter(|&k| floor[k]).count();
+    let mut r: Vec<f64> = (0..optimum.rows()).filter(ep).filter(|&k| !floor[k]).map(|k| oratio[k]).collect();
     r.sort_by(f64::total_cmp);
     let q = |p: f64| r.get(((r.len() as f64 - 1.0) * p).round() as usize).copied().unwrap_or(f64::NAN);
     claims.push(Claim {
@@ -181,7 +185,9 @@ pub(super) fn optimum_pattern(d: &Data<'_>) -> Result<Vec<Claim>> {
         claim: "The optimum slip load cannot be set from system properties alone or ground-motion characteristics alone; no pattern is apparent.",
         measured: format!(
             "continuous optimum of elasto_plastic over {} (record, γ², period): τ_opt/τ* has quartiles {:.2}, {:.2}, {:.2} \
-             (5–95 %: {:.3}–{:.2}): scaled by the record's own no-slip threshold it does not collapse to one value",
+             (5–95 %: {:.3}–{:.2}): scaled by the record's own no-slip threshold it does not collapse to one value \
+             ({at_floor} more cases have no optimum in (τ*/1000, τ*]: their smallest peak is at the search's floor, \
+             where the response tends to the bare frame's)",
             r.len(),
             q(0.25),
             q(0.5),
