@@ -1,0 +1,914 @@
+//! The event-driven integrator that is exact between events, for per-storey elasto-plastic
+//! dampers (k_b,i in series with a slider capped at ±f_s,i), the bare building (no dampers) and
+//! the stiffened one (f_s = ∞).
+//!
+//! Each stick/slip pattern is a linear system with constant matrices ([`crate::pattern`]); under
+//! a ramp or sine of ground acceleration its motion is known in closed form at any instant, from
+//! the modal state z (x_free = V z, z_k(t) = e^{λ_k (t − t0)} z_k(t0)). The run steps on a grid
+//! (sub-steps of the record's samples, at most `max_step_s`), which only says where to look: on
+//! each step every event function (a stuck storey's |k_b,i (d_i − u_p,i)| reaching f_s,i, a
+//! slipping storey's s_i ḋ_i reaching 0) and every peak signal (drifts, absolute floor
+//! accelerations, base shear, damper forces) is examined by the certified searches of
+//! `search.rs`, so an event or a maximum between the grid points is found wherever it is, and
+//! located to round-off. A storey whose drift velocity reaches zero sticks if the motion does not
+//! keep pushing it (s_i d̈_i ≤ 0, the same in both patterns at that instant); one that reaches its
+//! slip force slips in the force's direction.
+//!
+//! Energy: the input and viscous work of every step are integrated in closed form along the
+//! modal motion (each is a sum of τʲ e^{wτ} terms); the sliders dissipate Σ f_s,i × slip_i; the
+//! kinetic and strain energies are read at the end. The residual of the account therefore checks
+//! the motion, and is round-off.
+
+use crate::building::Building;
+use crate::dampers::StoreyDampers;
+use crate::error::FrameError;
+use crate::load::{Accel, GroundLoad};
+use crate::pattern::{Pattern, StepFactors};
+use crate::result::{FrameEnergy, FrameResult, FrameWork};
+use crate::search::{self, Knot, Probe};
+use crate::sink::{FrameSink, FrameState};
+use faer::linalg::solvers::Solve;
+use faer::{Mat, c64};
+use models::DamperKind;
+use std::collections::HashMap;
+
+pub use study::PeakReading;
+
+/// Options of [`run`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactOptions {
+    /// The longest grid step, s (`None`: [`default_max_step`]). Results do not depend on it
+    /// beyond round-off; it sets how much the searches have to split.
+    pub max_step_s: Option<f64>,
+    /// Peaks as the continuous maxima (default) or read at the grid instants.
+    pub peak: PeakReading,
+}
+
+impl Default for ExactOptions {
+    fn default() -> Self {
+        Self { max_step_s: None, peak: PeakReading::Continuous }
+    }
+}
+
+/// A quarter of the shortest damped period of the bare and the fully braced building (a tenth of
+/// that and of the forcing period under a harmonic load).
+pub fn default_max_step(building: &Building, dampers: &StoreyDampers, forcing_rad_s: Option<f64>) -> f64 {
+    let mut wmax = building.modes().omega_rad_s.last().copied().unwrap_or(1.0);
+    if dampers.kind != DamperKind::Elastic {
+        let k: Vec<f64> =
+            building.stiffness().iter().zip(&dampers.brace_stiffness_n_per_m).map(|(k, b)| k + b).collect();
+        if let Ok(m) = crate::modes::Modes::of(building.mass(), &k) {
+            wmax = wmax.max(m.omega_rad_s.last().copied().unwrap_or(wmax));
+        }
+    }
+    let t_min = 2.0 * std::f64::consts::PI / wmax;
+    match forcing_rad_s {
+        None => t_min / 4.0,
+        Some(l) => t_min.min(2.0 * std::f64::consts::PI / l) / 10.0,
+    }
+}
+
+/// The signals the searches examine.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Sig {
+    /// d_i
+    Drift(usize),
+    /// ḋ_i
+    DriftVel(usize),
+    /// ü_i + a_g
+    Accel(usize),
+    /// −Σ m_i (ü_i + a_g)
+    Base,
+}
+
+impl Sig {
+    /// The power of λ in the free part.
+    fn power(self) -> i32 {
+        match self {
+            Sig::Drift(_) => 0,
+            Sig::DriftVel(_) => 1,
+            Sig::Accel(_) | Sig::Base => 2,
+        }
+    }
+}
+
+/// The current linear phase: its pattern's closed form from the modal state at `t0`.
+struct Phase {
+    t0: f64,
+    z: Vec<c64>,
+    forcing: Accel,
+    /// K_S⁻¹ F0 and B K_S⁻¹ F0
+    s0: Vec<f64>,
+    bs0: Vec<f64>,
+}
+
+/// A pattern's closed form, evaluated.
+struct Ctx<'a> {
+    p: &'a Pattern,
+    ph: &'a Phase,
+    mtot: f64,
+}
+
+impl Ctx<'_> {
+    /// z(t) into `out`.
+    #[inline]
+    fn z_at(&self, t: f64, out: &mut [c64]) {
+        let tau = t - self.ph.t0;
+        for k in 0..out.len() {
+            out[k] = (self.p.lam[k] * tau).exp() * self.ph.z[k];
+        }
+    }
+
+    /// (q, q', q'') of `sig` at t, given z(t).
+    #[inline]
+    fn eval(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; 3] {
+        let p = self.p;
+        let m2 = p.m2();
+        let (row, scale): (&[c64], f64) = match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => (&p.dd[i * m2..(i + 1) * m2], 1.0),
+            Sig::Accel(i) => (&p.vu[i * m2..(i + 1) * m2], 1.0),
+            Sig::Base => (&p.r[..], -1.0),
+        };
+        let pw = sig.power();
+        let mut out = [0.0; 3];
+        for k in 0..m2 {
+            let l = p.lam[k];
+            let mut w = row[k] * z[k];
+            for _ in 0..pw {
+                w *= l;
+            }
+            out[0] += w.re;
+            w *= l;
+            out[1] += w.re;
+            w *= l;
+            out[2] += w.re;
+        }
+        for o in &mut out {
+            *o *= scale;
+        }
+        let part = self.particular(sig, t);
+        [out[0] + part[0], out[1] + part[1], out[2] + part[2]]
+    }
+
+    /// The particular solution's part of `sig` and its first two derivatives at t.
+    #[inline]
+    fn particular(&self, sig: Sig, t: f64) -> [f64; 3] {
+        let p = self.p;
+        match self.ph.forcing {
+            Accel::Ramp { t0, a0, slope } => {
+                let ag = a0 + slope * (t - t0);
+                match sig {
+                    Sig::Drift(i) => [self.ph.bs0[i] - ag * p.bg1[i] + slope * p.bg2[i], -slope * p.bg1[i], 0.0],
+                    Sig::DriftVel(i) => [-slope * p.bg1[i], 0.0, 0.0],
+                    Sig::Accel(_) => [ag, slope, 0.0],
+                    Sig::Base => [-self.mtot * ag, -self.mtot * slope, 0.0],
+                }
+            }
+            Accel::Sine { amp, lambda } => {
+                let (coef, offset, shift) = self.sine_coef(sig, amp, lambda);
+                let e = c64::new(0.0, lambda * t).exp();
+                let il = c64::new(0.0, lambda);
+                let mut w = coef * e;
+                for _ in 0..shift {
+                    w *= il;
+                }
+                let q0 = w.im;
+                w *= il;
+                let q1 = w.im;
+                w *= il;
+                [offset + q0, q1, w.im]
+            }
+        }
+    }
+
+    /// A sine's particular part of `sig` as Im(coef (iλ)^shift e^{iλt}) + offset.
+    #[inline]
+    fn sine_coef(&self, sig: Sig, amp: f64, lambda: f64) -> (c64, f64, u32) {
+        let Some(s) = &self.p.sine else { return (c64::new(0.0, 0.0), 0.0, 0) };
+        let l2 = lambda * lambda;
+        match sig {
+            Sig::Drift(i) => (-amp * s.bug[i], self.ph.bs0[i], 0),
+            Sig::DriftVel(i) => (-amp * s.bug[i], 0.0, 1),
+            Sig::Accel(i) => (amp * (1.0 + l2 * s.ug[i]), 0.0, 0),
+            Sig::Base => (-amp * (self.mtot + l2 * s.mu), 0.0, 0),
+        }
+    }
+
+    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the phase's start on, given |λ_k|^j |z_k(t0)| in
+    /// `wz[j]` (the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
+    #[inline]
+    fn bound(&self, sig: Sig, order: usize, wz: &[Vec<f64>]) -> f64 {
+        let p = self.p;
+        let m2 = p.m2();
+        let j = sig.power() as usize + order;
+        let row: &[f64] = match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
+            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
+            Sig::Base => &p.r_abs[..],
+        };
+        let free: f64 = row.iter().zip(&wz[j]).map(|(a, b)| a * b).sum();
+        let part = match self.ph.forcing {
+            Accel::Ramp { .. } => 0.0,
+            Accel::Sine { amp, lambda } => {
+                let (coef, _, shift) = self.sine_coef(sig, amp, lambda);
+                coef.norm() * lambda.powi(shift as i32 + order as i32)
+            }
+        };
+        // a relative margin for the rounding of the sums
+        (free + part) * (1.0 + 1e-12)
+    }
+}
+
+/// A probe of one signal along the phase.
+struct SigProbe<'a, 'b> {
+    ctx: &'a Ctx<'b>,
+    sig: Sig,
+    z: &'a mut [c64],
+    count: &'a mut u64,
+}
+
+impl Probe for SigProbe<'_, '_> {
+    #[inline]
+    fn at(&mut self, t: f64) -> [f64; 3] {
+        *self.count += 1;
+        self.ctx.z_at(t, self.z);
+        self.ctx.eval(self.sig, t, self.z)
+    }
+}
+
+/// What ends a step early.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Event {
+    /// storey i reaches its slip force in direction σ
+    Yield(usize, f64),
+    /// slipping storey i's drift velocity reaches zero
+    SlipEnd(usize),
+}
+
+const DEPTH: u32 = 60;
+
+/// The run's state.
+struct Run<'l, S> {
+    n: usize,
+    mass: Vec<f64>,
+    mtot: f64,
+    k_frame: Mat<f64>,
+    c: Mat<f64>,
+    kb: Vec<f64>,
+    fs: Vec<f64>,
+    /// storeys that can slip (k_b > 0 and f_s finite)
+    active: Vec<bool>,
+    lambda: Option<f64>,
+    patterns: Vec<Pattern>,
+    index: HashMap<Vec<bool>, usize>,
+    cur: usize,
+    stuck: Vec<bool>,
+    dir: Vec<f64>,
+    up: Vec<f64>,
+    slip_from: Vec<f64>,
+    slip: Vec<f64>,
+    ph: Phase,
+    t: f64,
+    input: f64,
+    viscous: f64,
+    res: FrameResult,
+    peak: PeakReading,
+    work: FrameWork,
+    // workspaces
+    zt: Vec<c64>,
+    z1: Vec<c64>,
+    wz: Vec<Vec<f64>>,
+    factors: StepFactors,
+    rhs: Mat<f64>,
+    x_u: Vec<f64>,
+    x_v: Vec<f64>,
+    x_a: Vec<f64>,
+    x_f: Vec<f64>,
+    x_p: Vec<f64>,
+    load: &'l GroundLoad<'l>,
+    sink: S,
+}
+
+/// Run `building` with `dampers` (elastic or elasto_plastic) from rest under `load` to `t_end_s`,
+/// exactly, passing the history to `sink`.
+pub fn run<S: FrameSink>(
+    building: &Building,
+    dampers: &StoreyDampers,
+    load: &GroundLoad<'_>,
+    t_end_s: f64,
+    opts: &ExactOptions,
+    sink: &mut S,
+) -> Result<FrameResult, FrameError> {
+    dampers.validate(building)?;
+    load.validate()?;
+    if !(t_end_s > 0.0 && t_end_s.is_finite()) {
+        return Err(solvers::SolveError::BadSetting { name: "t_end_s", value: t_end_s, expected: "a duration > 0 s" }.into());
+    }
+    let n = building.storeys();
+    let (kb, fs) = match dampers.kind {
+        DamperKind::Elastic => (vec![0.0; n], vec![f64::INFINITY; n]),
+        DamperKind::ElastoPlastic => (dampers.brace_stiffness_n_per_m.clone(), dampers.slip_force_n.clone()),
+        other => {
+            return Err(solvers::SolveError::Unsupported {
+                integrator: "exact",
+                model: other.as_str(),
+                why: "not piecewise linear; the exact building integrator runs elastic and elasto_plastic",
+            }
+            .into());
+        }
+    };
+    let max_step = opts.max_step_s.unwrap_or_else(|| default_max_step(building, dampers, load.forcing_frequency()));
+    if !(max_step > 0.0 && max_step.is_finite()) {
+        return Err(solvers::SolveError::BadSetting { name: "max_step_s", value: max_step, expected: "a grid step > 0 s" }.into());
+    }
+    let m2 = 2 * n;
+    let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
+    let (_, _, first) = load.segment(0);
+    let mut r = Run {
+        n,
+        mass: building.mass().to_vec(),
+        mtot: building.total_mass(),
+        k_frame: building.stiffness_matrix(),
+        c: building.damping_matrix(),
+        kb,
+        fs,
+        active,
+        lambda: load.forcing_frequency(),
+        patterns: Vec::new(),
+        index: HashMap::new(),
+        cur: 0,
+        stuck: vec![true; n],
+        dir: vec![0.0; n],
+        up: vec![0.0; n],
+        slip_from: vec![0.0; n],
+        slip: vec![0.0; n],
+        ph: Phase { t0: 0.0, z: vec![c64::new(0.0, 0.0); m2], forcing: first, s0: vec![0.0; n], bs0: vec![0.0; n] },
+        t: 0.0,
+        input: 0.0,
+        viscous: 0.0,
+        res: FrameResult {
+            peak_drift_m: vec![0.0; n],
+            peak_drift_time_s: vec![0.0; n],
+            peak_floor_accel_mps2: vec![0.0; n],
+            peak_floor_accel_time_s: vec![0.0; n],
+            peak_damper_force_n: vec![0.0; n],
+            accumulated_slip_m: vec![0.0; n],
+            ..Default::default()
+        },
+        peak: opts.peak,
+        work: FrameWork::default(),
+        zt: vec![c64::new(0.0, 0.0); m2],
+        z1: vec![c64::new(0.0, 0.0); m2],
+        wz: vec![vec![0.0; m2]; 8],
+        factors: StepFactors::empty(m2),
+        rhs: Mat::zeros(n, 1),
+        x_u: vec![0.0; n],
+        x_v: vec![0.0; n],
+        x_a: vec![0.0; n],
+        x_f: vec![0.0; n],
+        x_p: vec![0.0; n],
+        load,
+        sink,
+    };
+    r.cur = r.pattern()?;
+    r.start_phase(0.0, first);
+    // the state at rest: the ground acceleration at t = 0 is the floors' absolute acceleration
+    let a0 = first.value(0.0);
+    for i in 0..n {
+        r.res.peak_floor_accel_mps2[i] = a0.abs();
+    }
+    r.res.peak_base_shear_n = (r.mtot * a0).abs();
+    r.emit(0.0, false);
+    'segments: for seg in 0..load.segment_count() {
+        let (s0, s1, forcing) = load.segment(seg);
+        if s0 >= t_end_s {
+            break;
+        }
+        if seg > 0 {
+            r.change_forcing(s0, forcing);
+        }
+        let s1 = s1.min(t_end_s);
+        let n_sub = ((s1 - s0) / max_step).ceil().max(1.0);
+        let h = (s1 - s0) / n_sub;
+        let n_sub = n_sub as u64;
+        for j in 0..n_sub {
+            let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
+            r.grid_step(tb, h)?;
+            if r.work.steps > 50_000_000 {
+                return Err(solvers::SolveError::TooManySteps { t: r.t, steps: r.work.steps, limit: 50_000_000 }.into());
+            }
+        }
+        if s1 >= t_end_s {
+            break 'segments;
+        }
+    }
+    Ok(r.finish())
+}
+
+impl<S: FrameSink> Run<'_, S> {
+    /// The pattern of the current stuck set, factorised on first use.
+    fn pattern(&mut self) -> Result<usize, FrameError> {
+        if let Some(&i) = self.index.get(&self.stuck) {
+            return Ok(i);
+        }
+        let kb_stuck: Vec<f64> = (0..self.n).map(|i| if self.stuck[i] { self.kb[i] } else { 0.0 }).collect();
+        let p = Pattern::new(&self.mass, &self.k_frame, &self.c, &kb_stuck, self.lambda)?;
+        self.patterns.push(p);
+        self.work.pattern_factorisations += 1;
+        let i = self.patterns.len() - 1;
+        self.index.insert(self.stuck.clone(), i);
+        Ok(i)
+    }
+
+    /// Start the phase of the current pattern at t from the physical state in (x_u, x_v).
+    fn start_phase(&mut self, t: f64, forcing: Accel) {
+        let n = self.n;
+        // F0 = Bᵀ e, e_i = k_b,i u_p,i (stuck) or −s_i f_s,i (slipping)
+        let e: Vec<f64> = (0..n)
+            .map(|i| if self.stuck[i] { self.kb[i] * self.up[i] } else { -self.dir[i] * self.fs[i] })
+            .collect();
+        for j in 0..n {
+            self.rhs[(j, 0)] = e[j] - if j + 1 < n { e[j + 1] } else { 0.0 };
+        }
+        let p = &self.patterns[self.cur];
+        p.lu.solve_in_place(&mut self.rhs);
+        for j in 0..n {
+            self.ph.s0[j] = self.rhs[(j, 0)];
+        }
+        for j in 0..n {
+            self.ph.bs0[j] = self.ph.s0[j] - if j > 0 { self.ph.s0[j - 1] } else { 0.0 };
+        }
+        self.ph.forcing = forcing;
+        self.ph.t0 = t;
+        // y = x − x_p, z = V⁻¹ y
+        let (up, vp) = self.particular_state(t);
+        let m2 = 2 * n;
+        let p = &self.patterns[self.cur];
+        for k in 0..m2 {
+            let mut acc = c64::new(0.0, 0.0);
+            for j in 0..n {
+                acc += p.vinv[k * m2 + j] * (self.x_u[j] - up[j]) + p.vinv[k * m2 + n + j] * (self.x_v[j] - vp[j]);
+            }
+            self.ph.z[k] = acc;
+        }
+    }
+
+    /// The particular solution (u, u̇) at t.
+    fn particular_state(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = self.n;
+        let p = &self.patterns[self.cur];
+        match self.ph.forcing {
+            Accel::Ramp { t0, a0, slope } => {
+                let ag = a0 + slope * (t - t0);
+                (
+                    (0..n).map(|j| self.ph.s0[j] - ag * p.g1[j] + slope * p.g2[j]).collect(),
+                    (0..n).map(|j| -slope * p.g1[j]).collect(),
+                )
+            }
+            Accel::Sine { amp, lambda } => {
+                let e = c64::new(0.0, lambda * t).exp();
+                let s = p.sine.as_ref();
+                let ug = |j: usize| s.map_or(c64::new(0.0, 0.0), |s| s.ug[j]);
+                (
+                    (0..n).map(|j| self.ph.s0[j] + (-amp * ug(j) * e).im).collect(),
+                    (0..n).map(|j| (-amp * ug(j) * c64::new(0.0, lambda) * e).im).collect(),
+                )
+            }
+        }
+    }
+
+    /// A new segment of the load at t: the particular solution changes, the motion does not.
+    fn change_forcing(&mut self, t: f64, forcing: Accel) {
+        self.move_to(t);
+        let (old, new) = (self.ph.forcing, forcing);
+        match (old, new) {
+            (Accel::Ramp { slope: s_old, .. }, Accel::Ramp { a0: a_new, slope: s_new, .. }) => {
+                let a_old = old.value(t);
+                let p = &self.patterns[self.cur];
+                let (da, ds) = (a_new - a_old, s_old - s_new);
+                for k in 0..p.m2() {
+                    self.ph.z[k] += p.w1[k] * da + p.w2[k] * ds;
+                }
+                self.ph.forcing = new;
+            }
+            _ => {
+                self.physical(t);
+                self.start_phase(t, new);
+            }
+        }
+    }
+
+    /// Move the phase's reference time to t (z ← z(t)).
+    fn move_to(&mut self, t: f64) {
+        if t == self.ph.t0 {
+            return;
+        }
+        let p = &self.patterns[self.cur];
+        let tau = t - self.ph.t0;
+        for k in 0..p.m2() {
+            self.ph.z[k] *= (p.lam[k] * tau).exp();
+        }
+        self.ph.t0 = t;
+    }
+
+    /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
+    fn physical(&mut self, t: f64) {
+        let n = self.n;
+        let m2 = 2 * n;
+        let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        ctx.z_at(t, &mut self.zt);
+        let (up, vp) = self.particular_state(t);
+        let p = &self.patterns[self.cur];
+        for i in 0..n {
+            let (mut u, mut v) = (0.0, 0.0);
+            for k in 0..m2 {
+                u += (p.vu[i * m2 + k] * self.zt[k]).re;
+                v += (p.vv[i * m2 + k] * self.zt[k]).re;
+            }
+            self.x_u[i] = up[i] + u;
+            self.x_v[i] = vp[i] + v;
+            self.x_a[i] = ctx.eval(Sig::Accel(i), t, &self.zt)[0];
+        }
+        for i in 0..n {
+            let d = self.x_u[i] - if i > 0 { self.x_u[i - 1] } else { 0.0 };
+            self.x_f[i] = if !self.stuck[i] { self.dir[i] * self.fs[i] } else { self.kb[i] * (d - self.up[i]) };
+            self.x_p[i] = if self.stuck[i] { self.up[i] } else { d - self.dir[i] * self.fs[i] / self.kb[i] };
+        }
+    }
+
+    fn emit(&mut self, t: f64, event: bool) {
+        self.physical(t);
+        let s = FrameState {
+            t,
+            disp: &self.x_u,
+            vel: &self.x_v,
+            abs_accel: &self.x_a,
+            damper_force: &self.x_f,
+            slip: &self.x_p,
+        };
+        if event {
+            self.sink.event(&s);
+        } else {
+            self.sink.sample(&s);
+        }
+    }
+
+    /// Advance to the grid point tb (grid step h), through any events on the way.
+    fn grid_step(&mut self, tb: f64, h: f64) -> Result<(), FrameError> {
+        let mut guard = 0;
+        while self.t < tb {
+            let te = self.piece(tb, h)?;
+            if te < tb {
+                guard += 1;
+                if guard > 1000 + 20 * self.n {
+                    return Err(FrameError::LinearAlgebra { what: format!("more than {guard} events in one step at t = {te} s") });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One piece of a step: from self.t to the first event in (t, tb] or tb; returns where it
+    /// ended.
+    fn piece(&mut self, tb: f64, grid_h: f64) -> Result<f64, FrameError> {
+        let n = self.n;
+        let m2 = 2 * n;
+        let t0 = self.t;
+        self.move_to(t0);
+        // |λ|^j |z(t0)|
+        {
+            let p = &self.patterns[self.cur];
+            for k in 0..m2 {
+                let mut w = self.ph.z[k].norm();
+                for j in 0..8 {
+                    self.wz[j][k] = w;
+                    w *= p.lam_abs[k];
+                }
+            }
+        }
+        let h = tb - t0;
+        // the end of the step, from the grid's cached exponentials when it is a grid step
+        let use_grid = (h - grid_h).abs() <= 1e-13 * grid_h;
+        {
+            let lambda = self.lambda.unwrap_or(0.0);
+            let p = &mut self.patterns[self.cur];
+            if use_grid && p.grid.h != grid_h {
+                p.grid.fill(&p.lam, grid_h, lambda);
+            }
+        }
+        let mut probes = 0u64;
+        let mut event: Option<(f64, Event)> = None;
+        {
+            let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+            if use_grid {
+                for k in 0..m2 {
+                    self.z1[k] = ctx.p.grid.e[k] * self.ph.z[k];
+                }
+            } else {
+                ctx.z_at(tb, &mut self.z1);
+            }
+            // events: the earliest over the storeys that can slip
+            for i in 0..n {
+                if !self.active[i] {
+                    continue;
+                }
+                let found = if self.stuck[i] {
+                    let sig = Sig::Drift(i);
+                    let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, tb, &self.z1));
+                    let b4 = ctx.bound(sig, 4, &self.wz);
+                    let b3 = ctx.bound(sig, 3, &self.wz);
+                    let r = self.fs[i] / self.kb[i];
+                    let mut best: Option<(f64, Event)> = None;
+                    for sigma in [1.0, -1.0] {
+                        let theta = sigma * self.up[i] + r;
+                        let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
+                        if let Some(te) = first_crossing(&mut pr, sigma, theta, (t0, qa), (tb, qb), b4, b3)
+                            && best.is_none_or(|(tb_, _)| te < tb_)
+                        {
+                            best = Some((te, Event::Yield(i, sigma)));
+                        }
+                    }
+                    best
+                } else {
+                    let sig = Sig::DriftVel(i);
+                    let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, tb, &self.z1));
+                    let b4 = ctx.bound(sig, 4, &self.wz);
+                    let b3 = ctx.bound(sig, 3, &self.wz);
+                    let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
+                    first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), b4, b3)
+                        .map(|te| (te, Event::SlipEnd(i)))
+                };
+                if let Some((te, ev)) = found
+                    && event.is_none_or(|(t_best, _)| te < t_best)
+                {
+                    event = Some((te, ev));
+                }
+            }
+        }
+        let t1 = event.map_or(tb, |(te, _)| te);
+        if t1 < tb {
+            let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+            ctx.z_at(t1, &mut self.z1);
+        }
+        // peaks over [t0, t1]
+        let continuous = self.peak == PeakReading::Continuous;
+        if continuous || t1 == tb {
+            let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+            let mut sigs = [Sig::Base].into_iter().chain((0..n).flat_map(|i| [Sig::Drift(i), Sig::Accel(i)]));
+            let mut damper_peaks = 0..n;
+            loop {
+                // (signal, offset, scale, which peak)
+                let (sig, c, scale, slot) = if let Some(s) = sigs.next() {
+                    let slot = match s {
+                        Sig::Base => Slot::Base,
+                        Sig::Drift(i) => Slot::Drift(i),
+                        Sig::Accel(i) => Slot::Accel(i),
+                        Sig::DriftVel(_) => Slot::Base,
+                    };
+                    (s, 0.0, 1.0, slot)
+                } else if let Some(i) = damper_peaks.next() {
+                    if !(self.stuck[i] && self.kb[i] > 0.0) {
+                        continue;
+                    }
+                    (Sig::Drift(i), self.up[i], self.kb[i], Slot::Force(i))
+                } else {
+                    break;
+                };
+                let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, t1, &self.z1));
+                let inc = match slot {
+                    Slot::Base => self.res.peak_base_shear_n,
+                    Slot::Drift(i) => self.res.peak_drift_m[i],
+                    Slot::Accel(i) => self.res.peak_floor_accel_mps2[i],
+                    Slot::Force(i) => self.res.peak_damper_force_n[i] / scale,
+                };
+                let found = if continuous {
+                    let b4 = ctx.bound(sig, 4, &self.wz);
+                    let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
+                    search::max_abs(&mut pr, c, (t0, qa[0], qa[1]), (t1, qb[0], qb[1]), b4, inc, DEPTH)
+                } else {
+                    ((qb[0] - c).abs() > inc).then_some((t1, (qb[0] - c).abs()))
+                };
+                if let Some((t, v)) = found {
+                    match slot {
+                        Slot::Base => {
+                            self.res.peak_base_shear_n = v;
+                            self.res.peak_base_shear_time_s = t;
+                        }
+                        Slot::Drift(i) => {
+                            self.res.peak_drift_m[i] = v;
+                            self.res.peak_drift_time_s[i] = t;
+                        }
+                        Slot::Accel(i) => {
+                            self.res.peak_floor_accel_mps2[i] = v;
+                            self.res.peak_floor_accel_time_s[i] = t;
+                        }
+                        Slot::Force(i) => self.res.peak_damper_force_n[i] = (v * scale).min(self.fs[i]),
+                    }
+                }
+            }
+        }
+        // energy over [t0, t1]
+        let hh = t1 - t0;
+        if hh > 0.0 {
+            let lambda = self.lambda.unwrap_or(0.0);
+            let exact_grid = use_grid && t1 == tb;
+            if !exact_grid {
+                let p = &self.patterns[self.cur];
+                self.factors.fill(&p.lam, hh, lambda);
+            }
+            let p = &self.patterns[self.cur];
+            let f = if exact_grid { &p.grid } else { &self.factors };
+            let (wi, wv) = step_work(p, &self.ph, f, t0, self.mtot);
+            self.input += wi;
+            self.viscous += wv;
+        }
+        // samples for the sink
+        while self.sink.next_sample() <= t1 {
+            let ts = self.sink.next_sample().max(t0);
+            probes += 1;
+            self.emit(ts, false);
+        }
+        self.work.probes += probes;
+        self.work.steps += 1;
+        // advance
+        self.ph.z.copy_from_slice(&self.z1);
+        self.ph.t0 = t1;
+        self.t = t1;
+        if let Some((te, ev)) = event {
+            self.switch(te, ev)?;
+        }
+        Ok(t1)
+    }
+
+    /// Change the pattern at an event.
+    fn switch(&mut self, te: f64, ev: Event) -> Result<(), FrameError> {
+        self.work.events += 1;
+        self.physical(te);
+        let drift = |u: &[f64], i: usize| u[i] - if i > 0 { u[i - 1] } else { 0.0 };
+        match ev {
+            Event::Yield(i, sigma) => {
+                self.stuck[i] = false;
+                self.dir[i] = sigma;
+                self.slip_from[i] = drift(&self.x_u, i);
+                self.res.peak_damper_force_n[i] = self.fs[i];
+            }
+            Event::SlipEnd(i) => {
+                let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+                ctx.z_at(te, &mut self.zt);
+                let acc = ctx.eval(Sig::DriftVel(i), te, &self.zt)[1];
+                if self.dir[i] * acc > 0.0 {
+                    // the motion keeps pushing: the slip goes on
+                    return Ok(());
+                }
+                let d = drift(&self.x_u, i);
+                self.slip[i] += (d - self.slip_from[i]).abs();
+                self.stuck[i] = true;
+                self.up[i] = d - self.dir[i] * self.fs[i] / self.kb[i];
+            }
+        }
+        self.cur = self.pattern()?;
+        let forcing = self.ph.forcing;
+        self.start_phase(te, forcing);
+        self.emit(te, true);
+        Ok(())
+    }
+
+    fn finish(mut self) -> FrameResult {
+        let t = self.t;
+        self.physical(t);
+        let n = self.n;
+        let drift = |u: &[f64], i: usize| u[i] - if i > 0 { u[i - 1] } else { 0.0 };
+        for i in 0..n {
+            if !self.stuck[i] {
+                self.slip[i] += (drift(&self.x_u, i) - self.slip_from[i]).abs();
+            }
+        }
+        let kinetic: f64 = (0..n).map(|i| 0.5 * self.mass[i] * self.x_v[i] * self.x_v[i]).sum();
+        let mut strain = 0.0;
+        for i in 0..n {
+            let d = drift(&self.x_u, i);
+            strain += 0.5 * self.k_frame_storey(i) * d * d;
+            if self.kb[i] > 0.0 {
+                strain += 0.5 * self.x_f[i] * self.x_f[i] / self.kb[i];
+            }
+        }
+        let damper: f64 = (0..n).map(|i| if self.active[i] { self.fs[i] * self.slip[i] } else { 0.0 }).sum();
+        self.res.accumulated_slip_m = self.slip.clone();
+        self.res.energy = FrameEnergy { input: self.input, kinetic, strain, viscous: self.viscous, damper };
+        self.res.work = self.work;
+        self.res.final_disp_m = self.x_u.clone();
+        self.res.final_vel_m_s = self.x_v.clone();
+        self.res
+    }
+
+    /// k_i from the bare frame's matrix (K_{N,N} = k_N, K_{i,i+1} = −k_{i+1}).
+    fn k_frame_storey(&self, i: usize) -> f64 {
+        if i + 1 < self.n { -self.k_frame[(i, i + 1)] } else { self.k_frame[(i, i)] }
+    }
+}
+
+/// Which peak a signal feeds.
+#[derive(Clone, Copy, Debug)]
+enum Slot {
+    Base,
+    Drift(usize),
+    Accel(usize),
+    Force(usize),
+}
+
+/// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event)
+/// it must be seen to leave it first: a third-order Taylor bound (`b3` bounds |q'''|) gives an
+/// interval it cannot come back in, and the search starts after it.
+fn first_crossing<P: Probe>(
+    p: &mut P,
+    sigma: f64,
+    theta: f64,
+    (ta, qa): (f64, [f64; 3]),
+    (tb, qb): (f64, [f64; 3]),
+    b4: f64,
+    b3: f64,
+) -> Option<f64> {
+    let ea = sigma * qa[0] - theta;
+    let scale = theta.abs().max(qa[0].abs()).max(qb[0].abs()).max(1e-300);
+    let mut a: Knot = (ta, qa[0], qa[1]);
+    if ea >= -1e-9 * scale {
+        let (e1, e2) = (sigma * qa[1], sigma * qa[2]);
+        // leaving outwards at once: the event is here
+        if ea >= 0.0 && (e1 > 0.0 || (e1 == 0.0 && e2 > 0.0)) {
+            return Some(ta);
+        }
+        let mut tau = tb - ta;
+        let mut ok = false;
+        for _ in 0..60 {
+            let up = ea + e1 * tau + 0.5 * e2 * tau * tau + b3 * tau * tau * tau / 6.0;
+            if up < 0.0 {
+                ok = true;
+                break;
+            }
+            tau *= 0.5;
+        }
+        if !ok {
+            return Some(ta);
+        }
+        if ta + tau >= tb {
+            return None;
+        }
+        let [q, dq, _] = p.at(ta + tau);
+        a = (ta + tau, q, dq);
+        if sigma * q - theta >= 0.0 {
+            return Some(search::root(p, sigma, theta, (ta, qa[0], qa[1]), a));
+        }
+    }
+    search::first_up(p, sigma, theta, a, (tb, qb[0], qb[1]), b4, DEPTH)
+}
+
+/// The input and viscous work of the step of `f.h` from `t0` along the phase (z at t0).
+fn step_work(p: &Pattern, ph: &Phase, f: &StepFactors, t0: f64, mtot: f64) -> (f64, f64) {
+    let m2 = p.m2();
+    let z = &ph.z;
+    let h = f.h;
+    // the free motion's viscous work, Σ_kl G_kl z_k z_l ∫ e^{(λ_k + λ_l)τ}
+    let mut ff = c64::new(0.0, 0.0);
+    for k in 0..m2 {
+        let mut row = c64::new(0.0, 0.0);
+        for l in 0..m2 {
+            row += p.gmat[k * m2 + l] * z[l] * f.e0kl[k * m2 + l];
+        }
+        ff += z[k] * row;
+    }
+    let _ = mtot;
+    match ph.forcing {
+        Accel::Ramp { t0: ts, a0, slope } => {
+            let ag0 = a0 + slope * (t0 - ts);
+            let mut free_in = c64::new(0.0, 0.0);
+            let mut cross = c64::new(0.0, 0.0);
+            for k in 0..m2 {
+                free_in += p.rv[k] * z[k] * (f.e0[k] * ag0 + f.e1[k] * slope);
+                cross += p.cg1[k] * z[k] * f.e0[k];
+            }
+            let input = slope * p.mg1 * (ag0 * h + 0.5 * slope * h * h) - free_in.re;
+            let viscous = h * slope * slope * p.g1cg1 - 2.0 * slope * cross.re + ff.re;
+            (input, viscous)
+        }
+        Accel::Sine { amp, lambda } => {
+            let Some(s) = &p.sine else { return (0.0, ff.re) };
+            let e = c64::new(0.0, lambda * t0).exp();
+            let i2 = c64::new(0.0, 2.0);
+            let pi = -amp * e / i2;
+            let a2l = amp * amp * lambda;
+            let pq = a2l * e * e * s.mu / c64::new(0.0, 4.0);
+            let pqb = a2l * s.mu.conj() / c64::new(0.0, 4.0);
+            let mut free_in = c64::new(0.0, 0.0);
+            let mut cross = c64::new(0.0, 0.0);
+            let (qe, qeb) = (-amp * lambda * e / 2.0, -amp * lambda * e.conj() / 2.0);
+            for k in 0..m2 {
+                free_in += p.rv[k] * z[k] * (pi * f.e0p[k] + pi.conj() * f.e0m[k]);
+                cross += z[k] * (qe * s.cu[k] * f.e0p[k] + qeb * s.cub[k] * f.e0m[k]);
+            }
+            let input = 2.0 * (pq * f.e02).re + 2.0 * pqb.re * h + free_in.re;
+            let q2 = amp * amp * lambda * lambda / 4.0;
+            let viscous = 2.0 * (q2 * e * e * s.ucu * f.e02).re + 2.0 * q2 * s.ucub * h + 2.0 * cross.re + ff.re;
+            (input, viscous)
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! Newmark's average-acceleration method for the building (placeholder).

@@ -1,0 +1,324 @@
+//! The closed form of one stick/slip pattern: with a set S of stuck storeys, the building is the
+//! linear system `M ü + C u̇ + K_S u = −M 1 a_g(t) + F0` (K_S = K + Bᵀ diag(k_b,i, i ∈ S) B; F0 a
+//! constant set by the slips), i.e. ẋ = A x + b(t) for x = (u, u̇). A's eigendecomposition
+//! (faer, complex: the braces make the damping non-classical) gives the free motion at any
+//! instant, x_free(t) = V e^{Λ(t − t0)} V⁻¹ x_free(t0); the forced part is a particular solution
+//! (a ramp's is linear in t, a sine's a complex amplitude). Everything here is computed once per
+//! pattern and kept in the run's cache.
+
+use crate::error::FrameError;
+use faer::linalg::solvers::{DenseSolveCore, PartialPivLu, Solve};
+use faer::{Mat, c64};
+
+/// The sine parts of a pattern for a harmonic load of frequency λ: U_g solves
+/// (K_S − λ²M + iλC) U_g = M 1, so a_g = A sin λt has the particular motion Im(−A U_g e^{iλt}).
+pub(crate) struct SineParts {
+    pub lambda: f64,
+    pub ug: Vec<c64>,
+    /// B U_g
+    pub bug: Vec<c64>,
+    /// 1ᵀ M U_g
+    pub mu: c64,
+    /// U_gᵀ C U_g and U_gᴴ C U_g
+    pub ucu: c64,
+    pub ucub: f64,
+    /// U_gᵀ C V_v,k and conj(U_g)ᵀ C V_v,k
+    pub cu: Vec<c64>,
+    pub cub: Vec<c64>,
+}
+
+/// The factors of the energy integrals and of Φ for one step length h.
+pub(crate) struct StepFactors {
+    pub h: f64,
+    /// e^{λ_k h}
+    pub e: Vec<c64>,
+    /// ∫₀ʰ e^{λ_k τ} dτ and ∫₀ʰ τ e^{λ_k τ} dτ
+    pub e0: Vec<c64>,
+    pub e1: Vec<c64>,
+    /// ∫₀ʰ e^{(λ_k + λ_l) τ} dτ, row-major 2N × 2N
+    pub e0kl: Vec<c64>,
+    /// ∫₀ʰ e^{(λ_k ± iλ) τ} dτ and ∫₀ʰ e^{2iλτ} dτ (harmonic loads)
+    pub e0p: Vec<c64>,
+    pub e0m: Vec<c64>,
+    pub e02: c64,
+}
+
+impl StepFactors {
+    pub(crate) fn empty(m2: usize) -> Self {
+        let z = c64::new(0.0, 0.0);
+        Self {
+            h: f64::NAN,
+            e: vec![z; m2],
+            e0: vec![z; m2],
+            e1: vec![z; m2],
+            e0kl: vec![z; m2 * m2],
+            e0p: vec![z; m2],
+            e0m: vec![z; m2],
+            e02: z,
+        }
+    }
+
+    /// Fill for step `h` of `lam` (and the sine frequency `lambda`, 0 for none).
+    pub(crate) fn fill(&mut self, lam: &[c64], h: f64, lambda: f64) {
+        let m2 = lam.len();
+        self.h = h;
+        for k in 0..m2 {
+            let e = (lam[k] * h).exp();
+            self.e[k] = e;
+            let (i0, i1) = phi_integrals(lam[k] * h, e);
+            self.e0[k] = i0 * h;
+            self.e1[k] = i1 * h * h;
+        }
+        for k in 0..m2 {
+            for l in 0..m2 {
+                let w = (lam[k] + lam[l]) * h;
+                self.e0kl[k * m2 + l] = phi_integrals(w, self.e[k] * self.e[l]).0 * h;
+            }
+        }
+        if lambda != 0.0 {
+            let il = c64::new(0.0, lambda * h);
+            let el = il.exp();
+            for k in 0..m2 {
+                self.e0p[k] = phi_integrals(lam[k] * h + il, self.e[k] * el).0 * h;
+                self.e0m[k] = phi_integrals(lam[k] * h - il, self.e[k] * el.conj()).0 * h;
+            }
+            self.e02 = phi_integrals(il * 2.0, el * el).0 * h;
+        }
+    }
+}
+
+/// (∫₀¹ e^{xs} ds, ∫₀¹ s e^{xs} ds) given eˣ, by series where |x| < 1/2 (the closed forms cancel).
+pub(crate) fn phi_integrals(x: c64, ex: c64) -> (c64, c64) {
+    if x.norm_sqr() < 0.25 {
+        // Σ xʲ/(j+1)!, Σ xʲ/(j! (j+2)): 18 terms bring |x|¹⁸/18! below 1e-21
+        let (mut p, mut q) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+        let mut fact = [1.0f64; 19];
+        for j in 1..19 {
+            fact[j] = fact[j - 1] * j as f64;
+        }
+        for j in (0..18).rev() {
+            p = p * x + 1.0 / fact[j + 1];
+            q = q * x + 1.0 / (fact[j] * (j + 2) as f64);
+        }
+        (p, q)
+    } else {
+        let phi = (ex - 1.0) / x;
+        (phi, (ex - phi) / x)
+    }
+}
+
+/// One pattern's closed form.
+pub(crate) struct Pattern {
+    /// storeys
+    pub n: usize,
+    /// eigenvalues λ_k of A (2N)
+    pub lam: Vec<c64>,
+    pub lam_abs: Vec<f64>,
+    /// V's displacement and velocity halves, row-major N × 2N
+    pub vu: Vec<c64>,
+    pub vv: Vec<c64>,
+    /// B V_u: the drifts' rows
+    pub dd: Vec<c64>,
+    /// |B V_u| and |V_u| elementwise, for derivative bounds
+    pub dd_abs: Vec<f64>,
+    pub vu_abs: Vec<f64>,
+    /// V⁻¹, row-major 2N × 2N
+    pub vinv: Vec<c64>,
+    /// LU of K_S
+    pub lu: PartialPivLu<f64>,
+    /// K_S⁻¹ M 1, K_S⁻¹ C K_S⁻¹ M 1, and B of each
+    pub g1: Vec<f64>,
+    pub g2: Vec<f64>,
+    pub bg1: Vec<f64>,
+    pub bg2: Vec<f64>,
+    /// V⁻¹ (g1, 0) and V⁻¹ (g2, −g1): how the modal state moves when a ramp's level or slope
+    /// jumps (the particular solution changes, the motion does not)
+    pub w1: Vec<c64>,
+    pub w2: Vec<c64>,
+    /// 1ᵀ M V_u (base shear) and 1ᵀ M V_v (input work), 2N
+    pub r: Vec<c64>,
+    pub r_abs: Vec<f64>,
+    pub rv: Vec<c64>,
+    /// g1ᵀ C V_v,k
+    pub cg1: Vec<c64>,
+    /// V_v,kᵀ C V_v,l, row-major 2N × 2N
+    pub gmat: Vec<c64>,
+    /// 1ᵀ M g1, g1ᵀ C g1
+    pub mg1: f64,
+    pub g1cg1: f64,
+    pub sine: Option<SineParts>,
+    /// the factors for the run's grid step
+    pub grid: StepFactors,
+}
+
+/// Dense row-major helpers.
+fn la_err(what: &str) -> FrameError {
+    FrameError::LinearAlgebra { what: what.to_string() }
+}
+
+impl Pattern {
+    /// The pattern of `mass`, bare-frame `k_frame` and `c` with the braces `kb_stuck` (k_b,i for
+    /// stuck storeys, 0 for slipping ones or none), for a harmonic of frequency `lambda` if given.
+    pub(crate) fn new(
+        mass: &[f64],
+        k_frame: &Mat<f64>,
+        c: &Mat<f64>,
+        kb_stuck: &[f64],
+        lambda: Option<f64>,
+    ) -> Result<Self, FrameError> {
+        let n = mass.len();
+        let m2 = 2 * n;
+        let ks = Mat::from_fn(n, n, |i, j| {
+            let mut v = k_frame[(i, j)];
+            // Bᵀ diag(kb) B: storey s joins floors s−1 and s
+            let kb = |s: usize| kb_stuck[s];
+            if i == j {
+                v += kb(i) + if i + 1 < n { kb(i + 1) } else { 0.0 };
+            } else if j == i + 1 {
+                v -= kb(j);
+            } else if i == j + 1 {
+                v -= kb(i);
+            }
+            v
+        });
+        let a = Mat::from_fn(m2, m2, |i, j| {
+            if i < n {
+                if j == i + n { 1.0 } else { 0.0 }
+            } else {
+                let r = i - n;
+                let minv = 1.0 / mass[r];
+                if j < n { -minv * ks[(r, j)] } else { -minv * c[(r, j - n)] }
+            }
+        });
+        let evd = faer::linalg::solvers::Eigen::new_from_real(a.as_ref())
+            .map_err(|e| FrameError::LinearAlgebra { what: format!("pattern eigenproblem: {e:?}") })?;
+        let (u, s) = (evd.U(), evd.S().column_vector());
+        let lam: Vec<c64> = (0..m2).map(|k| s[k]).collect();
+        if lam.iter().any(|l| !(l.re < 0.0) || !l.im.is_finite()) {
+            return Err(la_err("a pattern has an eigenvalue with Re λ >= 0 (no damping?)"));
+        }
+        let vmat = Mat::from_fn(m2, m2, |i, j| u[(i, j)]);
+        let vinv_m = vmat.partial_piv_lu().inverse();
+        // a defective or nearly defective A (a critically damped mode) has no usable V⁻¹
+        let mut worst = 0.0f64;
+        for i in 0..m2 {
+            for j in 0..m2 {
+                let mut acc = c64::new(0.0, 0.0);
+                for k in 0..m2 {
+                    acc += vmat[(i, k)] * vinv_m[(k, j)];
+                }
+                let target = if i == j { 1.0 } else { 0.0 };
+                worst = worst.max((acc - target).norm());
+            }
+        }
+        if !(worst < 1e-8) {
+            return Err(FrameError::LinearAlgebra {
+                what: format!("a pattern's eigenvectors are nearly dependent (|V V⁻¹ − I| = {worst:e}): a mode is critically damped"),
+            });
+        }
+        let vu: Vec<c64> = (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(i, k)]).collect();
+        let vv: Vec<c64> =
+            (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(n + i, k)]).collect();
+        let vinv: Vec<c64> =
+            (0..m2).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vinv_m[(i, k)]).collect();
+        let mut dd = vec![c64::new(0.0, 0.0); n * m2];
+        for i in 0..n {
+            for k in 0..m2 {
+                dd[i * m2 + k] = vu[i * m2 + k] - if i > 0 { vu[(i - 1) * m2 + k] } else { c64::new(0.0, 0.0) };
+            }
+        }
+        let lu = ks.partial_piv_lu();
+        let ones_m = Mat::from_fn(n, 1, |i, _| mass[i]);
+        let g1m = lu.solve(&ones_m);
+        let g1: Vec<f64> = (0..n).map(|i| g1m[(i, 0)]).collect();
+        let cg = Mat::from_fn(n, 1, |i, _| (0..n).map(|j| c[(i, j)] * g1[j]).sum::<f64>());
+        let g2m = lu.solve(&cg);
+        let g2: Vec<f64> = (0..n).map(|i| g2m[(i, 0)]).collect();
+        let drift = |x: &[f64]| -> Vec<f64> { (0..n).map(|i| x[i] - if i > 0 { x[i - 1] } else { 0.0 }).collect() };
+        let project = |top: &[f64], bottom: &[f64]| -> Vec<c64> {
+            (0..m2)
+                .map(|k| {
+                    (0..n).map(|j| vinv[k * m2 + j] * top[j] + vinv[k * m2 + n + j] * bottom[j]).sum()
+                })
+                .collect()
+        };
+        let w1 = project(&g1, &vec![0.0; n]);
+        let neg_g1: Vec<f64> = g1.iter().map(|x| -x).collect();
+        let w2 = project(&g2, &neg_g1);
+        let row_m = |v: &[c64]| -> Vec<c64> { (0..m2).map(|k| (0..n).map(|i| v[i * m2 + k] * mass[i]).sum()).collect() };
+        let r = row_m(&vu);
+        let rv = row_m(&vv);
+        // C V_v
+        let mut cvv = vec![c64::new(0.0, 0.0); n * m2];
+        for i in 0..n {
+            for k in 0..m2 {
+                cvv[i * m2 + k] = (0..n).map(|j| vv[j * m2 + k] * c[(i, j)]).sum();
+            }
+        }
+        let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
+        let mut gmat = vec![c64::new(0.0, 0.0); m2 * m2];
+        for k in 0..m2 {
+            for l in 0..m2 {
+                gmat[k * m2 + l] = (0..n).map(|i| vv[i * m2 + k] * cvv[i * m2 + l]).sum();
+            }
+        }
+        let mg1 = (0..n).map(|i| mass[i] * g1[i]).sum();
+        let g1cg1 = (0..n).map(|i| g1[i] * cg[(i, 0)]).sum();
+        let sine = match lambda {
+            None => None,
+            Some(l) => {
+                let z = Mat::from_fn(n, n, |i, j| {
+                    let m = if i == j { mass[i] } else { 0.0 };
+                    c64::new(ks[(i, j)] - l * l * m, l * c[(i, j)])
+                });
+                let rhs = Mat::from_fn(n, 1, |i, _| c64::new(mass[i], 0.0));
+                let um = z.partial_piv_lu().solve(&rhs);
+                let ug: Vec<c64> = (0..n).map(|i| um[(i, 0)]).collect();
+                if ug.iter().any(|x| !x.re.is_finite() || !x.im.is_finite()) {
+                    return Err(la_err("the harmonic's particular solution is singular (resonance of an undamped pattern)"));
+                }
+                let bug = (0..n).map(|i| ug[i] - if i > 0 { ug[i - 1] } else { c64::new(0.0, 0.0) }).collect();
+                let mu = (0..n).map(|i| ug[i] * mass[i]).sum();
+                let cu_vec: Vec<c64> = (0..n).map(|i| (0..n).map(|j| ug[j] * c[(i, j)]).sum()).collect();
+                let ucu = (0..n).map(|i| ug[i] * cu_vec[i]).sum();
+                let ucub = (0..n).map(|i| (ug[i].conj() * cu_vec[i]).re).sum();
+                let cu = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i]).sum()).collect();
+                let cub = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i].conj()).sum()).collect();
+                Some(SineParts { lambda: l, ug, bug, mu, ucu, ucub, cu, cub })
+            }
+        };
+        Ok(Self {
+            n,
+            lam_abs: lam.iter().map(|l| l.norm()).collect(),
+            lam,
+            dd_abs: dd.iter().map(|x| x.norm()).collect(),
+            vu_abs: vu.iter().map(|x| x.norm()).collect(),
+            r_abs: r.iter().map(|x| x.norm()).collect(),
+            vu,
+            vv,
+            dd,
+            vinv,
+            lu,
+            bg1: drift(&g1),
+            bg2: drift(&g2),
+            g1,
+            g2,
+            w1,
+            w2,
+            r,
+            rv,
+            cg1,
+            gmat,
+            mg1,
+            g1cg1,
+            sine,
+            grid: StepFactors::empty(m2),
+        })
+    }
+
+    /// Modes (2N).
+    #[inline]
+    pub(crate) fn m2(&self) -> usize {
+        2 * self.n
+    }
+}

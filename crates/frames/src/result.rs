@@ -1,0 +1,77 @@
+//! What a building run returns: peaks per storey and floor, damper forces, slips, the energy
+//! account and the work counters.
+
+/// The energy account of a building run at its end, J (relative-motion form: the input is
+/// ∫ (−M 1 a_g)ᵀ u̇ dt).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameEnergy {
+    /// ∫ pᵀ u̇ dt with p = −M 1 a_g.
+    pub input: f64,
+    /// ½ u̇ᵀ M u̇.
+    pub kinetic: f64,
+    /// ½ uᵀ K u plus each brace's ½ f_d,i²/k_b,i.
+    pub strain: f64,
+    /// ∫ u̇ᵀ C u̇ dt.
+    pub viscous: f64,
+    /// Dissipated by the sliders (elasto_plastic: Σ f_s,i × slip_i).
+    pub damper: f64,
+}
+
+impl FrameEnergy {
+    /// input − (kinetic + strain + viscous + damper), J.
+    pub fn residual(&self) -> f64 {
+        self.input - (self.kinetic + self.strain + self.viscous + self.damper)
+    }
+    /// The residual relative to the largest term of the account (0 when nothing happened).
+    pub fn relative_residual(&self) -> f64 {
+        let scale = self.input.abs().max(self.kinetic + self.strain + self.viscous + self.damper.abs());
+        if scale > 0.0 { self.residual() / scale } else { 0.0 }
+    }
+}
+
+/// What a building run cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FrameWork {
+    /// Steps taken (grid steps and the pieces events cut them into).
+    pub steps: u64,
+    /// Located events (yield, slip end / stick).
+    pub events: u64,
+    /// Stick/slip patterns whose system was factorised (eigendecomposition and LU: once per
+    /// pattern, then reused from a cache).
+    pub pattern_factorisations: u64,
+    /// Closed-form evaluations at instants other than a step's end (event location, interior
+    /// extrema, samples).
+    pub probes: u64,
+    /// Newton iterations (Newmark) or linear solves.
+    pub iterations: u64,
+}
+
+/// Peaks and totals of one run. Peaks are continuous (true maxima between steps) or read at the
+/// step instants, as the run's options say.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameResult {
+    /// max |d_i| per storey, m.
+    pub peak_drift_m: Vec<f64>,
+    /// Time of each peak drift, s.
+    pub peak_drift_time_s: Vec<f64>,
+    /// max |ü_i + a_g| per floor, m/s².
+    pub peak_floor_accel_mps2: Vec<f64>,
+    /// Time of each peak floor acceleration, s.
+    pub peak_floor_accel_time_s: Vec<f64>,
+    /// max |f_d,i| per storey, N.
+    pub peak_damper_force_n: Vec<f64>,
+    /// Σ |Δu_p,i| per storey, m.
+    pub accumulated_slip_m: Vec<f64>,
+    /// max |Σ m_i (ü_i + a_g)|, N.
+    pub peak_base_shear_n: f64,
+    /// Time of the peak base shear, s.
+    pub peak_base_shear_time_s: f64,
+    /// Energy account at the end.
+    pub energy: FrameEnergy,
+    /// Work counters.
+    pub work: FrameWork,
+    /// Final floor displacements, m.
+    pub final_disp_m: Vec<f64>,
+    /// Final floor velocities, m/s.
+    pub final_vel_m_s: Vec<f64>,
+}

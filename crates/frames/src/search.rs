@@ -1,0 +1,272 @@
+//! Certified searches on a smooth signal q(t) known in closed form: the first instant it reaches a
+//! threshold, and its largest |q − c|, over an interval. Both rest on the cubic Hermite
+//! interpolant H of q through the interval's end values and slopes, and a bound B4 on |q⁗|
+//! there: |q − H| ≤ B4 w⁴/384 and |q' − H'| ≤ B4 w³ √3/216 (Birkhoff and Priver's constants; we
+//! use 1/96 for the second) on an interval of width w. An interval is ruled out (never reaches
+//! the threshold, cannot beat the incumbent) or certified monotone from H alone, or split in two;
+//! splitting shrinks the error sixteenfold, so a few levels reach round-off. Nothing here depends
+//! on the step the caller chose: a longer step only costs more splits.
+
+/// A point of the signal: (t, q, q').
+pub(crate) type Knot = (f64, f64, f64);
+
+/// H and H' at t.
+#[inline]
+pub(crate) fn hermite(a: Knot, b: Knot, t: f64) -> (f64, f64) {
+    let w = b.0 - a.0;
+    let s = (t - a.0) / w;
+    let (s2, s3) = (s * s, s * s * s);
+    let h = (2.0 * s3 - 3.0 * s2 + 1.0) * a.1
+        + (s3 - 2.0 * s2 + s) * w * a.2
+        + (-2.0 * s3 + 3.0 * s2) * b.1
+        + (s3 - s2) * w * b.2;
+    let dh = ((6.0 * s2 - 6.0 * s) * a.1 + (-6.0 * s2 + 6.0 * s) * b.1) / w
+        + (3.0 * s2 - 4.0 * s + 1.0) * a.2
+        + (3.0 * s2 - 2.0 * s) * b.2;
+    (h, dh)
+}
+
+/// dH/ds = A s² + B s + C on s ∈ [0, 1].
+#[inline]
+fn dh_coeffs(a: Knot, b: Knot) -> (f64, f64, f64) {
+    let w = b.0 - a.0;
+    let (qa, da, qb, db) = (a.1, a.2 * w, b.1, b.2 * w);
+    (6.0 * qa + 3.0 * da - 6.0 * qb + 3.0 * db, -6.0 * qa - 4.0 * da + 6.0 * qb - 2.0 * db, da)
+}
+
+/// The interior critical points of H (s in (0, 1)), as times.
+#[inline]
+fn critical_points(a: Knot, b: Knot) -> [Option<f64>; 2] {
+    let (qa, qb, qc) = dh_coeffs(a, b);
+    let w = b.0 - a.0;
+    let inside = |s: f64| (s > 0.0 && s < 1.0).then_some(a.0 + s * w);
+    if qa.abs() <= 1e-14 * (qb.abs() + qc.abs()) {
+        return [if qb != 0.0 { inside(-qc / qb) } else { None }, None];
+    }
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 {
+        return [None, None];
+    }
+    let sq = disc.sqrt();
+    // the stable pair of quadratic roots
+    let q = -0.5 * (qb + qb.signum() * sq);
+    let r1 = q / qa;
+    let r2 = if q != 0.0 { qc / q } else { r1 };
+    [inside(r1), inside(r2)]
+}
+
+/// max of H over [a, b] (signed) and where.
+#[inline]
+pub(crate) fn hermite_max(a: Knot, b: Knot) -> (f64, f64) {
+    let mut best = if a.1 >= b.1 { (a.0, a.1) } else { (b.0, b.1) };
+    for t in critical_points(a, b).into_iter().flatten() {
+        let v = hermite(a, b, t).0;
+        if v > best.1 {
+            best = (t, v);
+        }
+    }
+    best
+}
+
+/// max of |H − c| over [a, b] and where.
+#[inline]
+pub(crate) fn hermite_max_abs(a: Knot, b: Knot, c: f64) -> (f64, f64) {
+    let mut best = if (a.1 - c).abs() >= (b.1 - c).abs() { (a.0, (a.1 - c).abs()) } else { (b.0, (b.1 - c).abs()) };
+    for t in critical_points(a, b).into_iter().flatten() {
+        let v = (hermite(a, b, t).0 - c).abs();
+        if v > best.1 {
+            best = (t, v);
+        }
+    }
+    best
+}
+
+/// (min, max) of H' over [a, b].
+#[inline]
+pub(crate) fn slope_range(a: Knot, b: Knot) -> (f64, f64) {
+    let (qa, qb, qc) = dh_coeffs(a, b);
+    let w = b.0 - a.0;
+    let (mut lo, mut hi) = (a.2.min(b.2), a.2.max(b.2));
+    if qa != 0.0 {
+        let s = -qb / (2.0 * qa);
+        if s > 0.0 && s < 1.0 {
+            let v = (qa * s * s + qb * s + qc) / w;
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+    }
+    (lo, hi)
+}
+
+/// |q − H| on an interval of width w, given |q⁗| ≤ b4.
+#[inline]
+pub(crate) fn value_error(b4: f64, w: f64) -> f64 {
+    let w2 = w * w;
+    b4 * w2 * w2 / 384.0
+}
+
+/// |q' − H'| on an interval of width w, given |q⁗| ≤ b4 (√3/216 ≈ 1/125, rounded up).
+#[inline]
+pub(crate) fn slope_error(b4: f64, w: f64) -> f64 {
+    b4 * w * w * w / 96.0
+}
+
+/// A signal the searches can probe: q and q' (and q'') at any t of the interval.
+pub(crate) trait Probe {
+    /// (q, q', q'') at t.
+    fn at(&mut self, t: f64) -> [f64; 3];
+}
+
+/// The root of e(t) = σ q(t) − θ in [lo, hi] with e(lo) < 0 ≤ e(hi), by Newton's method on the
+/// analytic derivative kept inside the bracket (bisection where a step would leave it), to
+/// round-off in t.
+pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Knot) -> f64 {
+    let (mut a, mut b) = (lo.0, hi.0);
+    let (ea, eb) = (sigma * lo.1 - theta, sigma * hi.1 - theta);
+    if eb == 0.0 {
+        return b;
+    }
+    // start from the secant
+    let mut x = a - ea * (b - a) / (eb - ea);
+    if !(x > a && x < b) {
+        x = 0.5 * (a + b);
+    }
+    for _ in 0..100 {
+        let [q, dq, _] = p.at(x);
+        let (e, de) = (sigma * q - theta, sigma * dq);
+        if e == 0.0 {
+            return x;
+        }
+        if e < 0.0 {
+            a = x;
+        } else {
+            b = x;
+        }
+        if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300) {
+            return b;
+        }
+        let step = e / de;
+        let next = x - step;
+        if step.abs() <= 2.0 * f64::EPSILON * x.abs().max(1e-300) {
+            return if next >= a && next <= b { next } else { x };
+        }
+        x = if step.is_finite() && next > a && next < b { next } else { 0.5 * (a + b) };
+    }
+    b
+}
+
+/// The first t in (a, b] where e = σ q − θ reaches 0, given e(a) < 0; `b4` bounds |q⁗| on
+/// [a, b].
+pub(crate) fn first_up<P: Probe>(p: &mut P, sigma: f64, theta: f64, a: Knot, b: Knot, b4: f64, depth: u32) -> Option<f64> {
+    let ea: Knot = (a.0, sigma * a.1 - theta, sigma * a.2);
+    let eb: Knot = (b.0, sigma * b.1 - theta, sigma * b.2);
+    let w = b.0 - a.0;
+    let err0 = value_error(b4, w);
+    let (tm, hmax) = hermite_max(ea, eb);
+    if hmax + err0 < 0.0 {
+        return None;
+    }
+    let (lo, hi) = slope_range(ea, eb);
+    let err1 = slope_error(b4, w);
+    if lo - err1 > 0.0 {
+        return (eb.1 >= 0.0).then(|| root(p, sigma, theta, a, b));
+    }
+    if hi + err1 < 0.0 {
+        return None;
+    }
+    let scale = a.1.abs().max(b.1.abs()).max(theta.abs()).max(w * a.2.abs()).max(w * b.2.abs());
+    if err0 <= 1e-15 * scale || depth == 0 || w <= 1e-15 * b.0.abs() {
+        if eb.1 >= 0.0 {
+            return Some(root(p, sigma, theta, a, b));
+        }
+        // a near-tangency: look at H's maximum itself
+        if tm > a.0 && tm < b.0 {
+            let [q, dq, _] = p.at(tm);
+            if sigma * q - theta >= 0.0 {
+                return Some(root(p, sigma, theta, a, (tm, q, dq)));
+            }
+        }
+        return None;
+    }
+    let m = 0.5 * (a.0 + b.0);
+    let [qm, dqm, _] = p.at(m);
+    let mid = (m, qm, dqm);
+    if sigma * qm - theta >= 0.0 {
+        return first_up(p, sigma, theta, a, mid, b4, depth - 1).or_else(|| Some(root(p, sigma, theta, a, mid)));
+    }
+    first_up(p, sigma, theta, a, mid, b4, depth - 1).or_else(|| first_up(p, sigma, theta, mid, b, b4, depth - 1))
+}
+
+/// The largest |q − c| over [a, b] if it exceeds `incumbent`: (t, |q − c|), to round-off.
+pub(crate) fn max_abs<P: Probe>(p: &mut P, c: f64, a: Knot, b: Knot, b4: f64, incumbent: f64, depth: u32) -> Option<(f64, f64)> {
+    let w = b.0 - a.0;
+    let err0 = value_error(b4, w);
+    let (tm, hm) = hermite_max_abs(a, b, c);
+    if hm + err0 <= incumbent {
+        return None;
+    }
+    let ends = if (a.1 - c).abs() >= (b.1 - c).abs() { (a.0, (a.1 - c).abs()) } else { (b.0, (b.1 - c).abs()) };
+    let (lo, hi) = slope_range(a, b);
+    let err1 = slope_error(b4, w);
+    if lo - err1 > 0.0 || hi + err1 < 0.0 {
+        return (ends.1 > incumbent).then_some(ends);
+    }
+    let scale = hm.max(incumbent);
+    if err0 <= 1e-15 * scale || depth == 0 || w <= 1e-15 * b.0.abs() {
+        // H is within round-off of q here: its maximum is q's
+        return (hm > incumbent).then_some((tm, hm));
+    }
+    let m = 0.5 * (a.0 + b.0);
+    let [qm, dqm, _] = p.at(m);
+    let mid = (m, qm, dqm);
+    let left = max_abs(p, c, a, mid, b4, incumbent, depth - 1);
+    let inc = left.map_or(incumbent, |l| l.1.max(incumbent));
+    let right = max_abs(p, c, mid, b, b4, inc, depth - 1);
+    match (left, right) {
+        (_, Some(r)) => Some(r),
+        (l, None) => l,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Fn3<F: FnMut(f64) -> [f64; 3]>(F, u64);
+    impl<F: FnMut(f64) -> [f64; 3]> Probe for Fn3<F> {
+        fn at(&mut self, t: f64) -> [f64; 3] {
+            self.1 += 1;
+            (self.0)(t)
+        }
+    }
+
+    #[test]
+    fn finds_the_first_crossing_even_when_the_ends_do_not_show_it() {
+        // q = sin(10 t) on [0, 1]: crosses 0.9 first near asin(0.9)/10 though q(1) < 0.9
+        let mut p = Fn3(|t: f64| [(10.0 * t).sin(), 10.0 * (10.0 * t).cos(), -100.0 * (10.0 * t).sin()], 0);
+        let k = |t: f64| (t, (10.0 * t).sin(), 10.0 * (10.0 * t).cos());
+        let r = first_up(&mut p, 1.0, 0.9, k(0.0), k(1.0), 1e4, 60).expect("crossing");
+        assert!((r - 0.9f64.asin() / 10.0).abs() < 1e-15, "{r}");
+        // downward crossing of −0.5 by σ = −1
+        let r = first_up(&mut p, -1.0, 0.5, k(0.0), k(1.0), 1e4, 60).expect("crossing");
+        assert!((r - (std::f64::consts::PI + 0.5f64.asin()) / 10.0).abs() < 1e-14, "{r}");
+        // never reaching 1.5
+        assert!(first_up(&mut p, 1.0, 1.5, k(0.0), k(1.0), 1e4, 60).is_none());
+    }
+
+    #[test]
+    fn finds_the_largest_value_between_the_ends() {
+        let mut p = Fn3(|t: f64| [(3.0 * t).sin() * (-t).exp(), 0.0, 0.0], 0);
+        let f = |t: f64| (3.0 * t).sin() * (-t).exp();
+        let df = |t: f64| (-t).exp() * (3.0 * (3.0 * t).cos() - (3.0 * t).sin());
+        let mut p2 = Fn3(move |t: f64| [f(t), df(t), 0.0], 0);
+        let _ = &mut p;
+        let k = |t: f64| (t, f(t), df(t));
+        // true maximum at tan(3t) = 3
+        let t_star = 3f64.atan() / 3.0;
+        let (t, v) = max_abs(&mut p2, 0.0, k(0.0), k(1.0), 81.0 * 1.0 + 200.0, 0.0, 60).expect("max");
+        assert!((v - f(t_star)).abs() < 1e-15, "{v} vs {}", f(t_star));
+        assert!((t - t_star).abs() < 1e-6, "{t}");
+        assert!(max_abs(&mut p2, 0.0, k(0.0), k(1.0), 300.0, 0.7, 60).is_none());
+    }
+}

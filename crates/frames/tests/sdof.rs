@@ -1,0 +1,64 @@
+//! N = 1 is the SDOF frame: the building integrator gives `solvers::simulate`'s numbers.
+
+mod common;
+
+use frames::exact::{self, ExactOptions};
+use frames::{Building, GroundLoad, NullFrameSink, StoreyDampers};
+use models::{DamperKind, DamperSpec, Frame, GroundMotion, Harmonic};
+use solvers::{Case, Excitation, Integrator, PeakSink, simulate};
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[test]
+fn one_storey_equals_the_sdof_exact_integrator_on_a_record() {
+    let rec = common::rsn77(0.36);
+    let (m, period, xi, gamma2, tau) = (1.0, 0.5, 0.05, 1.0, 0.06);
+    let frame = Frame::with_period(m, period, xi).expect("frame");
+    let b = Building::new(&[m], &[frame.stiffness()], xi, (1, 1)).expect("building");
+    assert!(rel(b.modes().period_s[0], period) < 1e-14);
+    let fs = tau * m * common::G_MPS2;
+    for kind in [DamperKind::Elastic, DamperKind::ElastoPlastic] {
+        let spec = DamperSpec { kind, gamma2, slip_force_n: fs, alpha_s_per_m: 1.0 };
+        let g = GroundMotion::new(m, rec.dt_s, &rec.accel_mps2).expect("record");
+        let t_end = 30.0;
+        let case = Case {
+            frame,
+            damper: if kind == DamperKind::Elastic { DamperSpec::elastic() } else { spec },
+            excitation: Excitation::Ground(g),
+            t_end_s: t_end,
+            integrator: Integrator::Exact { max_step_s: None },
+        };
+        let mut sink = PeakSink::new(fs, 1e-9);
+        let stats = simulate(&case, &mut sink).expect("sdof");
+        let dampers = match kind {
+            DamperKind::Elastic => StoreyDampers::elastic(1),
+            _ => StoreyDampers::elasto_plastic(vec![gamma2 * frame.stiffness()], vec![fs]),
+        };
+        let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+        let r = exact::run(&b, &dampers, &load, t_end, &ExactOptions::default(), &mut NullFrameSink).expect("frame");
+        let e = r.energy;
+        eprintln!(
+            "{kind}: peak {} vs {} ({:e}); slip {} vs {}; input {} vs {}; residual {:e}; work {:?}",
+            r.peak_drift_m[0],
+            sink.peak_disp,
+            rel(r.peak_drift_m[0], sink.peak_disp),
+            r.accumulated_slip_m[0],
+            sink.accumulated_slip,
+            e.input,
+            stats.energy.input,
+            e.relative_residual(),
+            r.work
+        );
+        assert!(rel(r.peak_drift_m[0], sink.peak_disp) < 1e-11, "{kind} peak");
+        assert!(rel(e.input, stats.energy.input) < 1e-9, "{kind} input");
+        assert!(rel(e.viscous, stats.energy.viscous) < 1e-9, "{kind} viscous");
+        assert!(e.relative_residual().abs() < 1e-10, "{kind} residual {:e}", e.relative_residual());
+        if kind == DamperKind::ElastoPlastic {
+            assert!(rel(r.accumulated_slip_m[0], sink.accumulated_slip) < 1e-9, "slip");
+            assert!(rel(e.damper, stats.energy.damper) < 1e-9, "damper");
+            assert!(rel(r.peak_damper_force_n[0], sink.max_damper_force) < 1e-12, "force");
+        }
+    }
+}
