@@ -253,6 +253,7 @@ struct Run<'l, S> {
     mass: Vec<f64>,
     mtot: f64,
     k_frame: Mat<f64>,
+    k_storey: Vec<f64>,
     c: Mat<f64>,
     kb: Vec<f64>,
     fs: Vec<f64>,
@@ -329,6 +330,7 @@ pub fn run<S: FrameSink>(
         mass: building.mass().to_vec(),
         mtot: building.total_mass(),
         k_frame: building.stiffness_matrix(),
+        k_storey: building.stiffness().to_vec(),
         c: building.damping_matrix(),
         kb,
         fs,
@@ -388,7 +390,8 @@ pub fn run<S: FrameSink>(
             r.change_forcing(s0, forcing);
         }
         let s1 = s1.min(t_end_s);
-        let n_sub = ((s1 - s0) / max_step).ceil().max(1.0);
+        // a hair of slack: a record step of exactly max_step is one grid step, whatever its rounding
+        let n_sub = ((s1 - s0) / max_step - 1e-9).ceil().max(1.0);
         let h = (s1 - s0) / n_sub;
         let n_sub = n_sub as u64;
         for j in 0..n_sub {
@@ -617,12 +620,13 @@ impl<S: FrameSink> Run<'_, S> {
                     let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, tb, &self.z1));
                     let b4 = ctx.bound(sig, 4, &self.wz);
                     let b3 = ctx.bound(sig, 3, &self.wz);
+                    let b1 = ctx.bound(sig, 1, &self.wz);
                     let r = self.fs[i] / self.kb[i];
                     let mut best: Option<(f64, Event)> = None;
                     for sigma in [1.0, -1.0] {
                         let theta = sigma * self.up[i] + r;
                         let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
-                        if let Some(te) = first_crossing(&mut pr, sigma, theta, (t0, qa), (tb, qb), b4, b3)
+                        if let Some(te) = first_crossing(&mut pr, sigma, theta, (t0, qa), (tb, qb), b4, b3, b1)
                             && best.is_none_or(|(tb_, _)| te < tb_)
                         {
                             best = Some((te, Event::Yield(i, sigma)));
@@ -634,8 +638,9 @@ impl<S: FrameSink> Run<'_, S> {
                     let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, tb, &self.z1));
                     let b4 = ctx.bound(sig, 4, &self.wz);
                     let b3 = ctx.bound(sig, 3, &self.wz);
+                    let b1 = ctx.bound(sig, 1, &self.wz);
                     let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
-                    first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), b4, b3)
+                    first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), b4, b3, b1)
                         .map(|te| (te, Event::SlipEnd(i)))
                 };
                 if let Some((te, ev)) = found
@@ -787,7 +792,7 @@ impl<S: FrameSink> Run<'_, S> {
         let mut strain = 0.0;
         for i in 0..n {
             let d = drift(&self.x_u, i);
-            strain += 0.5 * self.k_frame_storey(i) * d * d;
+            strain += 0.5 * self.k_storey[i] * d * d;
             if self.kb[i] > 0.0 {
                 strain += 0.5 * self.x_f[i] * self.x_f[i] / self.kb[i];
             }
@@ -801,10 +806,6 @@ impl<S: FrameSink> Run<'_, S> {
         self.res
     }
 
-    /// k_i from the bare frame's matrix (K_{N,N} = k_N, K_{i,i+1} = −k_{i+1}).
-    fn k_frame_storey(&self, i: usize) -> f64 {
-        if i + 1 < self.n { -self.k_frame[(i, i + 1)] } else { self.k_frame[(i, i)] }
-    }
 }
 
 /// Which peak a signal feeds.
@@ -818,7 +819,8 @@ enum Slot {
 
 /// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event)
 /// it must be seen to leave it first: a third-order Taylor bound (`b3` bounds |q'''|) gives an
-/// interval it cannot come back in, and the search starts after it.
+/// interval it cannot come back in, and the search starts after it. `b1` bounds |q'|: a slope
+/// below 1e-10 of it is round-off of a zero (the event that just happened made it zero).
 fn first_crossing<P: Probe>(
     p: &mut P,
     sigma: f64,
@@ -827,21 +829,29 @@ fn first_crossing<P: Probe>(
     (tb, qb): (f64, [f64; 3]),
     b4: f64,
     b3: f64,
+    b1: f64,
 ) -> Option<f64> {
     let ea = sigma * qa[0] - theta;
     let scale = theta.abs().max(qa[0].abs()).max(qb[0].abs()).max(1e-300);
     let mut a: Knot = (ta, qa[0], qa[1]);
     if ea >= -1e-9 * scale {
-        let (e1, e2) = (sigma * qa[1], sigma * qa[2]);
-        // leaving outwards at once: the event is here
-        if ea >= 0.0 && (e1 > 0.0 || (e1 == 0.0 && e2 > 0.0)) {
+        // on the surface (an event put it there, or it grazes it): e ≈ e' τ + e'' τ²/2 + …, and
+        // e' is zero but for round-off when the event just happened
+        let w = tb - ta;
+        let (mut e1, e2) = (sigma * qa[1], sigma * qa[2]);
+        let noise = 1e-10 * (b1 + e2.abs() * w + b3 * w * w) + 1e-300;
+        if e1.abs() <= noise {
+            e1 = 0.0;
+        }
+        if e1 > 0.0 || (e1 == 0.0 && !(e2 < 0.0)) {
+            // leaving outwards at once: the event is here
             return Some(ta);
         }
-        let mut tau = tb - ta;
+        // e/τ ≤ e' + e'' τ/2 + B3 τ²/6 on (0, τ], convex in τ: negative there if it is at τ
+        let mut tau = w;
         let mut ok = false;
         for _ in 0..60 {
-            let up = ea + e1 * tau + 0.5 * e2 * tau * tau + b3 * tau * tau * tau / 6.0;
-            if up < 0.0 {
+            if e1 + 0.5 * e2 * tau + b3 * tau * tau / 6.0 < 0.0 {
                 ok = true;
                 break;
             }
@@ -856,7 +866,8 @@ fn first_crossing<P: Probe>(
         let [q, dq, _] = p.at(ta + tau);
         a = (ta + tau, q, dq);
         if sigma * q - theta >= 0.0 {
-            return Some(search::root(p, sigma, theta, (ta, qa[0], qa[1]), a));
+            // cannot happen if the bound holds; treat as an immediate event
+            return Some(ta);
         }
     }
     search::first_up(p, sigma, theta, a, (tb, qb[0], qb[1]), b4, DEPTH)

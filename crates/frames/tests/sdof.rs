@@ -62,3 +62,39 @@ fn one_storey_equals_the_sdof_exact_integrator_on_a_record() {
         }
     }
 }
+
+#[test]
+fn one_storey_equals_the_sdof_exact_integrator_under_a_harmonic() {
+    let (m, period, xi) = (2.0, 0.4, 0.05);
+    let frame = Frame::with_period(m, period, xi).expect("frame");
+    let b = Building::new(&[m], &[frame.stiffness()], xi, (1, 1)).expect("building");
+    let (kb, fs) = (2.0 * frame.stiffness(), 0.08 * m * common::G_MPS2);
+    let (amp_g, lambda) = (2.5, 2.0 * std::f64::consts::PI / 0.55);
+    // a ground acceleration A sin λt is the force −m A sin λt
+    let h = Harmonic::new(-m * amp_g, lambda).expect("harmonic");
+    let spec = DamperSpec { kind: DamperKind::ElastoPlastic, gamma2: 2.0, slip_force_n: fs, alpha_s_per_m: 1.0 };
+    let case = Case {
+        frame,
+        damper: spec,
+        excitation: Excitation::Harmonic(h),
+        t_end_s: 8.0,
+        integrator: Integrator::Exact { max_step_s: None },
+    };
+    let mut sink = PeakSink::new(fs, 1e-9);
+    let stats = simulate(&case, &mut sink).expect("sdof");
+    let load = GroundLoad::Harmonic { amp_mps2: amp_g, freq_rad_s: lambda };
+    let d = StoreyDampers::elasto_plastic(vec![kb], vec![fs]);
+    let r = exact::run(&b, &d, &load, 8.0, &ExactOptions::default(), &mut NullFrameSink).expect("frame");
+    eprintln!(
+        "harmonic: peak {:.1e}, slip {:.1e}, input {:.1e}, residual {:.1e}",
+        rel(r.peak_drift_m[0], sink.peak_disp),
+        rel(r.accumulated_slip_m[0], sink.accumulated_slip),
+        rel(r.energy.input, stats.energy.input),
+        r.energy.relative_residual()
+    );
+    assert!(rel(r.peak_drift_m[0], sink.peak_disp) < 1e-11);
+    assert!(rel(r.accumulated_slip_m[0], sink.accumulated_slip) < 1e-9);
+    assert!(rel(r.energy.input, stats.energy.input) < 1e-9);
+    assert!(rel(r.energy.viscous, stats.energy.viscous) < 1e-9);
+    assert!(r.energy.relative_residual().abs() < 1e-10);
+}

@@ -1,0 +1,280 @@
+//! The exact building integrator against independent references: modal superposition with the
+//! Nigam–Jennings recurrence (bare frame, classical damping), a matrix exponential of Van Loan's
+//! augmented system (the braced frame, non-classical damping), and itself across grids.
+
+mod common;
+
+use faer::Mat;
+use frames::exact::{self, ExactOptions, PeakReading};
+use frames::{Building, FrameResult, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers};
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+fn three_storey() -> Building {
+    Building::with_fundamental_period(&[2.0e5, 2.0e5, 1.5e5], &[3.0, 2.5, 2.0], 0.5, 0.05, (1, 2)).expect("building")
+}
+
+fn ten_storey() -> Building {
+    Building::with_fundamental_period(&[1.0e5; 10], &[1.0; 10], 1.2, 0.05, (1, 2)).expect("building")
+}
+
+fn run(b: &Building, d: &StoreyDampers, load: &GroundLoad<'_>, t_end: f64, opts: ExactOptions) -> FrameResult {
+    exact::run(b, d, load, t_end, &opts, &mut NullFrameSink).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn samples_on(dt: f64) -> ExactOptions {
+    ExactOptions { max_step_s: Some(dt), peak: PeakReading::Samples }
+}
+
+/// Peak drifts and floor accelerations at the samples by modal superposition: each mode is an
+/// SDOF oscillator x_n (ẍ + 2ξ_nω_nẋ + ω_n²x = −a_g) stepped by `solvers::spectrum::nigam_jennings`,
+/// u = Σ Γ_n φ_n x_n, and ü + a_g = −Σ Γ_n φ_n (2ξ_nω_n ẋ_n + ω_n² x_n).
+fn modal_superposition(b: &Building, dt: f64, a: &[f64], steps: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = b.storeys();
+    let modes = b.modes();
+    let mut x = vec![[0.0f64; 2]; n];
+    let mats: Vec<_> = (0..n)
+        .map(|j| {
+            let w = modes.omega_rad_s[j];
+            solvers::spectrum::nigam_jennings(w, b.damping_ratio_at(w), dt)
+        })
+        .collect();
+    let (mut drift, mut accel) = (vec![0.0f64; n], vec![0.0f64; n]);
+    for s in 0..steps {
+        let (a0, a1) = (a[s], a.get(s + 1).copied().unwrap_or(0.0));
+        for j in 0..n {
+            let (ma, mb) = &mats[j];
+            let [p, v] = x[j];
+            x[j] = [
+                ma[0][0] * p + ma[0][1] * v + mb[0][0] * a0 + mb[0][1] * a1,
+                ma[1][0] * p + ma[1][1] * v + mb[1][0] * a0 + mb[1][1] * a1,
+            ];
+        }
+        let mut prev = 0.0;
+        for i in 0..n {
+            let (mut u, mut acc) = (0.0, 0.0);
+            for j in 0..n {
+                let w = modes.omega_rad_s[j];
+                let g = modes.participation[j] * modes.shapes[j][i];
+                u += g * x[j][0];
+                acc -= g * (2.0 * b.damping_ratio_at(w) * w * x[j][1] + w * w * x[j][0]);
+            }
+            drift[i] = drift[i].max((u - prev).abs());
+            accel[i] = accel[i].max(acc.abs());
+            prev = u;
+        }
+    }
+    (drift, accel)
+}
+
+#[test]
+fn elastic_response_equals_modal_superposition_with_the_exact_recurrence() {
+    let rec = common::head(&common::rsn77(0.36), 20.0);
+    for b in [three_storey(), ten_storey()] {
+        let n = b.storeys();
+        let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+        let steps = rec.accel_mps2.len() - 1;
+        let t_end = steps as f64 * rec.dt_s;
+        let r = run(&b, &StoreyDampers::elastic(n), &load, t_end, samples_on(rec.dt_s));
+        let (drift, accel) = modal_superposition(&b, rec.dt_s, &rec.accel_mps2, steps);
+        let worst_d = (0..n).map(|i| rel(r.peak_drift_m[i], drift[i])).fold(0.0, f64::max);
+        let worst_a = (0..n).map(|i| rel(r.peak_floor_accel_mps2[i], accel[i])).fold(0.0, f64::max);
+        eprintln!("N = {n}: peak drift {worst_d:.1e}, floor accel {worst_a:.1e} from modal superposition");
+        // the reference's accelerations sum N modal terms that cancel down the height: round-off of
+        // a few 1e-12 on the upper floors (its drifts agree with a matrix exponential to 3e-13)
+        assert!(worst_d < 1e-11 && worst_a < 5e-11, "N = {n}: {worst_d:e} {worst_a:e}");
+        assert!(r.energy.relative_residual().abs() < 1e-10, "{:e}", r.energy.relative_residual());
+    }
+}
+
+/// e^{A} by scaling and squaring with a degree-24 Taylor polynomial (‖A/2^s‖₁ ≤ 1/2).
+fn expm(a: &Mat<f64>) -> Mat<f64> {
+    let n = a.nrows();
+    let norm = (0..n).map(|j| (0..n).map(|i| a[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max);
+    let s = if norm > 0.5 { (norm / 0.5).log2().ceil() as i32 } else { 0 };
+    let scaled = Mat::from_fn(n, n, |i, j| a[(i, j)] / 2f64.powi(s));
+    let mut result = Mat::<f64>::identity(n, n);
+    let mut term = Mat::<f64>::identity(n, n);
+    for k in 1..=24 {
+        term = &term * &scaled;
+        term = Mat::from_fn(n, n, |i, j| term[(i, j)] / k as f64);
+        result = Mat::from_fn(n, n, |i, j| result[(i, j)] + term[(i, j)]);
+    }
+    for _ in 0..s {
+        result = &result * &result;
+    }
+    result
+}
+
+/// Peak drifts at the samples of the braced, never-slipping building, stepped by e^{Â dt} of the
+/// augmented system (x, a_g, ȧ_g): ẋ = A x − (0, 1) a_g, ȧ_g = slope, slope' = 0.
+fn van_loan_stiffened(b: &Building, kb: &[f64], dt: f64, acc: &[f64], steps: usize) -> Vec<f64> {
+    let n = b.storeys();
+    let ktot = Building::new(
+        b.mass(),
+        &b.stiffness().iter().zip(kb).map(|(k, x)| k + x).collect::<Vec<_>>(),
+        b.xi(),
+        (1, 1),
+    )
+    .expect("braced")
+    .stiffness_matrix();
+    let c = b.damping_matrix();
+    let m = b.mass();
+    let dim = 2 * n + 2;
+    let aug = Mat::from_fn(dim, dim, |i, j| {
+        let v = if i < n {
+            if j == i + n { 1.0 } else { 0.0 }
+        } else if i < 2 * n {
+            let r = i - n;
+            if j < n {
+                -ktot[(r, j)] / m[r]
+            } else if j < 2 * n {
+                -c[(r, j - n)] / m[r]
+            } else if j == 2 * n {
+                -1.0
+            } else {
+                0.0
+            }
+        } else if i == 2 * n && j == 2 * n + 1 {
+            1.0
+        } else {
+            0.0
+        };
+        v * dt
+    });
+    let phi = expm(&aug);
+    let mut x = vec![0.0; dim];
+    let mut peaks = vec![0.0f64; n];
+    for s in 0..steps {
+        let (a0, a1) = (acc[s], acc.get(s + 1).copied().unwrap_or(0.0));
+        x[2 * n] = a0;
+        x[2 * n + 1] = (a1 - a0) / dt;
+        let next: Vec<f64> = (0..dim).map(|i| (0..dim).map(|j| phi[(i, j)] * x[j]).sum()).collect();
+        x = next;
+        for i in 0..n {
+            let d = x[i] - if i > 0 { x[i - 1] } else { 0.0 };
+            peaks[i] = peaks[i].max(d.abs());
+        }
+    }
+    peaks
+}
+
+#[test]
+fn braced_building_equals_the_matrix_exponential_and_unreached_dampers_change_nothing() {
+    let rec = common::head(&common::rsn77(0.36), 15.0);
+    let b = three_storey();
+    let n = b.storeys();
+    let kb = StoreyDampers::braces_from_gamma2(&b, 1.0);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let steps = rec.accel_mps2.len() - 1;
+    let t_end = steps as f64 * rec.dt_s;
+    let stiff = run(&b, &StoreyDampers::stiffened(kb.clone()), &load, t_end, samples_on(rec.dt_s));
+    let reference = van_loan_stiffened(&b, &kb, rec.dt_s, &rec.accel_mps2, steps);
+    let worst = (0..n).map(|i| rel(stiff.peak_drift_m[i], reference[i])).fold(0.0, f64::max);
+    eprintln!("braced building vs Van Loan expm: peak drift {worst:.1e}");
+    assert!(worst < 1e-11, "{worst:e}");
+    // elasto-plastic dampers whose slip force is never reached: the braced building exactly
+    let continuous = ExactOptions::default();
+    let stiff_c = run(&b, &StoreyDampers::stiffened(kb.clone()), &load, t_end, continuous);
+    let forces: Vec<f64> = stiff_c.peak_damper_force_n.iter().map(|f| 1.01 * f).collect();
+    let ep = run(&b, &StoreyDampers::elasto_plastic(kb, forces), &load, t_end, continuous);
+    assert_eq!(ep.work.events, 0);
+    for i in 0..n {
+        assert!(rel(ep.peak_drift_m[i], stiff_c.peak_drift_m[i]) < 1e-13);
+        assert!(rel(ep.peak_floor_accel_mps2[i], stiff_c.peak_floor_accel_mps2[i]) < 1e-13);
+        assert_eq!(ep.accumulated_slip_m[i], 0.0);
+    }
+    assert!(rel(ep.energy.input, stiff_c.energy.input) < 1e-13);
+}
+
+fn damped(b: &Building, tau: f64, dist: SlipDistribution) -> StoreyDampers {
+    StoreyDampers::elasto_plastic(
+        StoreyDampers::braces_from_gamma2(b, 1.0),
+        dist.slip_forces(b, tau, common::G_MPS2),
+    )
+}
+
+#[test]
+fn elasto_plastic_energy_closes_and_the_sliders_dissipate_their_slip_times_force() {
+    let rec = common::rsn77(0.36);
+    for b in [three_storey(), ten_storey()] {
+        for dist in SlipDistribution::ALL {
+            let d = damped(&b, 0.05, dist);
+            let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+            let r = run(&b, &d, &load, 45.0, ExactOptions::default());
+            let e = r.energy;
+            let plastic: f64 = (0..b.storeys()).map(|i| d.slip_force_n[i] * r.accumulated_slip_m[i]).sum();
+            let from_balance = e.input - e.kinetic - e.strain - e.viscous;
+            eprintln!(
+                "N = {} {}: residual {:.1e}, dissipation {:.1e} off the balance, events {}, patterns {}, probes {}",
+                b.storeys(),
+                dist.as_str(),
+                e.relative_residual(),
+                rel(from_balance, plastic),
+                r.work.events,
+                r.work.pattern_factorisations,
+                r.work.probes
+            );
+            assert!(r.work.events > 10, "the dampers slip");
+            assert!(e.relative_residual().abs() < 1e-9);
+            assert!(rel(e.damper, plastic) < 1e-14);
+            assert!(rel(from_balance, plastic) < 1e-9 * e.input / plastic);
+            for i in 0..b.storeys() {
+                assert!(r.peak_damper_force_n[i] <= d.slip_force_n[i] * (1.0 + 1e-12));
+            }
+        }
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_search_grid() {
+    let rec = common::rsn77(0.36);
+    let b = ten_storey();
+    let d = damped(&b, 0.04, SlipDistribution::WeightAbove);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let h = exact::default_max_step(&b, &d, None);
+    let runs: Vec<FrameResult> = [h, h / 2.0, h * 2.0, rec.dt_s]
+        .iter()
+        .map(|&s| run(&b, &d, &load, 45.0, ExactOptions { max_step_s: Some(s), peak: PeakReading::Continuous }))
+        .collect();
+    let base = &runs[0];
+    let mut worst = 0.0f64;
+    for r in &runs[1..] {
+        for i in 0..b.storeys() {
+            worst = worst
+                .max(rel(r.peak_drift_m[i], base.peak_drift_m[i]))
+                .max(rel(r.peak_floor_accel_mps2[i], base.peak_floor_accel_mps2[i]))
+                .max(rel(r.accumulated_slip_m[i], base.accumulated_slip_m[i]))
+                .max(rel(r.peak_damper_force_n[i], base.peak_damper_force_n[i]));
+        }
+        worst = worst.max(rel(r.peak_base_shear_n, base.peak_base_shear_n));
+        assert_eq!(r.work.events, base.work.events);
+    }
+    eprintln!("grids h/2, 2h, dt against h = {h:.4} s: worst relative difference {worst:.1e}");
+    assert!(worst < 1e-10, "{worst:e}");
+    // the continuous peaks are the true maxima: never below the sample-instant reading
+    let samples = run(&b, &d, &load, 45.0, samples_on(rec.dt_s));
+    for i in 0..b.storeys() {
+        assert!(base.peak_drift_m[i] >= samples.peak_drift_m[i]);
+        assert!(base.peak_floor_accel_mps2[i] >= samples.peak_floor_accel_mps2[i]);
+    }
+}
+
+#[test]
+fn harmonic_ground_motion_closes_the_energy_account_on_any_grid() {
+    let b = three_storey();
+    let d = damped(&b, 0.1, SlipDistribution::Uniform);
+    let load = GroundLoad::Harmonic { amp_mps2: 3.0, freq_rad_s: 2.0 * std::f64::consts::PI / 0.6 };
+    let r1 = run(&b, &d, &load, 12.0, ExactOptions::default());
+    let r2 = run(&b, &d, &load, 12.0, ExactOptions { max_step_s: Some(0.013), peak: PeakReading::Continuous });
+    eprintln!("harmonic: residual {:.1e}, events {}", r1.energy.relative_residual(), r1.work.events);
+    assert!(r1.work.events > 10);
+    assert!(r1.energy.relative_residual().abs() < 1e-9);
+    for i in 0..3 {
+        assert!(rel(r1.peak_drift_m[i], r2.peak_drift_m[i]) < 1e-10);
+        assert!(rel(r1.accumulated_slip_m[i], r2.accumulated_slip_m[i]) < 1e-10);
+    }
+}
+
