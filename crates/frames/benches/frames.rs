@@ -1,1 +1,68 @@
-fn main(){}
+//! Cost of one building run against the number of storeys N (1, 3, 10, 30): uniform buildings
+//! (T₁ = 0.5, 0.5, 1.2, 3.0 s, ξ = 0.05 at modes 1 and 2), elasto-plastic dampers with
+//! γ² = 1 and τ = 0.05 distributed by the weight above, on RSN77 (4172 samples at 0.01 s, from
+//! `shared/ground_motions`; a synthetic stand-in of the same length when that is absent) at
+//! 0.36 g: the exact integrator (continuous peaks), and Newmark at dt = 0.001 s for scale. The
+//! work counters of each run (steps, events, pattern factorisations) are printed first, so the
+//! cost per step is the time over the steps.
+//!
+//! Run with `cargo bench --workspace --bench frames`.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use divan::{Bencher, black_box};
+use frames::exact::{self, ExactOptions};
+use frames::{Building, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers, newmark};
+use std::sync::LazyLock;
+
+static RECORD: LazyLock<common::Record> = LazyLock::new(|| common::rsn77(0.36));
+
+fn building(n: usize) -> (Building, StoreyDampers) {
+    let t1 = match n {
+        1 | 3 => 0.5,
+        10 => 1.2,
+        _ => 3.0,
+    };
+    let modes = (1, n.min(2));
+    let b = Building::with_fundamental_period(&vec![1.0e5; n], &vec![1.0; n], t1, 0.05, modes)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let d = StoreyDampers::elasto_plastic(
+        StoreyDampers::braces_from_gamma2(&b, 1.0),
+        SlipDistribution::WeightAbove.slip_forces(&b, 0.05, common::G_MPS2),
+    );
+    (b, d)
+}
+
+fn main() {
+    let rec = &*RECORD;
+    eprintln!("record: {} ({} samples at {} s)", rec.name, rec.accel_mps2.len(), rec.dt_s);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    for n in [1, 3, 10, 30] {
+        let (b, d) = building(n);
+        match exact::run(&b, &d, &load, 41.71, &ExactOptions::default(), &mut NullFrameSink) {
+            Ok(r) => eprintln!("N = {n}: exact {:?}", r.work),
+            Err(e) => eprintln!("N = {n}: exact failed: {e}"),
+        }
+    }
+    divan::main();
+}
+
+#[divan::bench(args = [1, 3, 10, 30])]
+fn exact_elasto_plastic(bencher: Bencher, n: usize) {
+    let rec = &*RECORD;
+    let (b, d) = building(n);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    bencher.bench(|| {
+        exact::run(black_box(&b), &d, &load, 41.71, &ExactOptions::default(), &mut NullFrameSink)
+            .map(|r| r.peak_drift_m[0])
+    });
+}
+
+#[divan::bench(args = [1, 3, 10, 30])]
+fn newmark_elasto_plastic_dt_1ms(bencher: Bencher, n: usize) {
+    let rec = &*RECORD;
+    let (b, d) = building(n);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    bencher.bench(|| newmark::run(black_box(&b), &d, &load, 41.71, 0.001).map(|r| r.peak_drift_m[0]));
+}

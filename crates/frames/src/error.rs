@@ -58,5 +58,9 @@ pub(crate) fn check(
     ok: bool,
     expected: &'static str,
 ) -> Result<(), FrameError> {
-    if ok && value.is_finite() { Ok(()) } else { Err(FrameError::OutOfRange { name, storey, value, expected }) }
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(FrameError::OutOfRange { name, storey, value, expected })
+    }
 }

@@ -119,9 +119,15 @@ impl Ctx<'_> {
         }
     }
 
-    /// (q, q', q'') of `sig` at t, given z(t).
+    /// (q, q', q'', q‴) of `sig` at t, given z(t).
     #[inline]
-    fn eval(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; 3] {
+    fn eval(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; 4] {
+        self.eval_n::<4>(sig, t, z)
+    }
+
+    /// The first `NV` (≤ 5) of q, q', q'', … of `sig` at t, given z(t).
+    #[inline]
+    fn eval_n<const NV: usize>(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; NV] {
         let p = self.p;
         let m2 = p.m2();
         let (row, scale): (&[c64], f64) = match sig {
@@ -130,7 +136,7 @@ impl Ctx<'_> {
             Sig::Base => (&p.r[..], -1.0),
         };
         let pw = sig.power();
-        let mut out = [0.0; 3];
+        let mut out = [0.0; NV];
         for k in 0..m2 {
             let l = p.lam[k];
             let mut w = row[k] * z[k];
@@ -138,30 +144,29 @@ impl Ctx<'_> {
                 w *= l;
             }
             out[0] += w.re;
-            w *= l;
-            out[1] += w.re;
-            w *= l;
-            out[2] += w.re;
-        }
-        for o in &mut out {
-            *o *= scale;
+            for o in out.iter_mut().skip(1) {
+                w *= l;
+                *o += w.re;
+            }
         }
         let part = self.particular(sig, t);
-        [out[0] + part[0], out[1] + part[1], out[2] + part[2]]
+        std::array::from_fn(|j| out[j] * scale + part[j])
     }
 
-    /// The particular solution's part of `sig` and its first two derivatives at t.
+    /// The particular solution's part of `sig` and its first four derivatives at t.
     #[inline]
-    fn particular(&self, sig: Sig, t: f64) -> [f64; 3] {
+    fn particular(&self, sig: Sig, t: f64) -> [f64; 5] {
         let p = self.p;
         match self.ph.forcing {
             Accel::Ramp { t0, a0, slope } => {
                 let ag = a0 + slope * (t - t0);
                 match sig {
-                    Sig::Drift(i) => [self.ph.bs0[i] - ag * p.bg1[i] + slope * p.bg2[i], -slope * p.bg1[i], 0.0],
-                    Sig::DriftVel(i) => [-slope * p.bg1[i], 0.0, 0.0],
-                    Sig::Accel(_) => [ag, slope, 0.0],
-                    Sig::Base => [-self.mtot * ag, -self.mtot * slope, 0.0],
+                    Sig::Drift(i) => {
+                        [self.ph.bs0[i] - ag * p.bg1[i] + slope * p.bg2[i], -slope * p.bg1[i], 0.0, 0.0, 0.0]
+                    }
+                    Sig::DriftVel(i) => [-slope * p.bg1[i], 0.0, 0.0, 0.0, 0.0],
+                    Sig::Accel(_) => [ag, slope, 0.0, 0.0, 0.0],
+                    Sig::Base => [-self.mtot * ag, -self.mtot * slope, 0.0, 0.0, 0.0],
                 }
             }
             Accel::Sine { amp, lambda } => {
@@ -176,7 +181,11 @@ impl Ctx<'_> {
                 w *= il;
                 let q1 = w.im;
                 w *= il;
-                [offset + q0, q1, w.im]
+                let q2 = w.im;
+                w *= il;
+                let q3 = w.im;
+                w *= il;
+                [offset + q0, q1, q2, q3, w.im]
             }
         }
     }
@@ -192,6 +201,41 @@ impl Ctx<'_> {
             Sig::Accel(i) => (amp * (1.0 + l2 * s.ug[i]), 0.0, 0),
             Sig::Base => (-amp * (self.mtot + l2 * s.mu), 0.0, 0),
         }
+    }
+
+    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on (as [`Ctx::bound`], in one pass).
+    #[inline]
+    fn drift_bounds(&self, i: usize, wz: &[Vec<f64>]) -> [f64; 6] {
+        let p = self.p;
+        let m2 = p.m2();
+        let row = &p.dd_abs[i * m2..(i + 1) * m2];
+        let mut out = [0.0; 6];
+        for k in 0..m2 {
+            for (j, o) in out.iter_mut().enumerate() {
+                *o += row[k] * wz[j][k];
+            }
+        }
+        if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
+            let c = (amp * s.bug[i]).norm();
+            for (j, o) in out.iter_mut().enumerate() {
+                *o += c * lambda.powi(j as i32);
+            }
+        }
+        out.map(|b| b * (1.0 + 1e-12))
+    }
+
+    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the modal state `z` on (one-off: it computes the
+    /// powers of |λ| itself).
+    fn bound_at(&self, sig: Sig, order: usize, z: &[c64]) -> f64 {
+        let p = self.p;
+        let m2 = p.m2();
+        let j = sig.power() as usize + order;
+        let row: &[f64] = match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
+            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
+            Sig::Base => &p.r_abs[..],
+        };
+        (0..m2).map(|k| row[k] * z[k].norm() * p.lam_abs[k].powi(j as i32)).sum()
     }
 
     /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the phase's start on, given |λ_k|^j |z_k(t0)| in
@@ -232,7 +276,8 @@ impl Probe for SigProbe<'_, '_> {
     fn at(&mut self, t: f64) -> [f64; 3] {
         *self.count += 1;
         self.ctx.z_at(t, self.z);
-        self.ctx.eval(self.sig, t, self.z)
+        let [q, dq, ddq, _] = self.ctx.eval(self.sig, t, self.z);
+        [q, dq, ddq]
     }
 }
 
@@ -247,8 +292,17 @@ enum Event {
 
 const DEPTH: u32 = 60;
 
+/// How far (relative) a step may be from the cached grid step and still use its factors.
+const GRID_SLACK: f64 = 1e-9;
+
+/// A derivative of an event function below this fraction of its bound is taken for zero right
+/// after an event: the switch to a new pattern re-projects the state onto that pattern's modes,
+/// which costs about cond(V)·ε of each quantity's scale (measured: 1e-10 of the drift-velocity
+/// bound on a 30-storey building), and the event just made that derivative exactly zero.
+const ZERO: f64 = 1e-7;
+
 /// The run's state.
-struct Run<'l, S> {
+struct Run<S> {
     n: usize,
     mass: Vec<f64>,
     mtot: f64,
@@ -276,6 +330,10 @@ struct Run<'l, S> {
     peak: PeakReading,
     work: FrameWork,
     // workspaces
+    /// drifts and four derivatives at a piece's ends, and their bounds
+    da: Vec<[f64; 5]>,
+    db: Vec<[f64; 5]>,
+    dbound: Vec<[f64; 6]>,
     zt: Vec<c64>,
     z1: Vec<c64>,
     wz: Vec<Vec<f64>>,
@@ -286,7 +344,6 @@ struct Run<'l, S> {
     x_a: Vec<f64>,
     x_f: Vec<f64>,
     x_p: Vec<f64>,
-    load: &'l GroundLoad<'l>,
     sink: S,
 }
 
@@ -303,7 +360,12 @@ pub fn run<S: FrameSink>(
     dampers.validate(building)?;
     load.validate()?;
     if !(t_end_s > 0.0 && t_end_s.is_finite()) {
-        return Err(solvers::SolveError::BadSetting { name: "t_end_s", value: t_end_s, expected: "a duration > 0 s" }.into());
+        return Err(solvers::SolveError::BadSetting {
+            name: "t_end_s",
+            value: t_end_s,
+            expected: "a duration > 0 s",
+        }
+        .into());
     }
     let n = building.storeys();
     let (kb, fs) = match dampers.kind {
@@ -318,9 +380,15 @@ pub fn run<S: FrameSink>(
             .into());
         }
     };
-    let max_step = opts.max_step_s.unwrap_or_else(|| default_max_step(building, dampers, load.forcing_frequency()));
+    let max_step =
+        opts.max_step_s.unwrap_or_else(|| default_max_step(building, dampers, load.forcing_frequency()));
     if !(max_step > 0.0 && max_step.is_finite()) {
-        return Err(solvers::SolveError::BadSetting { name: "max_step_s", value: max_step, expected: "a grid step > 0 s" }.into());
+        return Err(solvers::SolveError::BadSetting {
+            name: "max_step_s",
+            value: max_step,
+            expected: "a grid step > 0 s",
+        }
+        .into());
     }
     let m2 = 2 * n;
     let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
@@ -344,7 +412,13 @@ pub fn run<S: FrameSink>(
         up: vec![0.0; n],
         slip_from: vec![0.0; n],
         slip: vec![0.0; n],
-        ph: Phase { t0: 0.0, z: vec![c64::new(0.0, 0.0); m2], forcing: first, s0: vec![0.0; n], bs0: vec![0.0; n] },
+        ph: Phase {
+            t0: 0.0,
+            z: vec![c64::new(0.0, 0.0); m2],
+            forcing: first,
+            s0: vec![0.0; n],
+            bs0: vec![0.0; n],
+        },
         t: 0.0,
         input: 0.0,
         viscous: 0.0,
@@ -359,6 +433,9 @@ pub fn run<S: FrameSink>(
         },
         peak: opts.peak,
         work: FrameWork::default(),
+        da: vec![[0.0; 5]; n],
+        db: vec![[0.0; 5]; n],
+        dbound: vec![[0.0; 6]; n],
         zt: vec![c64::new(0.0, 0.0); m2],
         z1: vec![c64::new(0.0, 0.0); m2],
         wz: vec![vec![0.0; m2]; 8],
@@ -369,7 +446,6 @@ pub fn run<S: FrameSink>(
         x_a: vec![0.0; n],
         x_f: vec![0.0; n],
         x_p: vec![0.0; n],
-        load,
         sink,
     };
     r.cur = r.pattern()?;
@@ -398,7 +474,12 @@ pub fn run<S: FrameSink>(
             let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
             r.grid_step(tb, h)?;
             if r.work.steps > 50_000_000 {
-                return Err(solvers::SolveError::TooManySteps { t: r.t, steps: r.work.steps, limit: 50_000_000 }.into());
+                return Err(solvers::SolveError::TooManySteps {
+                    t: r.t,
+                    steps: r.work.steps,
+                    limit: 50_000_000,
+                }
+                .into());
             }
         }
         if s1 >= t_end_s {
@@ -408,7 +489,7 @@ pub fn run<S: FrameSink>(
     Ok(r.finish())
 }
 
-impl<S: FrameSink> Run<'_, S> {
+impl<S: FrameSink> Run<S> {
     /// The pattern of the current stuck set, factorised on first use.
     fn pattern(&mut self) -> Result<usize, FrameError> {
         if let Some(&i) = self.index.get(&self.stuck) {
@@ -450,7 +531,8 @@ impl<S: FrameSink> Run<'_, S> {
         for k in 0..m2 {
             let mut acc = c64::new(0.0, 0.0);
             for j in 0..n {
-                acc += p.vinv[k * m2 + j] * (self.x_u[j] - up[j]) + p.vinv[k * m2 + n + j] * (self.x_v[j] - vp[j]);
+                acc += p.vinv[k * m2 + j] * (self.x_u[j] - up[j])
+                    + p.vinv[k * m2 + n + j] * (self.x_v[j] - vp[j]);
             }
             self.ph.z[k] = acc;
         }
@@ -534,9 +616,42 @@ impl<S: FrameSink> Run<'_, S> {
         }
         for i in 0..n {
             let d = self.x_u[i] - if i > 0 { self.x_u[i - 1] } else { 0.0 };
-            self.x_f[i] = if !self.stuck[i] { self.dir[i] * self.fs[i] } else { self.kb[i] * (d - self.up[i]) };
+            self.x_f[i] =
+                if !self.stuck[i] { self.dir[i] * self.fs[i] } else { self.kb[i] * (d - self.up[i]) };
             self.x_p[i] = if self.stuck[i] { self.up[i] } else { d - self.dir[i] * self.fs[i] / self.kb[i] };
         }
+    }
+
+    /// The input and viscous powers, pᵀu̇ and u̇ᵀCu̇, at t1 (z1 holds z(t1)).
+    fn powers_at(&mut self, t1: f64) -> (f64, f64) {
+        let n = self.n;
+        let m2 = 2 * n;
+        let p = &self.patterns[self.cur];
+        let (ag, vp_scale) = match self.ph.forcing {
+            Accel::Ramp { t0, a0, slope } => (a0 + slope * (t1 - t0), -slope),
+            Accel::Sine { amp, lambda } => (amp * (lambda * t1).sin(), 0.0),
+        };
+        for i in 0..n {
+            let mut v = 0.0;
+            for k in 0..m2 {
+                v += (p.vv[i * m2 + k] * self.z1[k]).re;
+            }
+            let vp = match self.ph.forcing {
+                Accel::Ramp { .. } => vp_scale * p.g1[i],
+                Accel::Sine { amp, lambda } => p.sine.as_ref().map_or(0.0, |s| {
+                    (-amp * s.ug[i] * c64::new(0.0, lambda) * c64::new(0.0, lambda * t1).exp()).im
+                }),
+            };
+            self.x_v[i] = v + vp;
+        }
+        let mut pin = 0.0;
+        let mut pvis = 0.0;
+        for i in 0..n {
+            pin -= self.mass[i] * ag * self.x_v[i];
+            let cv: f64 = (0..n).map(|j| self.c[(i, j)] * self.x_v[j]).sum();
+            pvis += self.x_v[i] * cv;
+        }
+        (pin, pvis)
     }
 
     fn emit(&mut self, t: f64, event: bool) {
@@ -564,7 +679,9 @@ impl<S: FrameSink> Run<'_, S> {
             if te < tb {
                 guard += 1;
                 if guard > 1000 + 20 * self.n {
-                    return Err(FrameError::LinearAlgebra { what: format!("more than {guard} events in one step at t = {te} s") });
+                    return Err(FrameError::LinearAlgebra {
+                        what: format!("more than {guard} events in one step at t = {te} s"),
+                    });
                 }
             }
         }
@@ -590,43 +707,57 @@ impl<S: FrameSink> Run<'_, S> {
             }
         }
         let h = tb - t0;
-        // the end of the step, from the grid's cached exponentials when it is a grid step
-        let use_grid = (h - grid_h).abs() <= 1e-13 * grid_h;
+        // the grid's instants carry round-off of ulp(t), so grid steps differ from the cached
+        // length by up to ~1e-12 relative late in a record: within GRID_SLACK the cached factors
+        // are used and corrected by the difference δ (to O((λδ)⁴) for the motion, O(δ²) for the
+        // work, both far below round-off)
+        let use_grid = (h - grid_h).abs() <= GRID_SLACK * grid_h;
         {
             let lambda = self.lambda.unwrap_or(0.0);
             let p = &mut self.patterns[self.cur];
-            if use_grid && p.grid.h != grid_h {
+            if use_grid && !((p.grid.h - grid_h).abs() <= GRID_SLACK * grid_h) {
                 p.grid.fill(&p.lam, grid_h, lambda);
             }
         }
+        let continuous = self.peak == PeakReading::Continuous;
         let mut probes = 0u64;
         let mut event: Option<(f64, Event)> = None;
         {
             let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
             if use_grid {
+                let delta = h - ctx.p.grid.h;
                 for k in 0..m2 {
-                    self.z1[k] = ctx.p.grid.e[k] * self.ph.z[k];
+                    let x = ctx.p.lam[k] * delta;
+                    let corr =
+                        if delta == 0.0 { c64::new(1.0, 0.0) } else { 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) };
+                    self.z1[k] = ctx.p.grid.e[k] * corr * self.ph.z[k];
                 }
             } else {
                 ctx.z_at(tb, &mut self.z1);
+            }
+            // every storey's drift and its derivatives at both ends, and their bounds: the
+            // event searches and the peaks share them
+            for i in 0..n {
+                self.da[i] = ctx.eval_n::<5>(Sig::Drift(i), t0, &self.ph.z);
+                self.db[i] = ctx.eval_n::<5>(Sig::Drift(i), tb, &self.z1);
+                self.dbound[i] = ctx.drift_bounds(i, &self.wz);
             }
             // events: the earliest over the storeys that can slip
             for i in 0..n {
                 if !self.active[i] {
                     continue;
                 }
+                let (da, db, bd) = (self.da[i], self.db[i], self.dbound[i]);
                 let found = if self.stuck[i] {
                     let sig = Sig::Drift(i);
-                    let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, tb, &self.z1));
-                    let b4 = ctx.bound(sig, 4, &self.wz);
-                    let b3 = ctx.bound(sig, 3, &self.wz);
-                    let b1 = ctx.bound(sig, 1, &self.wz);
+                    let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1], db[2], db[3]]);
+                    let bounds = (bd[1], bd[2], bd[4]);
                     let r = self.fs[i] / self.kb[i];
                     let mut best: Option<(f64, Event)> = None;
                     for sigma in [1.0, -1.0] {
                         let theta = sigma * self.up[i] + r;
                         let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
-                        if let Some(te) = first_crossing(&mut pr, sigma, theta, (t0, qa), (tb, qb), b4, b3, b1)
+                        if let Some(te) = first_crossing(&mut pr, sigma, theta, (t0, qa), (tb, qb), bounds)
                             && best.is_none_or(|(tb_, _)| te < tb_)
                         {
                             best = Some((te, Event::Yield(i, sigma)));
@@ -635,12 +766,10 @@ impl<S: FrameSink> Run<'_, S> {
                     best
                 } else {
                     let sig = Sig::DriftVel(i);
-                    let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, tb, &self.z1));
-                    let b4 = ctx.bound(sig, 4, &self.wz);
-                    let b3 = ctx.bound(sig, 3, &self.wz);
-                    let b1 = ctx.bound(sig, 1, &self.wz);
+                    let (qa, qb) = ([da[1], da[2], da[3], da[4]], [db[1], db[2], db[3], db[4]]);
+                    let bounds = (bd[2], bd[3], bd[5]);
                     let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
-                    first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), b4, b3, b1)
+                    first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), bounds)
                         .map(|te| (te, Event::SlipEnd(i)))
                 };
                 if let Some((te, ev)) = found
@@ -654,40 +783,47 @@ impl<S: FrameSink> Run<'_, S> {
         if t1 < tb {
             let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
             ctx.z_at(t1, &mut self.z1);
+            for i in 0..n {
+                self.db[i] = ctx.eval_n::<5>(Sig::Drift(i), t1, &self.z1);
+            }
         }
         // peaks over [t0, t1]
-        let continuous = self.peak == PeakReading::Continuous;
         if continuous || t1 == tb {
             let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
-            let mut sigs = [Sig::Base].into_iter().chain((0..n).flat_map(|i| [Sig::Drift(i), Sig::Accel(i)]));
-            let mut damper_peaks = 0..n;
-            loop {
-                // (signal, offset, scale, which peak)
-                let (sig, c, scale, slot) = if let Some(s) = sigs.next() {
-                    let slot = match s {
-                        Sig::Base => Slot::Base,
-                        Sig::Drift(i) => Slot::Drift(i),
-                        Sig::Accel(i) => Slot::Accel(i),
-                        Sig::DriftVel(_) => Slot::Base,
-                    };
-                    (s, 0.0, 1.0, slot)
-                } else if let Some(i) = damper_peaks.next() {
-                    if !(self.stuck[i] && self.kb[i] > 0.0) {
-                        continue;
+            // (signal, offset, scale, which peak) for the base shear, each storey's drift and
+            // floor acceleration, and each stuck brace's force
+            for slot in (0..3 * n + 1).map(|j| match j {
+                0 => Slot::Base,
+                j if j <= n => Slot::Drift(j - 1),
+                j if j <= 2 * n => Slot::Accel(j - n - 1),
+                j => Slot::Force(j - 2 * n - 1),
+            }) {
+                let (sig, c, scale, inc) = match slot {
+                    Slot::Base => (Sig::Base, 0.0, 1.0, self.res.peak_base_shear_n),
+                    Slot::Drift(i) => (Sig::Drift(i), 0.0, 1.0, self.res.peak_drift_m[i]),
+                    Slot::Accel(i) => (Sig::Accel(i), 0.0, 1.0, self.res.peak_floor_accel_mps2[i]),
+                    Slot::Force(i) => {
+                        if !(self.stuck[i] && self.kb[i] > 0.0) {
+                            continue;
+                        }
+                        (Sig::Drift(i), self.up[i], self.kb[i], self.res.peak_damper_force_n[i] / self.kb[i])
                     }
-                    (Sig::Drift(i), self.up[i], self.kb[i], Slot::Force(i))
-                } else {
-                    break;
                 };
-                let (qa, qb) = (ctx.eval(sig, t0, &self.ph.z), ctx.eval(sig, t1, &self.z1));
-                let inc = match slot {
-                    Slot::Base => self.res.peak_base_shear_n,
-                    Slot::Drift(i) => self.res.peak_drift_m[i],
-                    Slot::Accel(i) => self.res.peak_floor_accel_mps2[i],
-                    Slot::Force(i) => self.res.peak_damper_force_n[i] / scale,
+                let (qa, qb, b4) = match sig {
+                    Sig::Drift(i) => {
+                        let (da, db) = (self.da[i], self.db[i]);
+                        ([da[0], da[1]], [db[0], db[1]], self.dbound[i][4])
+                    }
+                    _ => {
+                        let qb = ctx.eval_n::<2>(sig, t1, &self.z1);
+                        if !continuous {
+                            ([0.0; 2], qb, 0.0)
+                        } else {
+                            (ctx.eval_n::<2>(sig, t0, &self.ph.z), qb, ctx.bound(sig, 4, &self.wz))
+                        }
+                    }
                 };
                 let found = if continuous {
-                    let b4 = ctx.bound(sig, 4, &self.wz);
                     let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
                     search::max_abs(&mut pr, c, (t0, qa[0], qa[1]), (t1, qb[0], qb[1]), b4, inc, DEPTH)
                 } else {
@@ -716,14 +852,21 @@ impl<S: FrameSink> Run<'_, S> {
         let hh = t1 - t0;
         if hh > 0.0 {
             let lambda = self.lambda.unwrap_or(0.0);
-            let exact_grid = use_grid && t1 == tb;
-            if !exact_grid {
+            let on_grid = use_grid && t1 == tb;
+            if !on_grid {
                 let p = &self.patterns[self.cur];
                 self.factors.fill(&p.lam, hh, lambda);
             }
             let p = &self.patterns[self.cur];
-            let f = if exact_grid { &p.grid } else { &self.factors };
-            let (wi, wv) = step_work(p, &self.ph, f, t0, self.mtot);
+            let f = if on_grid { &p.grid } else { &self.factors };
+            let (mut wi, mut wv) = step_work(p, &self.ph, f, t0, self.mtot);
+            let delta = hh - f.h;
+            if delta != 0.0 {
+                // the work over the difference, to first order: δ times the powers at t1
+                let (pin, pvis) = self.powers_at(t1);
+                wi += delta * pin;
+                wv += delta * pvis;
+            }
             self.input += wi;
             self.viscous += wv;
         }
@@ -760,8 +903,13 @@ impl<S: FrameSink> Run<'_, S> {
             Event::SlipEnd(i) => {
                 let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
                 ctx.z_at(te, &mut self.zt);
-                let acc = ctx.eval(Sig::DriftVel(i), te, &self.zt)[1];
-                if self.dir[i] * acc > 0.0 {
+                let [_, acc, jerk, _] = ctx.eval(Sig::DriftVel(i), te, &self.zt);
+                let (a2, a3) = (self.dir[i] * acc, self.dir[i] * jerk);
+                // d̈ decides (the same in both patterns at this instant); where it is round-off of
+                // zero (the drift velocity grazes zero), the jerk does
+                let noise = ZERO * ctx.bound_at(Sig::DriftVel(i), 1, &self.zt);
+                let pushes = if a2.abs() > noise { a2 > 0.0 } else { a3 > 0.0 };
+                if pushes {
                     // the motion keeps pushing: the slip goes on
                     return Ok(());
                 }
@@ -805,7 +953,6 @@ impl<S: FrameSink> Run<'_, S> {
         self.res.final_vel_m_s = self.x_v.clone();
         self.res
     }
-
 }
 
 /// Which peak a signal feeds.
@@ -817,41 +964,48 @@ enum Slot {
     Force(usize),
 }
 
-/// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event)
-/// it must be seen to leave it first: a third-order Taylor bound (`b3` bounds |q'''|) gives an
-/// interval it cannot come back in, and the search starts after it. `b1` bounds |q'|: a slope
-/// below 1e-10 of it is round-off of a zero (the event that just happened made it zero).
+/// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event,
+/// or grazing) it must be seen to leave it first: with e = σ q − θ ≈ e' τ + e'' τ²/2 + e''' τ³/6
+/// + R, |R| ≤ B4 τ⁴/24, the sign of the first non-zero derivative says whether the event is here
+/// at once, and otherwise gives an interval it cannot come back in, after which the search
+/// starts. `bounds` are (B1, B2, B4) on |q'|, |q''|, |q⁗|: a derivative below [`ZERO`] of its
+/// bound is round-off of a zero (the event that just happened made it zero).
 fn first_crossing<P: Probe>(
     p: &mut P,
     sigma: f64,
     theta: f64,
-    (ta, qa): (f64, [f64; 3]),
-    (tb, qb): (f64, [f64; 3]),
-    b4: f64,
-    b3: f64,
-    b1: f64,
+    (ta, qa): (f64, [f64; 4]),
+    (tb, qb): (f64, [f64; 4]),
+    (b1, b2, b4): (f64, f64, f64),
 ) -> Option<f64> {
     let ea = sigma * qa[0] - theta;
     let scale = theta.abs().max(qa[0].abs()).max(qb[0].abs()).max(1e-300);
     let mut a: Knot = (ta, qa[0], qa[1]);
     if ea >= -1e-9 * scale {
-        // on the surface (an event put it there, or it grazes it): e ≈ e' τ + e'' τ²/2 + …, and
-        // e' is zero but for round-off when the event just happened
         let w = tb - ta;
-        let (mut e1, e2) = (sigma * qa[1], sigma * qa[2]);
-        let noise = 1e-10 * (b1 + e2.abs() * w + b3 * w * w) + 1e-300;
-        if e1.abs() <= noise {
+        let (mut e1, mut e2, e3) = (sigma * qa[1], sigma * qa[2], sigma * qa[3]);
+        if e1.abs() <= ZERO * b1 + 1e-300 {
             e1 = 0.0;
         }
-        if e1 > 0.0 || (e1 == 0.0 && !(e2 < 0.0)) {
-            // leaving outwards at once: the event is here
+        if e2.abs() <= ZERO * b2 + 1e-300 {
+            e2 = 0.0;
+        }
+        let leaves = if e1 != 0.0 {
+            e1 > 0.0
+        } else if e2 != 0.0 {
+            e2 > 0.0
+        } else {
+            !(e3 < 0.0)
+        };
+        if leaves {
             return Some(ta);
         }
-        // e/τ ≤ e' + e'' τ/2 + B3 τ²/6 on (0, τ], convex in τ: negative there if it is at τ
+        // Q(τ) = e' + e''τ/2 + e'''τ²/6 + B4τ³/24 ≥ e/τ: Q(0) ≤ 0 and Q has one minimum on
+        // τ > 0, so Q < 0 on (0, τ] if Q(τ) < 0
         let mut tau = w;
         let mut ok = false;
         for _ in 0..60 {
-            if e1 + 0.5 * e2 * tau + b3 * tau * tau / 6.0 < 0.0 {
+            if e1 + 0.5 * e2 * tau + e3 * tau * tau / 6.0 + b4 * tau * tau * tau / 24.0 < 0.0 {
                 ok = true;
                 break;
             }
@@ -918,7 +1072,8 @@ fn step_work(p: &Pattern, ph: &Phase, f: &StepFactors, t0: f64, mtot: f64) -> (f
             }
             let input = 2.0 * (pq * f.e02).re + 2.0 * pqb.re * h + free_in.re;
             let q2 = amp * amp * lambda * lambda / 4.0;
-            let viscous = 2.0 * (q2 * e * e * s.ucu * f.e02).re + 2.0 * q2 * s.ucub * h + 2.0 * cross.re + ff.re;
+            let viscous =
+                2.0 * (q2 * e * e * s.ucu * f.e02).re + 2.0 * q2 * s.ucub * h + 2.0 * cross.re + ff.re;
             (input, viscous)
         }
     }

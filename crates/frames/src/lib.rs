@@ -26,6 +26,7 @@ mod modes;
 pub mod newmark;
 mod pattern;
 mod result;
+pub mod rosenbrock;
 mod search;
 mod sink;
 

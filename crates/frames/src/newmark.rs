@@ -43,10 +43,17 @@ pub fn run(
     dampers.validate(building)?;
     load.validate()?;
     if !(dt_s > 0.0 && dt_s.is_finite()) {
-        return Err(solvers::SolveError::BadSetting { name: "dt_s", value: dt_s, expected: "a step > 0 s" }.into());
+        return Err(
+            solvers::SolveError::BadSetting { name: "dt_s", value: dt_s, expected: "a step > 0 s" }.into()
+        );
     }
     if !(t_end_s > 0.0 && t_end_s.is_finite()) {
-        return Err(solvers::SolveError::BadSetting { name: "t_end_s", value: t_end_s, expected: "a duration > 0 s" }.into());
+        return Err(solvers::SolveError::BadSetting {
+            name: "t_end_s",
+            value: t_end_s,
+            expected: "a duration > 0 s",
+        }
+        .into());
     }
     let n = building.storeys();
     let (kb, fs) = match dampers.kind {
@@ -122,7 +129,11 @@ pub fn run(
                 v[i] = vn[i] + hs * ((1.0 - gamma) * an[i] + gamma * a[i]);
             }
             for i in 0..n {
-                let (fi, ki, upi) = if kb[i] > 0.0 { return_map(kb[i], fs[i], drift(&u, i), up[i]) } else { (0.0, 0.0, up[i]) };
+                let (fi, ki, upi) = if kb[i] > 0.0 {
+                    return_map(kb[i], fs[i], drift(&u, i), up[i])
+                } else {
+                    (0.0, 0.0, up[i])
+                };
                 f[i] = fi;
                 kt[i] = ki;
                 trial_up[i] = upi;
@@ -174,7 +185,9 @@ pub fn run(
             }
         }
         if !converged {
-            return Err(solvers::SolveError::Diverged { t: t1, what: "Newton iterations did not converge" }.into());
+            return Err(
+                solvers::SolveError::Diverged { t: t1, what: "Newton iterations did not converge" }.into()
+            );
         }
         // final kinematics and forces at the converged u
         for i in 0..n {
@@ -241,7 +254,8 @@ pub fn run(
             strain += 0.5 * f[i] * f[i] / kb[i];
         }
     }
-    let damper: f64 = (0..n).map(|i| if kb[i] > 0.0 && fs[i].is_finite() { fs[i] * slip[i] } else { 0.0 }).sum();
+    let damper: f64 =
+        (0..n).map(|i| if kb[i] > 0.0 && fs[i].is_finite() { fs[i] * slip[i] } else { 0.0 }).sum();
     let _ = &trial_up;
     res.accumulated_slip_m = slip;
     res.energy = FrameEnergy { input, kinetic, strain, viscous, damper };

@@ -13,7 +13,6 @@ use faer::{Mat, c64};
 /// The sine parts of a pattern for a harmonic load of frequency λ: U_g solves
 /// (K_S − λ²M + iλC) U_g = M 1, so a_g = A sin λt has the particular motion Im(−A U_g e^{iλt}).
 pub(crate) struct SineParts {
-    pub lambda: f64,
     pub ug: Vec<c64>,
     /// B U_g
     pub bug: Vec<c64>,
@@ -72,7 +71,7 @@ impl StepFactors {
         for k in 0..m2 {
             for l in 0..m2 {
                 let w = (lam[k] + lam[l]) * h;
-                self.e0kl[k * m2 + l] = phi_integrals(w, self.e[k] * self.e[l]).0 * h;
+                self.e0kl[k * m2 + l] = phi1(w, self.e[k] * self.e[l]) * h;
             }
         }
         if lambda != 0.0 {
@@ -87,23 +86,48 @@ impl StepFactors {
     }
 }
 
-/// (∫₀¹ e^{xs} ds, ∫₀¹ s e^{xs} ds) given eˣ, by series where |x| < 1/2 (the closed forms cancel).
+/// (1/(j+1)!, 1/(j! (j+2))), j = 0..18: the series of [`phi_integrals`].
+const SERIES: [(f64, f64); 18] = {
+    let mut c = [(0.0, 0.0); 18];
+    let mut fact = 1.0;
+    let mut j = 0;
+    while j < 18 {
+        if j > 0 {
+            fact *= j as f64;
+        }
+        c[j] = (1.0 / (fact * (j + 1) as f64), 1.0 / (fact * (j + 2) as f64));
+        j += 1;
+    }
+    c
+};
+
+/// (∫₀¹ e^{xs} ds, ∫₀¹ s e^{xs} ds) given eˣ, by series where |x| < 1/2 (the closed forms cancel;
+/// 18 terms bring |x|¹⁸/18! below 1e-21).
 pub(crate) fn phi_integrals(x: c64, ex: c64) -> (c64, c64) {
     if x.norm_sqr() < 0.25 {
-        // Σ xʲ/(j+1)!, Σ xʲ/(j! (j+2)): 18 terms bring |x|¹⁸/18! below 1e-21
         let (mut p, mut q) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
-        let mut fact = [1.0f64; 19];
-        for j in 1..19 {
-            fact[j] = fact[j - 1] * j as f64;
-        }
         for j in (0..18).rev() {
-            p = p * x + 1.0 / fact[j + 1];
-            q = q * x + 1.0 / (fact[j] * (j + 2) as f64);
+            p = p * x + SERIES[j].0;
+            q = q * x + SERIES[j].1;
         }
         (p, q)
     } else {
         let phi = (ex - 1.0) / x;
         (phi, (ex - phi) / x)
+    }
+}
+
+/// [`phi_integrals`]' first value alone.
+#[inline]
+pub(crate) fn phi1(x: c64, ex: c64) -> c64 {
+    if x.norm_sqr() < 0.25 {
+        let mut p = c64::new(0.0, 0.0);
+        for j in (0..18).rev() {
+            p = p * x + SERIES[j].0;
+        }
+        p
+    } else {
+        (ex - 1.0) / x
     }
 }
 
@@ -213,10 +237,13 @@ impl Pattern {
         }
         if !(worst < 1e-8) {
             return Err(FrameError::LinearAlgebra {
-                what: format!("a pattern's eigenvectors are nearly dependent (|V V⁻¹ − I| = {worst:e}): a mode is critically damped"),
+                what: format!(
+                    "a pattern's eigenvectors are nearly dependent (|V V⁻¹ − I| = {worst:e}): a mode is critically damped"
+                ),
             });
         }
-        let vu: Vec<c64> = (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(i, k)]).collect();
+        let vu: Vec<c64> =
+            (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(i, k)]).collect();
         let vv: Vec<c64> =
             (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(n + i, k)]).collect();
         let vinv: Vec<c64> =
@@ -224,7 +251,8 @@ impl Pattern {
         let mut dd = vec![c64::new(0.0, 0.0); n * m2];
         for i in 0..n {
             for k in 0..m2 {
-                dd[i * m2 + k] = vu[i * m2 + k] - if i > 0 { vu[(i - 1) * m2 + k] } else { c64::new(0.0, 0.0) };
+                dd[i * m2 + k] =
+                    vu[i * m2 + k] - if i > 0 { vu[(i - 1) * m2 + k] } else { c64::new(0.0, 0.0) };
             }
         }
         let lu = ks.partial_piv_lu();
@@ -234,18 +262,19 @@ impl Pattern {
         let cg = Mat::from_fn(n, 1, |i, _| (0..n).map(|j| c[(i, j)] * g1[j]).sum::<f64>());
         let g2m = lu.solve(&cg);
         let g2: Vec<f64> = (0..n).map(|i| g2m[(i, 0)]).collect();
-        let drift = |x: &[f64]| -> Vec<f64> { (0..n).map(|i| x[i] - if i > 0 { x[i - 1] } else { 0.0 }).collect() };
+        let drift =
+            |x: &[f64]| -> Vec<f64> { (0..n).map(|i| x[i] - if i > 0 { x[i - 1] } else { 0.0 }).collect() };
         let project = |top: &[f64], bottom: &[f64]| -> Vec<c64> {
             (0..m2)
-                .map(|k| {
-                    (0..n).map(|j| vinv[k * m2 + j] * top[j] + vinv[k * m2 + n + j] * bottom[j]).sum()
-                })
+                .map(|k| (0..n).map(|j| vinv[k * m2 + j] * top[j] + vinv[k * m2 + n + j] * bottom[j]).sum())
                 .collect()
         };
         let w1 = project(&g1, &vec![0.0; n]);
         let neg_g1: Vec<f64> = g1.iter().map(|x| -x).collect();
         let w2 = project(&g2, &neg_g1);
-        let row_m = |v: &[c64]| -> Vec<c64> { (0..m2).map(|k| (0..n).map(|i| v[i * m2 + k] * mass[i]).sum()).collect() };
+        let row_m = |v: &[c64]| -> Vec<c64> {
+            (0..m2).map(|k| (0..n).map(|i| v[i * m2 + k] * mass[i]).sum()).collect()
+        };
         let r = row_m(&vu);
         let rv = row_m(&vv);
         // C V_v
@@ -275,16 +304,19 @@ impl Pattern {
                 let um = z.partial_piv_lu().solve(&rhs);
                 let ug: Vec<c64> = (0..n).map(|i| um[(i, 0)]).collect();
                 if ug.iter().any(|x| !x.re.is_finite() || !x.im.is_finite()) {
-                    return Err(la_err("the harmonic's particular solution is singular (resonance of an undamped pattern)"));
+                    return Err(la_err(
+                        "the harmonic's particular solution is singular (resonance of an undamped pattern)",
+                    ));
                 }
-                let bug = (0..n).map(|i| ug[i] - if i > 0 { ug[i - 1] } else { c64::new(0.0, 0.0) }).collect();
+                let bug =
+                    (0..n).map(|i| ug[i] - if i > 0 { ug[i - 1] } else { c64::new(0.0, 0.0) }).collect();
                 let mu = (0..n).map(|i| ug[i] * mass[i]).sum();
                 let cu_vec: Vec<c64> = (0..n).map(|i| (0..n).map(|j| ug[j] * c[(i, j)]).sum()).collect();
                 let ucu = (0..n).map(|i| ug[i] * cu_vec[i]).sum();
                 let ucub = (0..n).map(|i| (ug[i].conj() * cu_vec[i]).re).sum();
                 let cu = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i]).sum()).collect();
                 let cub = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i].conj()).sum()).collect();
-                Some(SineParts { lambda: l, ug, bug, mu, ucu, ucub, cu, cub })
+                Some(SineParts { ug, bug, mu, ucu, ucub, cu, cub })
             }
         };
         Ok(Self {

@@ -71,7 +71,8 @@ pub(crate) fn hermite_max(a: Knot, b: Knot) -> (f64, f64) {
 /// max of |H − c| over [a, b] and where.
 #[inline]
 pub(crate) fn hermite_max_abs(a: Knot, b: Knot, c: f64) -> (f64, f64) {
-    let mut best = if (a.1 - c).abs() >= (b.1 - c).abs() { (a.0, (a.1 - c).abs()) } else { (b.0, (b.1 - c).abs()) };
+    let mut best =
+        if (a.1 - c).abs() >= (b.1 - c).abs() { (a.0, (a.1 - c).abs()) } else { (b.0, (b.1 - c).abs()) };
     for t in critical_points(a, b).into_iter().flatten() {
         let v = (hermite(a, b, t).0 - c).abs();
         if v > best.1 {
@@ -157,7 +158,15 @@ pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Kn
 
 /// The first t in (a, b] where e = σ q − θ reaches 0, given e(a) < 0; `b4` bounds |q⁗| on
 /// [a, b].
-pub(crate) fn first_up<P: Probe>(p: &mut P, sigma: f64, theta: f64, a: Knot, b: Knot, b4: f64, depth: u32) -> Option<f64> {
+pub(crate) fn first_up<P: Probe>(
+    p: &mut P,
+    sigma: f64,
+    theta: f64,
+    a: Knot,
+    b: Knot,
+    b4: f64,
+    depth: u32,
+) -> Option<f64> {
     let ea: Knot = (a.0, sigma * a.1 - theta, sigma * a.2);
     let eb: Knot = (b.0, sigma * b.1 - theta, sigma * b.2);
     let w = b.0 - a.0;
@@ -192,20 +201,31 @@ pub(crate) fn first_up<P: Probe>(p: &mut P, sigma: f64, theta: f64, a: Knot, b: 
     let [qm, dqm, _] = p.at(m);
     let mid = (m, qm, dqm);
     if sigma * qm - theta >= 0.0 {
-        return first_up(p, sigma, theta, a, mid, b4, depth - 1).or_else(|| Some(root(p, sigma, theta, a, mid)));
+        return first_up(p, sigma, theta, a, mid, b4, depth - 1)
+            .or_else(|| Some(root(p, sigma, theta, a, mid)));
     }
-    first_up(p, sigma, theta, a, mid, b4, depth - 1).or_else(|| first_up(p, sigma, theta, mid, b, b4, depth - 1))
+    first_up(p, sigma, theta, a, mid, b4, depth - 1)
+        .or_else(|| first_up(p, sigma, theta, mid, b, b4, depth - 1))
 }
 
 /// The largest |q − c| over [a, b] if it exceeds `incumbent`: (t, |q − c|), to round-off.
-pub(crate) fn max_abs<P: Probe>(p: &mut P, c: f64, a: Knot, b: Knot, b4: f64, incumbent: f64, depth: u32) -> Option<(f64, f64)> {
+pub(crate) fn max_abs<P: Probe>(
+    p: &mut P,
+    c: f64,
+    a: Knot,
+    b: Knot,
+    b4: f64,
+    incumbent: f64,
+    depth: u32,
+) -> Option<(f64, f64)> {
     let w = b.0 - a.0;
     let err0 = value_error(b4, w);
     let (tm, hm) = hermite_max_abs(a, b, c);
     if hm + err0 <= incumbent {
         return None;
     }
-    let ends = if (a.1 - c).abs() >= (b.1 - c).abs() { (a.0, (a.1 - c).abs()) } else { (b.0, (b.1 - c).abs()) };
+    let ends =
+        if (a.1 - c).abs() >= (b.1 - c).abs() { (a.0, (a.1 - c).abs()) } else { (b.0, (b.1 - c).abs()) };
     let (lo, hi) = slope_range(a, b);
     let err1 = slope_error(b4, w);
     if lo - err1 > 0.0 || hi + err1 < 0.0 {

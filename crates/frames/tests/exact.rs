@@ -13,14 +13,21 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 fn three_storey() -> Building {
-    Building::with_fundamental_period(&[2.0e5, 2.0e5, 1.5e5], &[3.0, 2.5, 2.0], 0.5, 0.05, (1, 2)).expect("building")
+    Building::with_fundamental_period(&[2.0e5, 2.0e5, 1.5e5], &[3.0, 2.5, 2.0], 0.5, 0.05, (1, 2))
+        .expect("building")
 }
 
 fn ten_storey() -> Building {
     Building::with_fundamental_period(&[1.0e5; 10], &[1.0; 10], 1.2, 0.05, (1, 2)).expect("building")
 }
 
-fn run(b: &Building, d: &StoreyDampers, load: &GroundLoad<'_>, t_end: f64, opts: ExactOptions) -> FrameResult {
+fn run(
+    b: &Building,
+    d: &StoreyDampers,
+    load: &GroundLoad<'_>,
+    t_end: f64,
+    opts: ExactOptions,
+) -> FrameResult {
     exact::run(b, d, load, t_end, &opts, &mut NullFrameSink).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -237,7 +244,9 @@ fn results_do_not_depend_on_the_search_grid() {
     let h = exact::default_max_step(&b, &d, None);
     let runs: Vec<FrameResult> = [h, h / 2.0, h * 2.0, rec.dt_s]
         .iter()
-        .map(|&s| run(&b, &d, &load, 45.0, ExactOptions { max_step_s: Some(s), peak: PeakReading::Continuous }))
+        .map(|&s| {
+            run(&b, &d, &load, 45.0, ExactOptions { max_step_s: Some(s), peak: PeakReading::Continuous })
+        })
         .collect();
     let base = &runs[0];
     let mut worst = 0.0f64;
@@ -268,7 +277,8 @@ fn harmonic_ground_motion_closes_the_energy_account_on_any_grid() {
     let d = damped(&b, 0.1, SlipDistribution::Uniform);
     let load = GroundLoad::Harmonic { amp_mps2: 3.0, freq_rad_s: 2.0 * std::f64::consts::PI / 0.6 };
     let r1 = run(&b, &d, &load, 12.0, ExactOptions::default());
-    let r2 = run(&b, &d, &load, 12.0, ExactOptions { max_step_s: Some(0.013), peak: PeakReading::Continuous });
+    let r2 =
+        run(&b, &d, &load, 12.0, ExactOptions { max_step_s: Some(0.013), peak: PeakReading::Continuous });
     eprintln!("harmonic: residual {:.1e}, events {}", r1.energy.relative_residual(), r1.work.events);
     assert!(r1.work.events > 10);
     assert!(r1.energy.relative_residual().abs() < 1e-9);
@@ -278,3 +288,19 @@ fn harmonic_ground_motion_closes_the_energy_account_on_any_grid() {
     }
 }
 
+#[test]
+fn a_thirty_storey_building_runs_through_grazing_slip_ends_and_closes_its_energy() {
+    // 30 storeys: the re-projection at each pattern switch costs ~1e-10 of the drift-velocity
+    // scale, so a storey that has just stuck sees its velocity as noise of zero, and a drift
+    // velocity can graze zero (d̈ ≈ 0 at ḋ = 0): both once made the run chatter between patterns
+    let rec = common::rsn77(0.36);
+    let n = 30;
+    let b = Building::with_fundamental_period(&vec![1.0e5; n], &vec![1.0; n], 3.0, 0.05, (1, 2))
+        .expect("building");
+    let d = damped(&b, 0.05, SlipDistribution::WeightAbove);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let r = run(&b, &d, &load, 41.7, ExactOptions::default());
+    eprintln!("N = 30: residual {:.1e}, {:?}", r.energy.relative_residual(), r.work);
+    assert!(r.work.events > 100);
+    assert!(r.energy.relative_residual().abs() < 1e-9);
+}

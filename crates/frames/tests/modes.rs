@@ -92,7 +92,12 @@ fn non_uniform_modes_agree_with_sturm_bisection_and_satisfy_the_eigenproblem() {
         let scale: f64 = (0..m.len()).map(|i| (m[i] * w2 * phi[i]).abs()).fold(0.0, f64::max);
         for i in 0..m.len() {
             let kphi: f64 = (0..m.len()).map(|l| kmat[(i, l)] * phi[l]).sum();
-            assert!((kphi - w2 * m[i] * phi[i]).abs() < 1e-12 * scale, "residual mode {} floor {}", j + 1, i + 1);
+            assert!(
+                (kphi - w2 * m[i] * phi[i]).abs() < 1e-12 * scale,
+                "residual mode {} floor {}",
+                j + 1,
+                i + 1
+            );
         }
         let gm: f64 = (0..m.len()).map(|i| m[i] * phi[i] * phi[i]).sum();
         assert!((gm - 1.0).abs() < 1e-13);
@@ -135,7 +140,10 @@ fn rayleigh_damping_is_exactly_xi_at_its_two_modes() {
 fn bad_buildings_are_refused_with_the_input_named() {
     assert!(matches!(Building::new(&[], &[], 0.05, (1, 1)), Err(FrameError::NoStoreys)));
     let e = Building::new(&[1.0, 1.0], &[1.0], 0.05, (1, 2)).err();
-    assert!(matches!(e, Some(FrameError::LengthMismatch { what: "stiffness_n_per_m", got: 1, storeys: 2 })), "{e:?}");
+    assert!(
+        matches!(e, Some(FrameError::LengthMismatch { what: "stiffness_n_per_m", got: 1, storeys: 2 })),
+        "{e:?}"
+    );
     let e = Building::new(&[1.0, -1.0], &[1.0, 1.0], 0.05, (1, 2)).err();
     assert!(matches!(e, Some(FrameError::OutOfRange { name: "mass_kg", storey: Some(2), .. })), "{e:?}");
     let msg = e.map(|e| e.to_string()).unwrap_or_default();

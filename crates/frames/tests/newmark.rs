@@ -40,11 +40,12 @@ fn newmark_converges_at_order_two_to_the_exact_method() {
             let dt = rec.dt_s / f64::from(1u32 << (k + 1));
             let r = newmark::run(&b, &d, &load, t_end, dt).expect("newmark");
             // the final state is where the whole history's error shows (a peak has one instant)
-            let err = (0..3)
-                .map(|i| (r.final_disp_m[i] - reference.final_disp_m[i]).abs())
-                .fold(0.0, f64::max)
-                / reference.peak_drift_m.iter().fold(0.0f64, |a, &b| a.max(b));
-            let slip_err = (0..3).map(|i| rel(r.accumulated_slip_m[i], reference.accumulated_slip_m[i].max(1e-300))).fold(0.0, f64::max);
+            let err =
+                (0..3).map(|i| (r.final_disp_m[i] - reference.final_disp_m[i]).abs()).fold(0.0, f64::max)
+                    / reference.peak_drift_m.iter().fold(0.0f64, |a, &b| a.max(b));
+            let slip_err = (0..3)
+                .map(|i| rel(r.accumulated_slip_m[i], reference.accumulated_slip_m[i].max(1e-300)))
+                .fold(0.0, f64::max);
             eprintln!(
                 "{name} dt = {dt:.5}: final-state error {err:.2e}, peak drift {:.2e}, slip {:.2e}, energy residual {:.1e}",
                 rel(r.peak_drift_m[0], reference.peak_drift_m[0]),
@@ -71,8 +72,13 @@ fn one_storey_newmark_equals_the_sdof_newmark() {
     let mut sink = solvers::PeakSink::new(fs, 1e-9);
     let sdof = solvers::newmark::elasto_plastic(&frame, kb, fs, &g, 10.0, 0.005, &mut sink).expect("sdof");
     let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
-    let r = newmark::run(&b, &StoreyDampers::elasto_plastic(vec![kb], vec![fs]), &load, 10.0, 0.005).expect("frame");
-    eprintln!("newmark N = 1: final u {:.2e}, slip {:.2e}", rel(r.final_disp_m[0], sdof.disp), rel(r.accumulated_slip_m[0], sink.accumulated_slip));
+    let r = newmark::run(&b, &StoreyDampers::elasto_plastic(vec![kb], vec![fs]), &load, 10.0, 0.005)
+        .expect("frame");
+    eprintln!(
+        "newmark N = 1: final u {:.2e}, slip {:.2e}",
+        rel(r.final_disp_m[0], sdof.disp),
+        rel(r.accumulated_slip_m[0], sink.accumulated_slip)
+    );
     assert!(rel(r.final_disp_m[0], sdof.disp) < 1e-9);
     assert!(rel(r.accumulated_slip_m[0], sink.accumulated_slip) < 1e-9);
     assert!(rel(r.energy.input, sdof.energy.input) < 1e-9);

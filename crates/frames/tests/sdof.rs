@@ -37,7 +37,8 @@ fn one_storey_equals_the_sdof_exact_integrator_on_a_record() {
             _ => StoreyDampers::elasto_plastic(vec![gamma2 * frame.stiffness()], vec![fs]),
         };
         let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
-        let r = exact::run(&b, &dampers, &load, t_end, &ExactOptions::default(), &mut NullFrameSink).expect("frame");
+        let r = exact::run(&b, &dampers, &load, t_end, &ExactOptions::default(), &mut NullFrameSink)
+            .expect("frame");
         let e = r.energy;
         eprintln!(
             "{kind}: peak {} vs {} ({:e}); slip {} vs {}; input {} vs {}; residual {:e}; work {:?}",
@@ -72,7 +73,8 @@ fn one_storey_equals_the_sdof_exact_integrator_under_a_harmonic() {
     let (amp_g, lambda) = (2.5, 2.0 * std::f64::consts::PI / 0.55);
     // a ground acceleration A sin λt is the force −m A sin λt
     let h = Harmonic::new(-m * amp_g, lambda).expect("harmonic");
-    let spec = DamperSpec { kind: DamperKind::ElastoPlastic, gamma2: 2.0, slip_force_n: fs, alpha_s_per_m: 1.0 };
+    let spec =
+        DamperSpec { kind: DamperKind::ElastoPlastic, gamma2: 2.0, slip_force_n: fs, alpha_s_per_m: 1.0 };
     let case = Case {
         frame,
         damper: spec,
