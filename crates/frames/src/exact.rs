@@ -965,8 +965,8 @@ enum Slot {
 }
 
 /// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event,
-/// or grazing) it must be seen to leave it first: with e = σ q − θ ≈ e' τ + e'' τ²/2 + e''' τ³/6
-/// + R, |R| ≤ B4 τ⁴/24, the sign of the first non-zero derivative says whether the event is here
+/// or grazing) it must be seen to leave it first: with e = σ q − θ ≈ e' τ + e'' τ²/2 + e''' τ³/6 +
+/// R, |R| ≤ B4 τ⁴/24, the sign of the first non-zero derivative says whether the event is here
 /// at once, and otherwise gives an interval it cannot come back in, after which the search
 /// starts. `bounds` are (B1, B2, B4) on |q'|, |q''|, |q⁗|: a derivative below [`ZERO`] of its
 /// bound is round-off of a zero (the event that just happened made it zero).
