@@ -2,6 +2,7 @@
 //! inspects AT2 files. `cargo xtask` orchestrates the stages on top of `fdamp stage`.
 
 mod at2;
+mod frame;
 mod progress;
 mod provenance;
 mod simulate;
@@ -33,6 +34,8 @@ enum Command {
     Stage(stages::StageArgs),
     /// Run one simulation and print its peaks, energy residual and work counters.
     Simulate(Box<simulate::SimulateArgs>),
+    /// Run one N-storey shear building with a damper per storey.
+    Frame(Box<frame::FrameArgs>),
 }
 
 #[derive(Subcommand, Debug)]
@@ -54,6 +57,7 @@ fn main() -> ExitCode {
         Command::At2 { command: At2Command::Info { files, json } } => at2::info(&files, json),
         Command::Stage(args) => stages::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Frame(args) => frame::run(&args),
     };
     match result {
         Ok(code) => code,

@@ -344,6 +344,9 @@ struct Run<S> {
     x_a: Vec<f64>,
     x_f: Vec<f64>,
     x_p: Vec<f64>,
+    /// the particular solution (u, u̇) at an instant
+    pu: Vec<f64>,
+    pv: Vec<f64>,
     sink: S,
 }
 
@@ -446,6 +449,8 @@ pub fn run<S: FrameSink>(
         x_a: vec![0.0; n],
         x_f: vec![0.0; n],
         x_p: vec![0.0; n],
+        pu: vec![0.0; n],
+        pv: vec![0.0; n],
         sink,
     };
     r.cur = r.pattern()?;
@@ -508,11 +513,9 @@ impl<S: FrameSink> Run<S> {
     fn start_phase(&mut self, t: f64, forcing: Accel) {
         let n = self.n;
         // F0 = Bᵀ e, e_i = k_b,i u_p,i (stuck) or −s_i f_s,i (slipping)
-        let e: Vec<f64> = (0..n)
-            .map(|i| if self.stuck[i] { self.kb[i] * self.up[i] } else { -self.dir[i] * self.fs[i] })
-            .collect();
+        let e = |i: usize| if self.stuck[i] { self.kb[i] * self.up[i] } else { -self.dir[i] * self.fs[i] };
         for j in 0..n {
-            self.rhs[(j, 0)] = e[j] - if j + 1 < n { e[j + 1] } else { 0.0 };
+            self.rhs[(j, 0)] = e(j) - if j + 1 < n { e(j + 1) } else { 0.0 };
         }
         let p = &self.patterns[self.cur];
         p.lu.solve_in_place(&mut self.rhs);
@@ -525,7 +528,8 @@ impl<S: FrameSink> Run<S> {
         self.ph.forcing = forcing;
         self.ph.t0 = t;
         // y = x − x_p, z = V⁻¹ y
-        let (up, vp) = self.particular_state(t);
+        self.particular_state(t);
+        let (up, vp) = (&self.pu, &self.pv);
         let m2 = 2 * n;
         let p = &self.patterns[self.cur];
         for k in 0..m2 {
@@ -539,25 +543,25 @@ impl<S: FrameSink> Run<S> {
     }
 
     /// The particular solution (u, u̇) at t.
-    fn particular_state(&self, t: f64) -> (Vec<f64>, Vec<f64>) {
+    fn particular_state(&mut self, t: f64) {
         let n = self.n;
         let p = &self.patterns[self.cur];
         match self.ph.forcing {
             Accel::Ramp { t0, a0, slope } => {
                 let ag = a0 + slope * (t - t0);
-                (
-                    (0..n).map(|j| self.ph.s0[j] - ag * p.g1[j] + slope * p.g2[j]).collect(),
-                    (0..n).map(|j| -slope * p.g1[j]).collect(),
-                )
+                for j in 0..n {
+                    self.pu[j] = self.ph.s0[j] - ag * p.g1[j] + slope * p.g2[j];
+                    self.pv[j] = -slope * p.g1[j];
+                }
             }
             Accel::Sine { amp, lambda } => {
                 let e = c64::new(0.0, lambda * t).exp();
                 let s = p.sine.as_ref();
-                let ug = |j: usize| s.map_or(c64::new(0.0, 0.0), |s| s.ug[j]);
-                (
-                    (0..n).map(|j| self.ph.s0[j] + (-amp * ug(j) * e).im).collect(),
-                    (0..n).map(|j| (-amp * ug(j) * c64::new(0.0, lambda) * e).im).collect(),
-                )
+                for j in 0..n {
+                    let ug = s.map_or(c64::new(0.0, 0.0), |s| s.ug[j]);
+                    self.pu[j] = self.ph.s0[j] + (-amp * ug * e).im;
+                    self.pv[j] = (-amp * ug * c64::new(0.0, lambda) * e).im;
+                }
             }
         }
     }
@@ -600,9 +604,10 @@ impl<S: FrameSink> Run<S> {
     fn physical(&mut self, t: f64) {
         let n = self.n;
         let m2 = 2 * n;
+        self.particular_state(t);
         let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
         ctx.z_at(t, &mut self.zt);
-        let (up, vp) = self.particular_state(t);
+        let (up, vp) = (&self.pu, &self.pv);
         let p = &self.patterns[self.cur];
         for i in 0..n {
             let (mut u, mut v) = (0.0, 0.0);
