@@ -244,10 +244,13 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// One per-floor quantity of a history row.
+type Column = fn(&frames::FrameRow) -> &Vec<f64>;
+
 fn write_history(path: &std::path::Path, h: &FrameHistory, n: usize) -> anyhow::Result<()> {
     let mut names = vec!["t_s".to_string()];
     let mut cols: Vec<Vec<f64>> = vec![h.rows.iter().map(|r| r.t).collect()];
-    let groups: [(&str, fn(&frames::FrameRow) -> &Vec<f64>); 4] = [
+    let groups: [(&str, Column); 4] = [
         ("disp_m", |r| &r.disp),
         ("abs_accel_mps2", |r| &r.abs_accel),
         ("damper_force_n", |r| &r.damper_force),
