@@ -93,6 +93,7 @@ impl Sig {
 }
 
 /// The current linear phase: its pattern's closed form from the modal state at `t0`.
+#[derive(Clone)]
 struct Phase {
     t0: f64,
     z: Vec<c64>,
@@ -329,6 +330,9 @@ struct Run<S> {
     res: FrameResult,
     peak: PeakReading,
     work: FrameWork,
+    /// the waiting peak candidates, one per peak signal (base shear, drifts, floor accelerations,
+    /// brace forces)
+    deferred: Vec<Deferred>,
     // workspaces
     /// drifts and four derivatives at a piece's ends, and their bounds
     da: Vec<[f64; 5]>,
@@ -436,6 +440,25 @@ pub fn run<S: FrameSink>(
         },
         peak: opts.peak,
         work: FrameWork::default(),
+        deferred: (0..3 * n + 1)
+            .map(|_| Deferred {
+                waiting: false,
+                pattern: 0,
+                ph: Phase {
+                    t0: 0.0,
+                    z: vec![c64::new(0.0, 0.0); m2],
+                    forcing: first,
+                    s0: vec![0.0; n],
+                    bs0: vec![0.0; n],
+                },
+                sig: Sig::Base,
+                c: 0.0,
+                a: (0.0, 0.0, 0.0),
+                b: (0.0, 0.0, 0.0),
+                b4: 0.0,
+                upper: 0.0,
+            })
+            .collect(),
         da: vec![[0.0; 5]; n],
         db: vec![[0.0; 5]; n],
         dbound: vec![[0.0; 6]; n],
@@ -808,7 +831,11 @@ impl<S: FrameSink> Run<S> {
                     Slot::Drift(i) => (Sig::Drift(i), 0.0, 1.0, self.res.peak_drift_m[i]),
                     Slot::Accel(i) => (Sig::Accel(i), 0.0, 1.0, self.res.peak_floor_accel_mps2[i]),
                     Slot::Force(i) => {
-                        if !(self.stuck[i] && self.kb[i] > 0.0) {
+                        // a stuck brace's force stays inside ±f_s (reaching it is a yield event,
+                        // located above): once the peak is f_s there is nothing to look for
+                        if !(self.stuck[i] && self.kb[i] > 0.0)
+                            || self.res.peak_damper_force_n[i] >= self.fs[i]
+                        {
                             continue;
                         }
                         (Sig::Drift(i), self.up[i], self.kb[i], self.res.peak_damper_force_n[i] / self.kb[i])
@@ -828,9 +855,54 @@ impl<S: FrameSink> Run<S> {
                         }
                     }
                 };
+                let slot_index = match slot {
+                    Slot::Base => 0,
+                    Slot::Drift(i) => 1 + i,
+                    Slot::Accel(i) => 1 + n + i,
+                    Slot::Force(i) => 1 + 2 * n + i,
+                };
                 let found = if continuous {
-                    let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut probes };
-                    search::max_abs(&mut pr, c, (t0, qa[0], qa[1]), (t1, qb[0], qb[1]), b4, inc, DEPTH)
+                    let (ka, kb_) = ((t0, qa[0], qa[1]), (t1, qb[0], qb[1]));
+                    let (_, hm) = search::hermite_max_abs(ka, kb_, c);
+                    let upper = hm + search::value_error(b4, t1 - t0);
+                    if upper <= inc {
+                        None
+                    } else {
+                        // the ends are exact values: take them at once
+                        let (ea, eb) = ((qa[0] - c).abs(), (qb[0] - c).abs());
+                        let ends = if eb >= ea { (t1, eb) } else { (t0, ea) };
+                        let mut best = (ends.1 > inc).then_some(ends);
+                        let inc = inc.max(ends.1);
+                        let d = &mut self.deferred[slot_index];
+                        if d.waiting && d.upper <= inc {
+                            d.waiting = false;
+                        }
+                        if upper > inc {
+                            if d.waiting {
+                                // two candidates: locate the older one now
+                                let older = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
+                                let mut pr =
+                                    SigProbe { ctx: &older, sig: d.sig, z: &mut self.zt, count: &mut probes };
+                                if let Some(r) = search::max_abs(&mut pr, d.c, d.a, d.b, d.b4, inc, DEPTH) {
+                                    best = Some(r);
+                                }
+                            }
+                            let inc2 = best.map_or(inc, |r| r.1.max(inc));
+                            if upper > inc2 {
+                                d.waiting = true;
+                                d.pattern = self.cur;
+                                d.ph.t0 = self.ph.t0;
+                                d.ph.z.copy_from_slice(&self.ph.z);
+                                d.ph.forcing = self.ph.forcing;
+                                d.ph.s0.copy_from_slice(&self.ph.s0);
+                                d.ph.bs0.copy_from_slice(&self.ph.bs0);
+                                (d.sig, d.c, d.a, d.b, d.b4, d.upper) = (sig, c, ka, kb_, b4, upper);
+                            } else {
+                                d.waiting = false;
+                            }
+                        }
+                        best
+                    }
                 } else {
                     ((qb[0] - c).abs() > inc).then_some((t1, (qb[0] - c).abs()))
                 };
@@ -931,7 +1003,54 @@ impl<S: FrameSink> Run<S> {
         Ok(())
     }
 
+    /// Locate the candidates still waiting (they may beat the peaks found).
+    fn resolve_deferred(&mut self) {
+        let n = self.n;
+        let mut probes = 0;
+        for j in 0..self.deferred.len() {
+            let d = &self.deferred[j];
+            if !d.waiting {
+                continue;
+            }
+            let (inc, scale) = match j {
+                0 => (self.res.peak_base_shear_n, 1.0),
+                j if j <= n => (self.res.peak_drift_m[j - 1], 1.0),
+                j if j <= 2 * n => (self.res.peak_floor_accel_mps2[j - n - 1], 1.0),
+                j => (
+                    self.res.peak_damper_force_n[j - 2 * n - 1] / self.kb[j - 2 * n - 1],
+                    self.kb[j - 2 * n - 1],
+                ),
+            };
+            if d.upper <= inc {
+                continue;
+            }
+            let ctx = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
+            let mut pr = SigProbe { ctx: &ctx, sig: d.sig, z: &mut self.zt, count: &mut probes };
+            if let Some((t, v)) = search::max_abs(&mut pr, d.c, d.a, d.b, d.b4, inc, DEPTH) {
+                match j {
+                    0 => (self.res.peak_base_shear_n, self.res.peak_base_shear_time_s) = (v, t),
+                    j if j <= n => (self.res.peak_drift_m[j - 1], self.res.peak_drift_time_s[j - 1]) = (v, t),
+                    j if j <= 2 * n => {
+                        (
+                            self.res.peak_floor_accel_mps2[j - n - 1],
+                            self.res.peak_floor_accel_time_s[j - n - 1],
+                        ) = (v, t)
+                    }
+                    j => {
+                        let i = j - 2 * n - 1;
+                        self.res.peak_damper_force_n[i] = (v * scale).min(self.fs[i]);
+                    }
+                }
+            }
+        }
+        for d in &mut self.deferred {
+            d.waiting = false;
+        }
+        self.work.probes += probes;
+    }
+
     fn finish(mut self) -> FrameResult {
+        self.resolve_deferred();
         let t = self.t;
         self.physical(t);
         let n = self.n;
@@ -958,6 +1077,23 @@ impl<S: FrameSink> Run<S> {
         self.res.final_vel_m_s = self.x_v.clone();
         self.res
     }
+}
+
+/// A step whose maximum of one peak signal may beat the peak so far but has not been located:
+/// it is located only if it still can at the end of the run, or when a later candidate of the
+/// same signal arrives while it still can (so at most one waits per signal). While a response
+/// grows, each step's end value beats the last step's bound, and the candidates are dropped
+/// without the splits that locating them costs.
+struct Deferred {
+    waiting: bool,
+    pattern: usize,
+    ph: Phase,
+    sig: Sig,
+    c: f64,
+    a: Knot,
+    b: Knot,
+    b4: f64,
+    upper: f64,
 }
 
 /// Which peak a signal feeds.

@@ -208,6 +208,11 @@ pub(crate) fn first_up<P: Probe>(
         .or_else(|| first_up(p, sigma, theta, mid, b, b4, depth - 1))
 }
 
+/// The relative accuracy of a located maximum: H's maximum is within this of q's once the
+/// interpolation error is (the peaks are then good to ~1e-13, far inside what the tests and the
+/// tables need; 1e-15 cost two more splits per new peak).
+const PEAK_TOL: f64 = 1e-13;
+
 /// The largest |q − c| over [a, b] if it exceeds `incumbent`: (t, |q − c|), to round-off.
 pub(crate) fn max_abs<P: Probe>(
     p: &mut P,
@@ -232,7 +237,7 @@ pub(crate) fn max_abs<P: Probe>(
         return (ends.1 > incumbent).then_some(ends);
     }
     let scale = hm.max(incumbent);
-    if err0 <= 1e-15 * scale || depth == 0 || w <= 1e-15 * b.0.abs() {
+    if err0 <= PEAK_TOL * scale || depth == 0 || w <= 1e-15 * b.0.abs() {
         // H is within round-off of q here: its maximum is q's
         return (hm > incumbent).then_some((tm, hm));
     }
