@@ -727,7 +727,7 @@ impl<S: FrameSink> Run<S> {
         {
             let p = &self.patterns[self.cur];
             for k in 0..m2 {
-                let mut w = self.ph.z[k].norm();
+                let mut w = self.ph.z[k].norm_sqr().sqrt();
                 for j in 0..8 {
                     self.wz[j][k] = w;
                     w *= p.lam_abs[k];
@@ -1174,13 +1174,15 @@ fn step_work(p: &Pattern, ph: &Phase, f: &StepFactors, t0: f64, mtot: f64) -> (f
     let z = &ph.z;
     let h = f.h;
     // the free motion's viscous work, Σ_kl G_kl z_k z_l ∫ e^{(λ_k + λ_l)τ}
+    // G and the integrals are symmetric in (k, l): the diagonal once, the rest twice
     let mut ff = c64::new(0.0, 0.0);
     for k in 0..m2 {
+        let base = k * m2;
         let mut row = c64::new(0.0, 0.0);
-        for l in 0..m2 {
-            row += p.gmat[k * m2 + l] * z[l] * f.e0kl[k * m2 + l];
+        for l in k + 1..m2 {
+            row += p.gmat[base + l] * z[l] * f.e0kl[base + l];
         }
-        ff += z[k] * row;
+        ff += z[k] * (row * 2.0 + p.gmat[base + k] * z[k] * f.e0kl[base + k]);
     }
     let _ = mtot;
     match ph.forcing {

@@ -112,6 +112,8 @@ pub fn run(
     let mut rhs = Mat::<f64>::zeros(n, 1);
     let mut kt = vec![0.0; n];
     let mut trial_up = up.clone();
+    // which storeys are elastic in the tangent: the key of its LU (no allocation per iteration)
+    let mut key = vec![false; n];
     for s in 1..=steps {
         let t1 = (s as f64 * h).min(t_end_s);
         let hs = t1 - t;
@@ -149,24 +151,30 @@ pub fn run(
                 norm = norm.max(r[i].abs());
                 scale = scale.max((m[i] * ag1).abs()).max(tmp2[i].abs()).max((m[i] * a[i]).abs());
             }
-            let key: Vec<bool> = kt.iter().map(|&k| k > 0.0).collect();
-            let lu = match lus.get(&key) {
-                Some(lu) => lu,
-                None => {
-                    let keff = Mat::from_fn(n, n, |i, j| {
-                        let mut x = kmat[(i, j)] + c1 * cmat[(i, j)];
-                        if i == j {
-                            x += c0 * m[i] + kt[i] + if i + 1 < n { kt[i + 1] } else { 0.0 };
-                        } else if j == i + 1 {
-                            x -= kt[j];
-                        } else if i == j + 1 {
-                            x -= kt[i];
-                        }
-                        x
-                    });
-                    work.pattern_factorisations += 1;
-                    lus.entry(key).or_insert(keff.partial_piv_lu())
-                }
+            for (k, &t) in key.iter_mut().zip(&kt) {
+                *k = t > 0.0;
+            }
+            if !lus.contains_key(key.as_slice()) {
+                // (the last, shorter step of a run reuses the full step's matrix: Newton then
+                // converges linearly to the same answer)
+                let keff = Mat::from_fn(n, n, |i, j| {
+                    let mut x = kmat[(i, j)] + c1 * cmat[(i, j)];
+                    if i == j {
+                        x += c0 * m[i] + kt[i] + if i + 1 < n { kt[i + 1] } else { 0.0 };
+                    } else if j == i + 1 {
+                        x -= kt[j];
+                    } else if i == j + 1 {
+                        x -= kt[i];
+                    }
+                    x
+                });
+                work.pattern_factorisations += 1;
+                lus.insert(key.clone(), keff.partial_piv_lu());
+            }
+            let Some(lu) = lus.get(key.as_slice()) else {
+                return Err(FrameError::LinearAlgebra {
+                    what: "newmark: a tangent's LU went missing".into(),
+                });
             };
             for i in 0..n {
                 rhs[(i, 0)] = -r[i];

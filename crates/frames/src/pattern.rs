@@ -34,7 +34,7 @@ pub(crate) struct StepFactors {
     /// ∫₀ʰ e^{λ_k τ} dτ and ∫₀ʰ τ e^{λ_k τ} dτ
     pub e0: Vec<c64>,
     pub e1: Vec<c64>,
-    /// ∫₀ʰ e^{(λ_k + λ_l) τ} dτ, row-major 2N × 2N
+    /// ∫₀ʰ e^{(λ_k + λ_l) τ} dτ, row-major 2N × 2N, upper triangle (l ≥ k) only
     pub e0kl: Vec<c64>,
     /// ∫₀ʰ e^{(λ_k ± iλ) τ} dτ and ∫₀ʰ e^{2iλτ} dτ (harmonic loads)
     pub e0p: Vec<c64>,
@@ -68,8 +68,9 @@ impl StepFactors {
             self.e0[k] = i0 * h;
             self.e1[k] = i1 * h * h;
         }
+        // symmetric in (k, l): the upper triangle only (`exact::step_work` reads that)
         for k in 0..m2 {
-            for l in 0..m2 {
+            for l in k..m2 {
                 let w = (lam[k] + lam[l]) * h;
                 self.e0kl[k * m2 + l] = phi1(w, self.e[k] * self.e[l]) * h;
             }
