@@ -225,15 +225,12 @@ impl Pattern {
         let vmat = Mat::from_fn(m2, m2, |i, j| u[(i, j)]);
         let vinv_m = vmat.partial_piv_lu().inverse();
         // a defective or nearly defective A (a critically damped mode) has no usable V⁻¹
+        let prod = &vmat * &vinv_m;
         let mut worst = 0.0f64;
         for i in 0..m2 {
             for j in 0..m2 {
-                let mut acc = c64::new(0.0, 0.0);
-                for k in 0..m2 {
-                    acc += vmat[(i, k)] * vinv_m[(k, j)];
-                }
                 let target = if i == j { 1.0 } else { 0.0 };
-                worst = worst.max((acc - target).norm());
+                worst = worst.max((prod[(i, j)] - target).norm());
             }
         }
         if !(worst < 1e-8) {
@@ -286,12 +283,11 @@ impl Pattern {
             }
         }
         let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
-        let mut gmat = vec![c64::new(0.0, 0.0); m2 * m2];
-        for k in 0..m2 {
-            for l in 0..m2 {
-                gmat[k * m2 + l] = (0..n).map(|i| vv[i * m2 + k] * cvv[i * m2 + l]).sum();
-            }
-        }
+        // G = V_vᵀ (C V_v), by faer's matrix product
+        let vv_m = Mat::from_fn(n, m2, |i, k| vv[i * m2 + k]);
+        let cvv_m = Mat::from_fn(n, m2, |i, k| cvv[i * m2 + k]);
+        let g_m = vv_m.transpose() * &cvv_m;
+        let gmat: Vec<c64> = (0..m2 * m2).map(|x| g_m[(x / m2, x % m2)]).collect();
         let mg1 = (0..n).map(|i| mass[i] * g1[i]).sum();
         let g1cg1 = (0..n).map(|i| g1[i] * cg[(i, 0)]).sum();
         let sine = match lambda {

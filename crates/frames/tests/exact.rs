@@ -265,6 +265,12 @@ fn results_do_not_depend_on_the_search_grid() {
     assert!(worst < 1e-10, "{worst:e}");
     // the continuous peaks are the true maxima: never below the sample-instant reading
     let samples = run(&b, &d, &load, 45.0, samples_on(rec.dt_s));
+    let ratio = |c: &[f64], s: &[f64]| c.iter().zip(s).map(|(c, s)| c / s).fold(0.0f64, f64::max);
+    eprintln!(
+        "continuous over sample-instant peaks: drift up to {:.4}, floor acceleration up to {:.4}",
+        ratio(&base.peak_drift_m, &samples.peak_drift_m),
+        ratio(&base.peak_floor_accel_mps2, &samples.peak_floor_accel_mps2)
+    );
     for i in 0..b.storeys() {
         assert!(base.peak_drift_m[i] >= samples.peak_drift_m[i]);
         assert!(base.peak_floor_accel_mps2[i] >= samples.peak_floor_accel_mps2[i]);
