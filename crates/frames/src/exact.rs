@@ -18,6 +18,13 @@
 //! modal motion (each is a sum of τʲ e^{wτ} terms); the sliders dissipate Σ f_s,i × slip_i; the
 //! kinetic and strain energies are read at the end. The residual of the account therefore checks
 //! the motion, and is round-off.
+//!
+//! Files: this one is the driver (the grid, the event searches and the switch between patterns,
+//! the peaks and their waiting candidates, the energy account); `exact/signals.rs` evaluates a
+//! phase's closed form and bounds its derivatives; `exact/work.rs` integrates a step's work.
+//! Where the time goes (30 storeys, RSN77): evaluating the signals at the pieces' ends about a
+//! quarter, the patterns' eigendecompositions a sixth, the probes of the searches (each an
+//! exponential per mode) an eighth.
 
 use crate::building::Building;
 use crate::dampers::StoreyDampers;
@@ -26,6 +33,11 @@ use crate::load::{Accel, GroundLoad};
 use crate::pattern::{Pattern, StepFactors};
 use crate::result::{FrameEnergy, FrameResult, FrameWork};
 use crate::search::{self, Knot, Probe};
+use signals::{Ctx, Phase, Sig, SigProbe};
+use work::step_work;
+
+mod signals;
+mod work;
 use crate::sink::{FrameSink, FrameState};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
@@ -65,220 +77,6 @@ pub fn default_max_step(building: &Building, dampers: &StoreyDampers, forcing_ra
     match forcing_rad_s {
         None => t_min / 4.0,
         Some(l) => t_min.min(2.0 * std::f64::consts::PI / l) / 10.0,
-    }
-}
-
-/// The signals the searches examine.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Sig {
-    /// d_i
-    Drift(usize),
-    /// ḋ_i
-    DriftVel(usize),
-    /// ü_i + a_g
-    Accel(usize),
-    /// −Σ m_i (ü_i + a_g)
-    Base,
-}
-
-impl Sig {
-    /// The power of λ in the free part.
-    fn power(self) -> i32 {
-        match self {
-            Sig::Drift(_) => 0,
-            Sig::DriftVel(_) => 1,
-            Sig::Accel(_) | Sig::Base => 2,
-        }
-    }
-}
-
-/// The current linear phase: its pattern's closed form from the modal state at `t0`.
-#[derive(Clone)]
-struct Phase {
-    t0: f64,
-    z: Vec<c64>,
-    forcing: Accel,
-    /// K_S⁻¹ F0 and B K_S⁻¹ F0
-    s0: Vec<f64>,
-    bs0: Vec<f64>,
-}
-
-/// A pattern's closed form, evaluated.
-struct Ctx<'a> {
-    p: &'a Pattern,
-    ph: &'a Phase,
-    mtot: f64,
-}
-
-impl Ctx<'_> {
-    /// z(t) into `out`.
-    #[inline]
-    fn z_at(&self, t: f64, out: &mut [c64]) {
-        let tau = t - self.ph.t0;
-        for k in 0..out.len() {
-            out[k] = (self.p.lam[k] * tau).exp() * self.ph.z[k];
-        }
-    }
-
-    /// (q, q', q'', q‴) of `sig` at t, given z(t).
-    #[inline]
-    fn eval(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; 4] {
-        self.eval_n::<4>(sig, t, z)
-    }
-
-    /// The first `NV` (≤ 5) of q, q', q'', … of `sig` at t, given z(t).
-    #[inline]
-    fn eval_n<const NV: usize>(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; NV] {
-        let p = self.p;
-        let m2 = p.m2();
-        let (row, scale): (&[c64], f64) = match sig {
-            Sig::Drift(i) | Sig::DriftVel(i) => (&p.dd[i * m2..(i + 1) * m2], 1.0),
-            Sig::Accel(i) => (&p.vu[i * m2..(i + 1) * m2], 1.0),
-            Sig::Base => (&p.r[..], -1.0),
-        };
-        let pw = sig.power();
-        let mut out = [0.0; NV];
-        for k in 0..m2 {
-            let l = p.lam[k];
-            let mut w = row[k] * z[k];
-            for _ in 0..pw {
-                w *= l;
-            }
-            out[0] += w.re;
-            for o in out.iter_mut().skip(1) {
-                w *= l;
-                *o += w.re;
-            }
-        }
-        let part = self.particular(sig, t);
-        std::array::from_fn(|j| out[j] * scale + part[j])
-    }
-
-    /// The particular solution's part of `sig` and its first four derivatives at t.
-    #[inline]
-    fn particular(&self, sig: Sig, t: f64) -> [f64; 5] {
-        let p = self.p;
-        match self.ph.forcing {
-            Accel::Ramp { t0, a0, slope } => {
-                let ag = a0 + slope * (t - t0);
-                match sig {
-                    Sig::Drift(i) => {
-                        [self.ph.bs0[i] - ag * p.bg1[i] + slope * p.bg2[i], -slope * p.bg1[i], 0.0, 0.0, 0.0]
-                    }
-                    Sig::DriftVel(i) => [-slope * p.bg1[i], 0.0, 0.0, 0.0, 0.0],
-                    Sig::Accel(_) => [ag, slope, 0.0, 0.0, 0.0],
-                    Sig::Base => [-self.mtot * ag, -self.mtot * slope, 0.0, 0.0, 0.0],
-                }
-            }
-            Accel::Sine { amp, lambda } => {
-                let (coef, offset, shift) = self.sine_coef(sig, amp, lambda);
-                let e = c64::new(0.0, lambda * t).exp();
-                let il = c64::new(0.0, lambda);
-                let mut w = coef * e;
-                for _ in 0..shift {
-                    w *= il;
-                }
-                let q0 = w.im;
-                w *= il;
-                let q1 = w.im;
-                w *= il;
-                let q2 = w.im;
-                w *= il;
-                let q3 = w.im;
-                w *= il;
-                [offset + q0, q1, q2, q3, w.im]
-            }
-        }
-    }
-
-    /// A sine's particular part of `sig` as Im(coef (iλ)^shift e^{iλt}) + offset.
-    #[inline]
-    fn sine_coef(&self, sig: Sig, amp: f64, lambda: f64) -> (c64, f64, u32) {
-        let Some(s) = &self.p.sine else { return (c64::new(0.0, 0.0), 0.0, 0) };
-        let l2 = lambda * lambda;
-        match sig {
-            Sig::Drift(i) => (-amp * s.bug[i], self.ph.bs0[i], 0),
-            Sig::DriftVel(i) => (-amp * s.bug[i], 0.0, 1),
-            Sig::Accel(i) => (amp * (1.0 + l2 * s.ug[i]), 0.0, 0),
-            Sig::Base => (-amp * (self.mtot + l2 * s.mu), 0.0, 0),
-        }
-    }
-
-    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on (as [`Ctx::bound`], in one pass).
-    #[inline]
-    fn drift_bounds(&self, i: usize, wz: &[Vec<f64>]) -> [f64; 6] {
-        let p = self.p;
-        let m2 = p.m2();
-        let row = &p.dd_abs[i * m2..(i + 1) * m2];
-        let mut out = [0.0; 6];
-        for k in 0..m2 {
-            for (j, o) in out.iter_mut().enumerate() {
-                *o += row[k] * wz[j][k];
-            }
-        }
-        if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
-            let c = (amp * s.bug[i]).norm();
-            for (j, o) in out.iter_mut().enumerate() {
-                *o += c * lambda.powi(j as i32);
-            }
-        }
-        out.map(|b| b * (1.0 + 1e-12))
-    }
-
-    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the modal state `z` on (one-off: it computes the
-    /// powers of |λ| itself).
-    fn bound_at(&self, sig: Sig, order: usize, z: &[c64]) -> f64 {
-        let p = self.p;
-        let m2 = p.m2();
-        let j = sig.power() as usize + order;
-        let row: &[f64] = match sig {
-            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
-            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
-            Sig::Base => &p.r_abs[..],
-        };
-        (0..m2).map(|k| row[k] * z[k].norm() * p.lam_abs[k].powi(j as i32)).sum()
-    }
-
-    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the phase's start on, given |λ_k|^j |z_k(t0)| in
-    /// `wz[j]` (the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
-    #[inline]
-    fn bound(&self, sig: Sig, order: usize, wz: &[Vec<f64>]) -> f64 {
-        let p = self.p;
-        let m2 = p.m2();
-        let j = sig.power() as usize + order;
-        let row: &[f64] = match sig {
-            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
-            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
-            Sig::Base => &p.r_abs[..],
-        };
-        let free: f64 = row.iter().zip(&wz[j]).map(|(a, b)| a * b).sum();
-        let part = match self.ph.forcing {
-            Accel::Ramp { .. } => 0.0,
-            Accel::Sine { amp, lambda } => {
-                let (coef, _, shift) = self.sine_coef(sig, amp, lambda);
-                coef.norm() * lambda.powi(shift as i32 + order as i32)
-            }
-        };
-        // a relative margin for the rounding of the sums
-        (free + part) * (1.0 + 1e-12)
-    }
-}
-
-/// A probe of one signal along the phase.
-struct SigProbe<'a, 'b> {
-    ctx: &'a Ctx<'b>,
-    sig: Sig,
-    z: &'a mut [c64],
-    count: &'a mut u64,
-}
-
-impl Probe for SigProbe<'_, '_> {
-    #[inline]
-    fn at(&mut self, t: f64) -> [f64; 3] {
-        *self.count += 1;
-        self.ctx.z_at(t, self.z);
-        let [q, dq, ddq, _] = self.ctx.eval(self.sig, t, self.z);
-        [q, dq, ddq]
     }
 }
 
@@ -1166,58 +964,4 @@ fn first_crossing<P: Probe>(
         }
     }
     search::first_up(p, sigma, theta, a, (tb, qb[0], qb[1]), b4, DEPTH)
-}
-
-/// The input and viscous work of the step of `f.h` from `t0` along the phase (z at t0).
-fn step_work(p: &Pattern, ph: &Phase, f: &StepFactors, t0: f64, mtot: f64) -> (f64, f64) {
-    let m2 = p.m2();
-    let z = &ph.z;
-    let h = f.h;
-    // the free motion's viscous work, Σ_kl G_kl z_k z_l ∫ e^{(λ_k + λ_l)τ}
-    // G and the integrals are symmetric in (k, l): the diagonal once, the rest twice
-    let mut ff = c64::new(0.0, 0.0);
-    for k in 0..m2 {
-        let base = k * m2;
-        let mut row = c64::new(0.0, 0.0);
-        for l in k + 1..m2 {
-            row += p.gmat[base + l] * z[l] * f.e0kl[base + l];
-        }
-        ff += z[k] * (row * 2.0 + p.gmat[base + k] * z[k] * f.e0kl[base + k]);
-    }
-    let _ = mtot;
-    match ph.forcing {
-        Accel::Ramp { t0: ts, a0, slope } => {
-            let ag0 = a0 + slope * (t0 - ts);
-            let mut free_in = c64::new(0.0, 0.0);
-            let mut cross = c64::new(0.0, 0.0);
-            for k in 0..m2 {
-                free_in += p.rv[k] * z[k] * (f.e0[k] * ag0 + f.e1[k] * slope);
-                cross += p.cg1[k] * z[k] * f.e0[k];
-            }
-            let input = slope * p.mg1 * (ag0 * h + 0.5 * slope * h * h) - free_in.re;
-            let viscous = h * slope * slope * p.g1cg1 - 2.0 * slope * cross.re + ff.re;
-            (input, viscous)
-        }
-        Accel::Sine { amp, lambda } => {
-            let Some(s) = &p.sine else { return (0.0, ff.re) };
-            let e = c64::new(0.0, lambda * t0).exp();
-            let i2 = c64::new(0.0, 2.0);
-            let pi = -amp * e / i2;
-            let a2l = amp * amp * lambda;
-            let pq = a2l * e * e * s.mu / c64::new(0.0, 4.0);
-            let pqb = a2l * s.mu.conj() / c64::new(0.0, 4.0);
-            let mut free_in = c64::new(0.0, 0.0);
-            let mut cross = c64::new(0.0, 0.0);
-            let (qe, qeb) = (-amp * lambda * e / 2.0, -amp * lambda * e.conj() / 2.0);
-            for k in 0..m2 {
-                free_in += p.rv[k] * z[k] * (pi * f.e0p[k] + pi.conj() * f.e0m[k]);
-                cross += z[k] * (qe * s.cu[k] * f.e0p[k] + qeb * s.cub[k] * f.e0m[k]);
-            }
-            let input = 2.0 * (pq * f.e02).re + 2.0 * pqb.re * h + free_in.re;
-            let q2 = amp * amp * lambda * lambda / 4.0;
-            let viscous =
-                2.0 * (q2 * e * e * s.ucu * f.e02).re + 2.0 * q2 * s.ucub * h + 2.0 * cross.re + ff.re;
-            (input, viscous)
-        }
-    }
 }

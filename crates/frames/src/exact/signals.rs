@@ -1,0 +1,224 @@
+//! The closed form of a phase, evaluated: the signals the exact integrator's searches examine
+//! (storey drifts and drift velocities, absolute floor accelerations, base shear) and their
+//! derivatives at any instant from the modal state, the particular solution's part of each, and
+//! bounds on their derivatives from the modal amplitudes (the free motion decays, so a bound
+//! at a phase's start holds for the rest of it).
+
+use crate::load::Accel;
+use crate::pattern::Pattern;
+use crate::search::Probe;
+use faer::c64;
+
+/// The signals the searches examine.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Sig {
+    /// d_i
+    Drift(usize),
+    /// ḋ_i
+    DriftVel(usize),
+    /// ü_i + a_g
+    Accel(usize),
+    /// −Σ m_i (ü_i + a_g)
+    Base,
+}
+
+impl Sig {
+    /// The power of λ in the free part.
+    pub(super) fn power(self) -> i32 {
+        match self {
+            Sig::Drift(_) => 0,
+            Sig::DriftVel(_) => 1,
+            Sig::Accel(_) | Sig::Base => 2,
+        }
+    }
+}
+
+/// The current linear phase: its pattern's closed form from the modal state at `t0`.
+#[derive(Clone)]
+pub(super) struct Phase {
+    pub(super) t0: f64,
+    pub(super) z: Vec<c64>,
+    pub(super) forcing: Accel,
+    /// K_S⁻¹ F0 and B K_S⁻¹ F0
+    pub(super) s0: Vec<f64>,
+    pub(super) bs0: Vec<f64>,
+}
+
+/// A pattern's closed form, evaluated.
+pub(super) struct Ctx<'a> {
+    pub(super) p: &'a Pattern,
+    pub(super) ph: &'a Phase,
+    pub(super) mtot: f64,
+}
+
+impl Ctx<'_> {
+    /// z(t) into `out`.
+    #[inline]
+    pub(super) fn z_at(&self, t: f64, out: &mut [c64]) {
+        let tau = t - self.ph.t0;
+        for k in 0..out.len() {
+            out[k] = (self.p.lam[k] * tau).exp() * self.ph.z[k];
+        }
+    }
+
+    /// (q, q', q'', q‴) of `sig` at t, given z(t).
+    #[inline]
+    pub(super) fn eval(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; 4] {
+        self.eval_n::<4>(sig, t, z)
+    }
+
+    /// The first `NV` (≤ 5) of q, q', q'', … of `sig` at t, given z(t).
+    #[inline]
+    pub(super) fn eval_n<const NV: usize>(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; NV] {
+        let p = self.p;
+        let m2 = p.m2();
+        let (row, scale): (&[c64], f64) = match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => (&p.dd[i * m2..(i + 1) * m2], 1.0),
+            Sig::Accel(i) => (&p.vu[i * m2..(i + 1) * m2], 1.0),
+            Sig::Base => (&p.r[..], -1.0),
+        };
+        let pw = sig.power();
+        let mut out = [0.0; NV];
+        for k in 0..m2 {
+            let l = p.lam[k];
+            let mut w = row[k] * z[k];
+            for _ in 0..pw {
+                w *= l;
+            }
+            out[0] += w.re;
+            for o in out.iter_mut().skip(1) {
+                w *= l;
+                *o += w.re;
+            }
+        }
+        let part = self.particular(sig, t);
+        std::array::from_fn(|j| out[j] * scale + part[j])
+    }
+
+    /// The particular solution's part of `sig` and its first four derivatives at t.
+    #[inline]
+    pub(super) fn particular(&self, sig: Sig, t: f64) -> [f64; 5] {
+        let p = self.p;
+        match self.ph.forcing {
+            Accel::Ramp { t0, a0, slope } => {
+                let ag = a0 + slope * (t - t0);
+                match sig {
+                    Sig::Drift(i) => {
+                        [self.ph.bs0[i] - ag * p.bg1[i] + slope * p.bg2[i], -slope * p.bg1[i], 0.0, 0.0, 0.0]
+                    }
+                    Sig::DriftVel(i) => [-slope * p.bg1[i], 0.0, 0.0, 0.0, 0.0],
+                    Sig::Accel(_) => [ag, slope, 0.0, 0.0, 0.0],
+                    Sig::Base => [-self.mtot * ag, -self.mtot * slope, 0.0, 0.0, 0.0],
+                }
+            }
+            Accel::Sine { amp, lambda } => {
+                let (coef, offset, shift) = self.sine_coef(sig, amp, lambda);
+                let e = c64::new(0.0, lambda * t).exp();
+                let il = c64::new(0.0, lambda);
+                let mut w = coef * e;
+                for _ in 0..shift {
+                    w *= il;
+                }
+                let q0 = w.im;
+                w *= il;
+                let q1 = w.im;
+                w *= il;
+                let q2 = w.im;
+                w *= il;
+                let q3 = w.im;
+                w *= il;
+                [offset + q0, q1, q2, q3, w.im]
+            }
+        }
+    }
+
+    /// A sine's particular part of `sig` as Im(coef (iλ)^shift e^{iλt}) + offset.
+    #[inline]
+    pub(super) fn sine_coef(&self, sig: Sig, amp: f64, lambda: f64) -> (c64, f64, u32) {
+        let Some(s) = &self.p.sine else { return (c64::new(0.0, 0.0), 0.0, 0) };
+        let l2 = lambda * lambda;
+        match sig {
+            Sig::Drift(i) => (-amp * s.bug[i], self.ph.bs0[i], 0),
+            Sig::DriftVel(i) => (-amp * s.bug[i], 0.0, 1),
+            Sig::Accel(i) => (amp * (1.0 + l2 * s.ug[i]), 0.0, 0),
+            Sig::Base => (-amp * (self.mtot + l2 * s.mu), 0.0, 0),
+        }
+    }
+
+    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on (as [`Ctx::bound`], in one pass).
+    #[inline]
+    pub(super) fn drift_bounds(&self, i: usize, wz: &[Vec<f64>]) -> [f64; 6] {
+        let p = self.p;
+        let m2 = p.m2();
+        let row = &p.dd_abs[i * m2..(i + 1) * m2];
+        let mut out = [0.0; 6];
+        for k in 0..m2 {
+            for (j, o) in out.iter_mut().enumerate() {
+                *o += row[k] * wz[j][k];
+            }
+        }
+        if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
+            let c = (amp * s.bug[i]).norm();
+            for (j, o) in out.iter_mut().enumerate() {
+                *o += c * lambda.powi(j as i32);
+            }
+        }
+        out.map(|b| b * (1.0 + 1e-12))
+    }
+
+    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the modal state `z` on (one-off: it computes the
+    /// powers of |λ| itself).
+    pub(super) fn bound_at(&self, sig: Sig, order: usize, z: &[c64]) -> f64 {
+        let p = self.p;
+        let m2 = p.m2();
+        let j = sig.power() as usize + order;
+        let row: &[f64] = match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
+            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
+            Sig::Base => &p.r_abs[..],
+        };
+        (0..m2).map(|k| row[k] * z[k].norm() * p.lam_abs[k].powi(j as i32)).sum()
+    }
+
+    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the phase's start on, given |λ_k|^j |z_k(t0)| in
+    /// `wz[j]` (the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
+    #[inline]
+    pub(super) fn bound(&self, sig: Sig, order: usize, wz: &[Vec<f64>]) -> f64 {
+        let p = self.p;
+        let m2 = p.m2();
+        let j = sig.power() as usize + order;
+        let row: &[f64] = match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
+            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
+            Sig::Base => &p.r_abs[..],
+        };
+        let free: f64 = row.iter().zip(&wz[j]).map(|(a, b)| a * b).sum();
+        let part = match self.ph.forcing {
+            Accel::Ramp { .. } => 0.0,
+            Accel::Sine { amp, lambda } => {
+                let (coef, _, shift) = self.sine_coef(sig, amp, lambda);
+                coef.norm() * lambda.powi(shift as i32 + order as i32)
+            }
+        };
+        // a relative margin for the rounding of the sums
+        (free + part) * (1.0 + 1e-12)
+    }
+}
+
+/// A probe of one signal along the phase.
+pub(super) struct SigProbe<'a, 'b> {
+    pub(super) ctx: &'a Ctx<'b>,
+    pub(super) sig: Sig,
+    pub(super) z: &'a mut [c64],
+    pub(super) count: &'a mut u64,
+}
+
+impl Probe for SigProbe<'_, '_> {
+    #[inline]
+    fn at(&mut self, t: f64) -> [f64; 3] {
+        *self.count += 1;
+        self.ctx.z_at(t, self.z);
+        let [q, dq, ddq, _] = self.ctx.eval(self.sig, t, self.z);
+        [q, dq, ddq]
+    }
+}
