@@ -281,16 +281,15 @@ mod tests {
 
     #[test]
     fn finds_the_largest_value_between_the_ends() {
-        let mut p = Fn3(|t: f64| [(3.0 * t).sin() * (-t).exp(), 0.0, 0.0], 0);
         let f = |t: f64| (3.0 * t).sin() * (-t).exp();
         let df = |t: f64| (-t).exp() * (3.0 * (3.0 * t).cos() - (3.0 * t).sin());
         let mut p2 = Fn3(move |t: f64| [f(t), df(t), 0.0], 0);
-        let _ = &mut p;
         let k = |t: f64| (t, f(t), df(t));
-        // true maximum at tan(3t) = 3
+        // true maximum at tan(3t) = 3; |f⁗| ≤ |−1 + 3i|⁴ = 100
         let t_star = 3f64.atan() / 3.0;
-        let (t, v) = max_abs(&mut p2, 0.0, k(0.0), k(1.0), 81.0 * 1.0 + 200.0, 0.0, 60).expect("max");
-        assert!((v - f(t_star)).abs() < 1e-15, "{v} vs {}", f(t_star));
+        let (t, v) = max_abs(&mut p2, 0.0, k(0.0), k(1.0), 100.0, 0.0, 60).expect("max");
+        assert!((v - f(t_star)).abs() <= PEAK_TOL * v, "{v} vs {}", f(t_star));
+        assert!(p2.1 < 40, "{} probes", p2.1);
         assert!((t - t_star).abs() < 1e-6, "{t}");
         assert!(max_abs(&mut p2, 0.0, k(0.0), k(1.0), 300.0, 0.7, 60).is_none());
     }
