@@ -36,13 +36,15 @@ pub struct FrameWork {
     pub steps: u64,
     /// Located events (yield, slip end / stick).
     pub events: u64,
-    /// Stick/slip patterns whose system was factorised (eigendecomposition and LU: once per
-    /// pattern, then reused from a cache).
+    /// Matrix factorisations: exact, the stick/slip patterns whose system was decomposed
+    /// (eigendecomposition and LU, once per pattern, then reused from a cache); Newmark, the
+    /// effective stiffnesses factorised (once per tangent); RODAS4, the LUs of its iteration
+    /// matrix (one per attempted step).
     pub pattern_factorisations: u64,
-    /// Closed-form evaluations at instants other than a step's end (event location, interior
-    /// extrema, samples).
+    /// Exact: closed-form evaluations at instants other than a piece's ends (event location,
+    /// interior extrema, samples). Zero for the others.
     pub probes: u64,
-    /// Newton iterations (Newmark) or linear solves.
+    /// Newmark: Newton iterations; RODAS4: right-hand-side evaluations. Zero for exact.
     pub iterations: u64,
 }
 
