@@ -2,6 +2,7 @@
 //! inspects AT2 files. `cargo xtask` orchestrates the stages on top of `fdamp stage`.
 
 mod at2;
+mod frame;
 mod progress;
 mod provenance;
 mod simulate;
@@ -35,6 +36,8 @@ enum Command {
     Merge(stages::MergeArgs),
     /// Run one simulation and print its peaks, energy residual and work counters.
     Simulate(Box<simulate::SimulateArgs>),
+    /// Run one N-storey shear building with a damper per storey.
+    Frame(Box<frame::FrameArgs>),
 }
 
 #[derive(Subcommand, Debug)]
@@ -72,6 +75,7 @@ fn main() -> ExitCode {
         Command::Stage(args) => stages::run(&args),
         Command::Merge(args) => stages::merge(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Frame(args) => frame::run(&args),
     };
     match result {
         Ok(code) => code,

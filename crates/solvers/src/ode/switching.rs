@@ -2,14 +2,14 @@
 //! and BDF, for the regularised sliders: stiff only while slipping.
 
 use super::control::{AdaptiveConfig, Controller, initial_step};
-use super::dopri5::dopri5_attempt;
+use super::dopri5::{DenseStep, dopri5_attempt};
 use super::energy::EnergySum;
 use super::rosenbrock::{RODAS4, Rodas4, iteration_matrix, linearise, rosenbrock_combine, rosenbrock_stage};
-use super::{OdeRun, finish_step, observe, offer_jump};
+use super::{OdeRun, finish_step, observe, offer_jump, report_energy};
 use crate::sink::Sink;
 use crate::{SolveError, Work};
-use models::Load;
-use models::ode::OdeModel;
+use models::ode::{OdeModel, Powers};
+use models::{Load, Observation};
 
 /// Spectral radius of `J`, estimated by power iteration on `B = D⁻¹ J D` (D: the running
 /// scales of the state, which balance the units; eigenvalues do not change under the
@@ -46,6 +46,109 @@ fn spectral_radius<const N: usize>(jac: &[[f64; N]; N], scale: &[f64; N]) -> f64
     (n6 / n2).sqrt().sqrt().sqrt()
 }
 
+/// Which method the next attempt uses, and how many RODAS4 steps in a row DOPRI5 would have
+/// been stable at.
+#[derive(Clone, Copy, Debug, Default)]
+struct Mode {
+    stiff: bool,
+    calm: u32,
+}
+
+impl Mode {
+    /// Hairer's h·|λ| above which a DOPRI5 step is limited by stability.
+    const TO_STIFF: f64 = 3.25;
+    /// h·ρ(J) below which DOPRI5 would be stable at the step RODAS4 proposes ...
+    const TO_NONSTIFF: f64 = 1.5;
+    /// ... on this many consecutive steps.
+    const CALM_STEPS: u32 = 3;
+
+    /// After a DOPRI5 attempt (accepted or not): limited by stability, the next is RODAS4.
+    #[inline(always)]
+    fn after_dopri5_attempt(&mut self, h_lambda: f64) {
+        if h_lambda > Self::TO_STIFF {
+            *self = Mode { stiff: true, calm: 0 };
+        }
+    }
+
+    /// After an accepted RODAS4 step, with h·ρ(J) for the step it proposes next.
+    #[inline(always)]
+    fn after_rodas4_step(&mut self, h_rho: f64) {
+        self.calm = if h_rho < Self::TO_NONSTIFF { self.calm + 1 } else { 0 };
+        if self.calm >= Self::CALM_STEPS {
+            *self = Mode { stiff: false, calm: 0 };
+        }
+    }
+}
+
+/// An attempted step of either method: the end state and its derivative, what an accepted step
+/// books (`end`: powers, observation and force at t1; `None` if rejected), the error norm, and
+/// the Dormand–Prince dense output where an accepted step has samples to give.
+struct Tried<const N: usize> {
+    y1: [f64; N],
+    fy1: [f64; N],
+    end: Option<(Powers, Observation, f64)>,
+    en: f64,
+    dense: Option<DenseStep<N>>,
+}
+
+/// A RODAS4 attempt with the Jacobian and ∂F/∂t at the step's start (`None`: the iteration
+/// matrix is singular).
+#[inline(always)]
+fn rodas4_attempt<const N: usize, M: OdeModel<N>, L: Load>(
+    model: &M,
+    load: &L,
+    (t, y, fy0): (f64, &[f64; N], &[f64; N]),
+    (hh, t1): (f64, f64),
+    (jac, dfdt): (&[[f64; N]; N], &[f64; N]),
+    ctl: &Controller<N>,
+    work: &mut Work,
+) -> Option<Tried<N>> {
+    work.lu_decompositions += 1;
+    let lu = iteration_matrix(jac, hh, RODAS4.gamma)?;
+    let (mut k, mut fs) = ([[0.0; N]; 6], *fy0);
+    for st in 0..6 {
+        rosenbrock_stage::<N, 6, Rodas4, M, L>(
+            st,
+            (model, load),
+            (t, y, t1, hh),
+            &lu,
+            dfdt,
+            &mut fs,
+            &mut k,
+            work,
+        );
+    }
+    let (y1, err) = rosenbrock_combine::<N, 6, Rodas4>(y, &k);
+    let en = if y1.iter().all(|x| x.is_finite()) { ctl.norm(y, &y1, &err) } else { f64::INFINITY };
+    if en > 1.0 {
+        return Some(Tried { y1, fy1: *fy0, end: None, en, dense: None });
+    }
+    work.rhs_evals += 1;
+    let p1 = load.force(t1);
+    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
+    Some(Tried { y1, fy1, end: Some((pw1, ob1, p1)), en, dense: None })
+}
+
+/// A Dormand–Prince attempt (the dense output only if accepted with a sample before `t1`,
+/// `next_sample`), and Hairer's stiffness estimate h·|λ| from its stages.
+#[inline(always)]
+fn dopri5_try<const N: usize, M: OdeModel<N>, L: Load>(
+    model: &M,
+    load: &L,
+    (t, y, fy0): (f64, &[f64; N], &[f64; N]),
+    (hh, t1): (f64, f64),
+    ctl: &Controller<N>,
+    next_sample: f64,
+    work: &mut Work,
+) -> (Tried<N>, f64) {
+    let a = dopri5_attempt(model, load, (t, y, fy0), hh, t1);
+    work.rhs_evals += 6;
+    let en = if a.y1.iter().all(|x| x.is_finite()) { ctl.norm(y, &a.y1, &a.err) } else { f64::INFINITY };
+    let dense = (en <= 1.0 && next_sample <= t1).then(|| a.dense(t, hh, y, fy0));
+    let end = (en <= 1.0).then_some((a.end.0, a.end.1, a.p1));
+    (Tried { y1: a.y1, fy1: a.k7, end, en, dense }, a.h_lambda(hh))
+}
+
 /// Adaptive with automatic stiffness switching, as LSODA does between Adams and BDF:
 /// Dormand–Prince 5(4) steps while the problem is not stiff, RODAS4 steps while it is.
 ///
@@ -67,19 +170,16 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
     cfg: AdaptiveConfig,
     sink: &mut S,
 ) -> Result<OdeRun<N>, SolveError> {
-    const TO_STIFF: f64 = 3.25;
-    const TO_NONSTIFF: f64 = 1.5;
-    const CALM_STEPS: u32 = 3;
     cfg.validate()?;
     let mut ctl_dp = Controller::new(model, cfg, 5.0);
     let mut ctl_ro = Controller::new(model, cfg, RODAS4.error_order);
-    let mut stiff = false;
-    let mut calm = 0;
+    let mut mode = Mode::default();
     let mut y = model.at_rest();
     let mut t = 0.0;
     let mut work = Work::default();
     let mut e = EnergySum::default();
     sink.record(&observe(model, t, &y, &e));
+    report_energy(model, sink, t, &y, &e);
     let mut p0 = load.force(t);
     let mut fy0 = model.rhs(&y, p0);
     work.rhs_evals += 1;
@@ -89,7 +189,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
         }
         let stop = load.next_breakpoint(t).min(t_end);
-        let jac_dfdt = if stiff {
+        let jac_dfdt = if mode.stiff {
             work.jacobian_evals += 1;
             Some(linearise(model, load, t, &y, p0))
         } else {
@@ -97,68 +197,32 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
         };
         // retry loop (with this Jacobian when stiff)
         loop {
-            let ctl = if stiff { &mut ctl_ro } else { &mut ctl_dp };
+            let ctl = if mode.stiff { &mut ctl_ro } else { &mut ctl_dp };
             let (hh, lands) = ctl.clip(t, h, stop);
             if hh <= 1e-14 * t.abs().max(1.0) {
                 return Err(SolveError::StepUnderflow { t, h: hh });
             }
             let t1 = if lands { stop } else { t + hh };
-            let mut dense = None;
-            let (y1, fy1, end, en) = if let Some((jac, dfdt)) = &jac_dfdt {
-                work.lu_decompositions += 1;
-                let Some(lu) = iteration_matrix(jac, hh, RODAS4.gamma) else {
+            let Tried { y1, fy1, end, en, dense } = if let Some((jac, dfdt)) = &jac_dfdt {
+                let Some(tried) =
+                    rodas4_attempt(model, load, (t, &y, &fy0), (hh, t1), (jac, dfdt), ctl, &mut work)
+                else {
                     work.rejected += 1;
                     h *= 0.5;
                     continue;
                 };
-                let (mut k, mut fs) = ([[0.0; N]; 6], fy0);
-                for st in 0..6 {
-                    rosenbrock_stage::<N, 6, Rodas4, M, L>(
-                        st,
-                        (model, load),
-                        (t, &y, t1, hh),
-                        &lu,
-                        dfdt,
-                        &mut fs,
-                        &mut k,
-                        &mut work,
-                    );
-                }
-                let (y1, err) = rosenbrock_combine::<N, 6, Rodas4>(&y, &k);
-                let en =
-                    if y1.iter().all(|x| x.is_finite()) { ctl.norm(&y, &y1, &err) } else { f64::INFINITY };
-                let (fy1, end) = if en <= 1.0 {
-                    work.rhs_evals += 1;
-                    let p1 = load.force(t1);
-                    let (fy1, pw1, ob1) = model.at_step_end(t1, &y1, p1);
-                    (fy1, Some((pw1, ob1, p1)))
-                } else {
-                    (fy0, None)
-                };
-                (y1, fy1, end, en)
+                tried
             } else {
-                let a = dopri5_attempt(model, load, (t, &y, &fy0), hh, t1);
-                work.rhs_evals += 6;
-                let en = if a.y1.iter().all(|x| x.is_finite()) {
-                    ctl.norm(&y, &a.y1, &a.err)
-                } else {
-                    f64::INFINITY
-                };
-                if en <= 1.0 && sink.next_sample() <= t1 {
-                    dense = Some(a.dense(t, hh, &y, &fy0));
-                }
-                if a.h_lambda(hh) > TO_STIFF {
-                    // limited by stability: the next attempt is a Rosenbrock one
-                    stiff = true;
-                    calm = 0;
-                }
-                (a.y1, a.k7, Some((a.end.0, a.end.1, a.p1)), en)
+                let (tried, h_lambda) =
+                    dopri5_try(model, load, (t, &y, &fy0), (hh, t1), ctl, sink.next_sample(), &mut work);
+                mode.after_dopri5_attempt(h_lambda);
+                tried
             };
             h = ctl.propose(hh, en);
             if !h.is_finite() {
                 return Err(SolveError::Diverged { t, what: "step size" });
             }
-            if let (true, Some((pw1, ob1, p1))) = (en <= 1.0, end) {
+            if let Some((pw1, ob1, p1)) = end {
                 finish_step(
                     model,
                     load,
@@ -173,13 +237,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
                 ctl_ro.accept(&y1);
                 work.steps += 1;
                 if let Some((jac, _)) = &jac_dfdt {
-                    // would DOPRI5 be stable at the step RODAS4 wants next?
-                    let rho = spectral_radius(jac, &ctl_ro.reference);
-                    calm = if h * rho < TO_NONSTIFF { calm + 1 } else { 0 };
-                    if calm >= CALM_STEPS {
-                        stiff = false;
-                        calm = 0;
-                    }
+                    mode.after_rodas4_step(h * spectral_radius(jac, &ctl_ro.reference));
                 }
                 (t, y, p0, fy0) = (t1, y1, p1, fy1);
                 offer_jump(model, sink, t, &mut y, p0, &mut fy0, &mut e, &mut work);
@@ -189,7 +247,7 @@ pub fn auto_switching<const N: usize, M: OdeModel<N>, L: Load, S: Sink>(
             if work.steps + work.rejected >= cfg.max_steps {
                 return Err(SolveError::TooManySteps { t, steps: work.steps, limit: cfg.max_steps });
             }
-            if stiff && jac_dfdt.is_none() {
+            if mode.stiff && jac_dfdt.is_none() {
                 // switched on a rejected DOPRI5 attempt: linearise before the retry
                 break;
             }
