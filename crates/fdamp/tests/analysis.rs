@@ -82,7 +82,13 @@ fn check_optimum(dir: &Path) {
     let (floor, star) = (opt.bools("at_search_floor").expect("col"), opt.f64s("tau_star").expect("col"));
     for i in (0..opt.rows()).filter(|&i| method[i] == "continuous") {
         let lowest_interval = 1000f64.powf(1.0 / 31.0) * 1e-3 * star[i];
-        assert_eq!(floor[i], t[i] <= lowest_interval * (1.0 + 1e-12), "row {i}: τ_opt {} τ* {}", t[i], star[i]);
+        assert_eq!(
+            floor[i],
+            t[i] <= lowest_interval * (1.0 + 1e-12),
+            "row {i}: τ_opt {} τ* {}",
+            t[i],
+            star[i]
+        );
         if floor[i] {
             assert!(onorm[i] > 0.9, "row {i}: at the floor yet {} of the bare frame", onorm[i]);
         }
