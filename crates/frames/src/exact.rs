@@ -24,7 +24,9 @@
 //! phase's closed form and bounds its derivatives; `exact/work.rs` integrates a step's work.
 //! Where the time goes (30 storeys, RSN77): evaluating the signals at the pieces' ends about a
 //! quarter, the patterns' eigendecompositions a sixth, the probes of the searches (each an
-//! exponential per mode) an eighth.
+//! exponential per mode) an eighth. Why about 970 lines: `Run::piece` (the search of one piece
+//! for events and peaks, about 250 lines) and `run` (160) are still one function each; they want
+//! the cut the SDOF drivers got (issue #15 notes it as open).
 
 use crate::building::Building;
 use crate::dampers::StoreyDampers;

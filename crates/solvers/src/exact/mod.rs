@@ -36,7 +36,10 @@
 //! ([`Sink::slip_started`]).
 //!
 //! The driver (its state, the step and the run) is here; locating events and switching phase
-//! is in [`events`]; the root finders are in `roots.rs`, the closed forms in `phase.rs`.
+//! is in [`events`]; the root finders are in `roots.rs`, the closed forms in `phase.rs`. The
+//! driver stays one file (about 590 lines): its state (phase, trajectory, caches, sums) is what
+//! every method reads and advances, and the step reads as one state machine against the table
+//! above.
 
 pub use crate::phase::Forcing;
 use crate::phase::{Oscillator, Trajectory, Trig, WorkCoeffs};

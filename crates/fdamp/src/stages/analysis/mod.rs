@@ -6,7 +6,9 @@
 //! damper_assembly), and where the damper assembly agrees with the elasto-plastic model
 //! (`model_agreement.parquet` and its summary by Π_α decade), and every quantitative claim of
 //! the paper with what the grid measures and a verdict (`claims.parquet`, `claims.rs`).
-//! Missing values are nulls (a bound the grid does not have), never NaN.
+//! Missing values are nulls (a bound the grid does not have), never NaN. One writer per table
+//! here (each a read of the upstream tables and a table out, 50–100 lines), the claims in
+//! `claims/`: about 560 lines, kept together because the writers share the stage's inputs.
 
 mod claims;
 
