@@ -41,6 +41,16 @@ periods_s = [0.2, 1.0]
 gamma2 = [0.5]
 tau = [0.04, 3.0]
 
+[frames]
+tau = [0.05]
+slip_distribution = ["uniform"]
+
+[[frames.buildings]]
+name = "two"
+mass_kg = [1.0, 1.0]
+stiffness_profile = [1.0, 1.0]
+fundamental_period_s = 0.5
+
 [report]
 fig05_gamma2 = 1.0
 fig06_gamma2 = [0.5, 1.0]
@@ -218,13 +228,14 @@ fn the_study_runs_and_reruns_only_what_changed() {
         matches!(&pending[4].1, Pending::Dirty(Dirty::ParamsChanged(_))),
         "analysis reads [spectra]: {shown:?}"
     );
-    assert_eq!(pending[5].1, Pending::WaitsOn(vec![Stage::Spectra, Stage::Analysis]), "report: {shown:?}");
-    assert!(shown[5].contains("waits on spectra"), "{shown:?}");
+    assert_eq!(pending[5].1, Pending::Fresh, "frames reads neither [spectra] nor spectra: {shown:?}");
+    assert_eq!(pending[6].1, Pending::WaitsOn(vec![Stage::Spectra, Stage::Analysis]), "report: {shown:?}");
+    assert!(shown[6].contains("waits on spectra"), "{shown:?}");
     assert_eq!(reproduce(&s), vec![Stage::Spectra, Stage::Analysis, Stage::Report], "a [spectra] value");
     write_record(&s.base.join("gm/B.AT2"), 3, 0.2);
     assert_eq!(
         reproduce(&s),
-        vec![Stage::Motions, Stage::Spectra, Stage::Analysis, Stage::Report],
+        vec![Stage::Motions, Stage::Spectra, Stage::Analysis, Stage::Frames, Stage::Report],
         "an input record"
     );
     std::fs::remove_file(s.results.join("validation/histories.parquet")).expect("rm");

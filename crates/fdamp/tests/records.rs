@@ -91,6 +91,9 @@ fn figures_draw_the_first_records_and_the_tables_hold_all() {
                [validation]\nt_end_s = 5.0\n\
                [frequency_response]\nbeta = [1.0]\ngamma2 = [1.0]\ntau = [0.1]\n\
                [spectra]\nperiods_s = [0.3, 1.0]\ngamma2 = [1.0]\ntau = [0.1]\n\
+               [frames]\ntau = [0.05]\nslip_distribution = [\"uniform\"]\n\
+               [[frames.buildings]]\nname = \"two\"\nmass_kg = [1.0, 1.0]\nstiffness_profile = [1.0, 1.0]\n\
+               fundamental_period_s = 0.5\n\
                [report]\nfig06_gamma2 = [1.0]\nfig06_tau = [0.1]\nspectra_gamma2 = [1.0]\nfigure_records = 3\n";
     std::fs::write(t.path().join("study.toml"), cfg).expect("write config");
     for stage in Stage::ALL {

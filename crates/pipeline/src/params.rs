@@ -22,6 +22,7 @@ pub fn stage_params(plan: &Plan, stage: Stage) -> Json {
         Stage::Spectra => json!({ "physics": physics, "spectra": value(&plan.spectra) }),
         Stage::Analysis => json!({ "physics": physics, "frequency_response": value(&plan.frequency_response),
                                    "spectra": value(&plan.spectra) }),
+        Stage::Frames => json!({ "physics": physics, "frames": value(&plan.frames) }),
         Stage::Report => json!({ "report": value(&plan.report) }),
     }
 }
@@ -36,8 +37,8 @@ mod tests {
     use super::*;
     use crate::load_plan;
     use study::{
-        DamperKind, FrequencyPlan, Integrator, MotionsPlan, PeakReading, Physics, RecordSelection,
-        ReportPlan, SpectraPlan, SteadyPlan, ValidationPlan,
+        DamperKind, FrameBuildingPlan, FramesPlan, FrequencyPlan, Integrator, MotionsPlan, PeakReading,
+        Physics, RecordSelection, ReportPlan, SpectraPlan, SteadyPlan, ValidationPlan,
     };
 
     fn defaults() -> Plan {
@@ -83,6 +84,17 @@ mod tests {
             steady;
         let SpectraPlan { periods_s: _, gamma2: _, tau: _, models: _, max_step_fraction: _, peak: _ } =
             p.spectra;
+        let FramesPlan {
+            buildings,
+            xi: _,
+            rayleigh_modes: _,
+            models: _,
+            gamma2: _,
+            tau: _,
+            slip_distribution: _,
+        } = p.frames;
+        let FrameBuildingPlan { name: _, mass_kg: _, stiffness_profile: _, fundamental_period_s: _ } =
+            buildings[0].clone();
         let ReportPlan {
             fig05_gamma2: _,
             fig06_gamma2: _,
@@ -143,6 +155,27 @@ mod tests {
             ("spectra.models", Box::new(move |p| p.spectra.models[1].1 = exact)),
             ("spectra.max_step_fraction", Box::new(|p| p.spectra.max_step_fraction *= 2.0)),
             ("spectra.peak", Box::new(|p| p.spectra.peak = PeakReading::Samples)),
+            ("frames.buildings.name", Box::new(|p| p.frames.buildings[0].name.push('x'))),
+            ("frames.buildings.mass_kg", Box::new(|p| p.frames.buildings[0].mass_kg[0] *= 2.0)),
+            (
+                "frames.buildings.stiffness_profile",
+                Box::new(|p| p.frames.buildings[0].stiffness_profile[0] *= 2.0),
+            ),
+            (
+                "frames.buildings.fundamental_period_s",
+                Box::new(|p| p.frames.buildings[0].fundamental_period_s *= 2.0),
+            ),
+            ("frames.xi", Box::new(|p| p.frames.xi *= 2.0)),
+            ("frames.rayleigh_modes", Box::new(|p| p.frames.rayleigh_modes.1 += 1)),
+            ("frames.models", Box::new(|p| p.frames.models.push(DamperKind::DamperAssembly))),
+            ("frames.gamma2", Box::new(|p| p.frames.gamma2[0] *= 2.0)),
+            ("frames.tau", Box::new(|p| p.frames.tau[0] *= 2.0)),
+            (
+                "frames.slip_distribution",
+                Box::new(|p| {
+                    p.frames.slip_distribution.pop();
+                }),
+            ),
             ("report.fig05_gamma2", Box::new(|p| p.report.fig05_gamma2 *= 2.0)),
             ("report.fig06_gamma2", Box::new(|p| p.report.fig06_gamma2[0] *= 2.0)),
             ("report.fig06_tau", Box::new(|p| p.report.fig06_tau[0] *= 2.0)),

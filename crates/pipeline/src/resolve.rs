@@ -4,14 +4,14 @@
 
 use crate::grid::expand;
 use crate::schema::{
-    ConfigError, RawConfig, RawFrequencyResponse, RawIntegrator, RawMotions, RawPhysics, RawReport,
-    RawSpectra, RawValidation,
+    ConfigError, RawConfig, RawFrames, RawFrequencyResponse, RawIntegrator, RawMotions, RawPhysics,
+    RawReport, RawSpectra, RawValidation,
 };
 use std::collections::BTreeMap;
 use std::path::Path;
 use study::{
-    DamperKind, FrequencyPlan, Integrator, ModelChoice, MotionsPlan, PeakReading, Physics, Plan,
-    RecordSelection, ReportPlan, SpectraPlan, SteadyPlan, ValidationPlan,
+    DamperKind, FrameBuildingPlan, FramesPlan, FrequencyPlan, Integrator, ModelChoice, MotionsPlan,
+    PeakReading, Physics, Plan, RecordSelection, ReportPlan, SpectraPlan, SteadyPlan, ValidationPlan,
 };
 
 /// Read and resolve a config file (following `base`).
@@ -104,6 +104,7 @@ impl RawConfig {
             validation: self.validation.resolve(&c)?,
             frequency_response: self.frequency_response.resolve(&c)?,
             spectra: self.spectra.resolve(&c)?,
+            frames: self.frames.resolve(&c)?,
             report: self.report.resolve(&c)?,
         })
     }
@@ -284,6 +285,96 @@ impl RawSpectra {
     }
 }
 
+impl RawFrames {
+    fn resolve(&self, c: &Check<'_>) -> Result<FramesPlan, ConfigError> {
+        if self.buildings.is_empty() {
+            return Err(
+                c.bad("frames.buildings", "no buildings: give at least one [[frames.buildings]]".into())
+            );
+        }
+        let mut buildings = Vec::with_capacity(self.buildings.len());
+        for (i, b) in self.buildings.iter().enumerate() {
+            let key = |k: &str| format!("frames.buildings[{i}].{k}");
+            if b.name.is_empty() || buildings.iter().any(|o: &FrameBuildingPlan| o.name == b.name) {
+                return Err(c.bad(&key("name"), format!("\"{}\" must be non-empty and unique", b.name)));
+            }
+            if b.mass_kg.is_empty() {
+                return Err(c.bad(&key("mass_kg"), "no floors: give one mass per floor".into()));
+            }
+            if b.stiffness_profile.len() != b.mass_kg.len() {
+                return Err(c.bad(
+                    &key("stiffness_profile"),
+                    format!(
+                        "{} entries for {} floors (one per storey)",
+                        b.stiffness_profile.len(),
+                        b.mass_kg.len()
+                    ),
+                ));
+            }
+            for (k, list) in [("mass_kg", &b.mass_kg), ("stiffness_profile", &b.stiffness_profile)] {
+                for &v in list {
+                    c.positive(&key(k), v)?;
+                }
+            }
+            buildings.push(FrameBuildingPlan {
+                name: b.name.clone(),
+                mass_kg: b.mass_kg.clone(),
+                stiffness_profile: b.stiffness_profile.clone(),
+                fundamental_period_s: c.positive(&key("fundamental_period_s"), b.fundamental_period_s)?,
+            });
+        }
+        if !(self.xi > 0.0 && self.xi < 1.0) {
+            return Err(c.bad("frames.xi", format!("{} must be in (0, 1)", self.xi)));
+        }
+        let rayleigh_modes = match self.rayleigh_modes[..] {
+            [p, q] if p >= 1 && q >= 1 => (p, q),
+            _ => {
+                return Err(c.bad(
+                    "frames.rayleigh_modes",
+                    format!("{:?}: expected two mode numbers >= 1 such as [1, 2]", self.rayleigh_modes),
+                ));
+            }
+        };
+        if self.models.is_empty() {
+            return Err(c.bad("frames.models", "no models: name at least one".into()));
+        }
+        let mut models = Vec::with_capacity(self.models.len());
+        for (i, n) in self.models.iter().enumerate() {
+            let kind: DamperKind = n.parse().map_err(|e| c.bad(&format!("frames.models[{i}]"), e))?;
+            if !matches!(kind, DamperKind::ElastoPlastic | DamperKind::DamperAssembly) {
+                return Err(c.bad(
+                    &format!("frames.models[{i}]"),
+                    format!(
+                        "\"{n}\": expected elasto_plastic or damper_assembly (the bare frame, elastic, is \
+                         always run as the reference)"
+                    ),
+                ));
+            }
+            models.push(kind);
+        }
+        if self.slip_distribution.is_empty() {
+            return Err(c.bad("frames.slip_distribution", "empty: name weight_above and/or uniform".into()));
+        }
+        for (i, d) in self.slip_distribution.iter().enumerate() {
+            if !matches!(d.as_str(), "weight_above" | "uniform") {
+                return Err(c.bad(
+                    &format!("frames.slip_distribution[{i}]"),
+                    format!("\"{d}\": expected weight_above or uniform"),
+                ));
+            }
+        }
+        Ok(FramesPlan {
+            buildings,
+            xi: self.xi,
+            rayleigh_modes,
+            models,
+            gamma2: c.grid("frames.gamma2", &self.gamma2)?,
+            tau: c.grid("frames.tau", &self.tau)?,
+            slip_distribution: self.slip_distribution.clone(),
+        })
+    }
+}
+
 impl RawReport {
     fn resolve(&self, c: &Check<'_>) -> Result<ReportPlan, ConfigError> {
         Ok(ReportPlan {
@@ -344,6 +435,26 @@ mod tests {
             .expect_err("log from 0")
             .to_string();
         assert!(e.contains("frequency_response.beta") && e.contains("min > 0"), "{e}");
+    }
+
+    #[test]
+    fn frames_defaults_and_errors() {
+        let p = resolve("").expect("valid");
+        let names: Vec<&str> = p.frames.buildings.iter().map(|b| b.name.as_str()).collect();
+        assert_eq!(names, ["3-storey", "10-storey"]);
+        assert_eq!(p.frames.buildings[1].mass_kg.len(), 10);
+        assert_eq!(p.frames.models, [DamperKind::ElastoPlastic]);
+        let e = resolve(
+            "[[frames.buildings]]\nname = \"a\"\nmass_kg = [1, 1]\nstiffness_profile = [1]\n\
+                         fundamental_period_s = 0.5\n",
+        )
+        .expect_err("lengths")
+        .to_string();
+        assert!(e.contains("frames.buildings[0].stiffness_profile"), "{e}");
+        let e = resolve("[frames]\nmodels = [\"elastic\"]\n").expect_err("elastic").to_string();
+        assert!(e.contains("frames.models[0]") && e.contains("reference"), "{e}");
+        let e = resolve("[frames]\nslip_distribution = [\"top\"]\n").expect_err("dist").to_string();
+        assert!(e.contains("frames.slip_distribution[0]"), "{e}");
     }
 
     #[test]

@@ -258,6 +258,60 @@ impl Default for RawSpectra {
     }
 }
 
+/// One `[[frames.buildings]]`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RawFrameBuilding {
+    /// Name in the tables.
+    pub name: String,
+    /// Floor masses, kg, lowest first.
+    pub mass_kg: Vec<f64>,
+    /// Relative storey stiffnesses, as many as masses.
+    pub stiffness_profile: Vec<f64>,
+    /// Bare fundamental period, s (the profile is scaled to it).
+    pub fundamental_period_s: f64,
+}
+
+/// `[frames]`: shear buildings with a damper in every storey.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct RawFrames {
+    /// The buildings.
+    pub buildings: Vec<RawFrameBuilding>,
+    /// Rayleigh damping ratio.
+    pub xi: f64,
+    /// The two Rayleigh modes, 1-based.
+    pub rayleigh_modes: Vec<usize>,
+    /// Damper models (elasto_plastic, damper_assembly).
+    pub models: Vec<String>,
+    /// γ² grid.
+    pub gamma2: toml::Value,
+    /// τ grid.
+    pub tau: toml::Value,
+    /// Slip distributions: `weight_above`, `uniform`.
+    pub slip_distribution: Vec<String>,
+}
+
+impl Default for RawFrames {
+    fn default() -> Self {
+        let uniform = |name: &str, n: usize, t1: f64| RawFrameBuilding {
+            name: name.into(),
+            mass_kg: vec![1.0; n],
+            stiffness_profile: vec![1.0; n],
+            fundamental_period_s: t1,
+        };
+        Self {
+            buildings: vec![uniform("3-storey", 3, 0.5), uniform("10-storey", 10, 1.2)],
+            xi: 0.05,
+            rayleigh_modes: vec![1, 2],
+            models: vec!["elasto_plastic".into()],
+            gamma2: list(&[1.0]),
+            tau: list(&[0.02, 0.05, 0.1]),
+            slip_distribution: vec!["weight_above".into(), "uniform".into()],
+        }
+    }
+}
+
 /// `[report]`: which slices of the grids the figures show.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -304,6 +358,8 @@ pub struct RawConfig {
     pub frequency_response: RawFrequencyResponse,
     /// `[spectra]`.
     pub spectra: RawSpectra,
+    /// `[frames]`.
+    pub frames: RawFrames,
     /// `[report]`.
     pub report: RawReport,
 }

@@ -5,7 +5,7 @@ use std::str::FromStr;
 
 /// A pipeline stage. Data flows one way:
 /// motions → spectra; validation and frequency_response from the config alone; motions,
-/// frequency_response and spectra → analysis; every other stage → report.
+/// frequency_response and spectra → analysis; motions → frames; every stage but frames → report.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Stage {
     /// Read, check and scale the ground-motion records.
@@ -18,18 +18,21 @@ pub enum Stage {
     Spectra,
     /// The paper's claims made exact: no-slip thresholds and boundaries, model agreement.
     Analysis,
+    /// Shear buildings with a friction damper in every storey under the records.
+    Frames,
     /// Figures and the HTML report.
     Report,
 }
 
 impl Stage {
     /// Every stage in dependency order.
-    pub const ALL: [Stage; 6] = [
+    pub const ALL: [Stage; 7] = [
         Stage::Motions,
         Stage::Validation,
         Stage::FrequencyResponse,
         Stage::Spectra,
         Stage::Analysis,
+        Stage::Frames,
         Stage::Report,
     ];
 
@@ -41,6 +44,7 @@ impl Stage {
             Stage::FrequencyResponse => "frequency_response",
             Stage::Spectra => "spectra",
             Stage::Analysis => "analysis",
+            Stage::Frames => "frames",
             Stage::Report => "report",
         }
     }
@@ -49,7 +53,7 @@ impl Stage {
     pub fn upstream(self) -> &'static [Stage] {
         match self {
             Stage::Motions | Stage::Validation | Stage::FrequencyResponse => &[],
-            Stage::Spectra => &[Stage::Motions],
+            Stage::Spectra | Stage::Frames => &[Stage::Motions],
             Stage::Analysis => &[Stage::Motions, Stage::FrequencyResponse, Stage::Spectra],
             Stage::Report => &[
                 Stage::Motions,
@@ -69,6 +73,7 @@ impl Stage {
             Stage::FrequencyResponse => &["physics", "frequency_response"],
             Stage::Spectra => &["physics", "spectra"],
             Stage::Analysis => &["physics", "frequency_response", "spectra"],
+            Stage::Frames => &["physics", "frames"],
             Stage::Report => &["report"],
         }
     }
@@ -103,6 +108,14 @@ impl Stage {
                 paths.extend(NUMERICS);
                 paths.extend(["crates/fdamp/src/stages/analysis", "crates/fdamp/src/stages/spectra.rs"]);
             }
+            Stage::Frames => paths.extend([
+                "crates/models/src",
+                "crates/solvers/src",
+                "crates/sweep/src",
+                "crates/frames/src",
+                "crates/fdamp/src/stages/frames.rs",
+                "crates/fdamp/src/stages/spectra.rs",
+            ]),
             Stage::Report => paths.extend(["crates/report/src", "crates/fdamp/src/stages/report.rs"]),
         }
         paths

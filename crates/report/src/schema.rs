@@ -154,6 +154,54 @@ table!(
 );
 
 table!(
+    /// `frames/modes.parquet`: one row per building, bare-frame mode and floor.
+    frames_modes, "modes.parquet", {
+        /// Building name.
+        BUILDING = "building", /// Storeys N.
+        STOREYS = "storeys", /// Mode number (1 = fundamental).
+        MODE = "mode", /// Period, s.
+        PERIOD_S = "period_s", /// Participation factor Γ_n.
+        PARTICIPATION = "participation", /// Effective modal mass, kg.
+        EFFECTIVE_MASS_KG = "effective_mass_kg", /// Floor (1 = lowest).
+        FLOOR = "floor", /// Mass-normalised shape at the floor (roof component > 0), 1/√kg.
+        SHAPE = "shape", /// Storey stiffness under the floor, N/m.
+        STOREY_STIFFNESS_N_PER_M = "storey_stiffness_n_per_m", /// Floor mass, kg.
+        MASS_KG = "mass_kg",
+    }
+);
+
+table!(
+    /// `frames/response.parquet`: one row per record, building, model, γ², τ, slip
+    /// distribution and storey.
+    frames_response, "response.parquet", {
+        /// Record name.
+        RECORD = "record", /// Synthetic stand-in?
+        SYNTHETIC = "synthetic", /// Building name.
+        BUILDING = "building", /// Model.
+        MODEL = "model", /// Integrator.
+        INTEGRATOR = "integrator", /// γ² = k_b,i / k_i.
+        GAMMA2 = "gamma2", /// τ.
+        TAU = "tau", /// Slip distribution.
+        SLIP_DISTRIBUTION = "slip_distribution", /// Storey (1 = lowest); its floor is the one above.
+        STOREY = "storey", /// Slip force of the storey, N.
+        SLIP_FORCE_N = "slip_force_n", /// Peak |drift|, m.
+        PEAK_DRIFT_M = "peak_drift_m", /// Bare frame's peak |drift|, m.
+        BARE_PEAK_DRIFT_M = "bare_peak_drift_m", /// peak / bare.
+        DRIFT_RATIO = "drift_ratio", /// Peak absolute acceleration of the floor above, m/s².
+        PEAK_FLOOR_ACCEL_MPS2 = "peak_floor_accel_mps2", /// Bare frame's, m/s².
+        BARE_PEAK_FLOOR_ACCEL_MPS2 = "bare_peak_floor_accel_mps2", /// peak / bare.
+        ACCEL_RATIO = "accel_ratio", /// Peak |damper force|, N.
+        PEAK_DAMPER_FORCE_N = "peak_damper_force_n", /// Σ|Δu_p| of the storey, m.
+        ACCUMULATED_SLIP_M = "accumulated_slip_m", /// The whole building's slider dissipation, J.
+        DISSIPATED_ENERGY_J = "dissipated_energy_j", /// The whole building's input energy, J.
+        INPUT_ENERGY_J = "input_energy_j", /// The run's relative energy residual.
+        ENERGY_RESIDUAL = "energy_residual", /// Peak base shear, N.
+        PEAK_BASE_SHEAR_N = "peak_base_shear_n", /// Bare frame's peak base shear, N.
+        BARE_PEAK_BASE_SHEAR_N = "bare_peak_base_shear_n",
+    }
+);
+
+table!(
     /// `analysis/no_slip.parquet`: one row per record, γ², period.
     no_slip, "no_slip.parquet", {
         /// Record name.

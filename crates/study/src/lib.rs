@@ -16,6 +16,6 @@ mod plan;
 
 pub use names::{DamperKind, Integrator, PeakReading};
 pub use plan::{
-    FrequencyPlan, ModelChoice, MotionsPlan, Physics, Plan, RecordSelection, ReportPlan, SpectraPlan,
-    SteadyPlan, ValidationPlan,
+    FrameBuildingPlan, FramesPlan, FrequencyPlan, ModelChoice, MotionsPlan, Physics, Plan, RecordSelection,
+    ReportPlan, SpectraPlan, SteadyPlan, ValidationPlan,
 };

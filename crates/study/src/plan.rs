@@ -129,6 +129,41 @@ pub struct SpectraPlan {
     pub peak: PeakReading,
 }
 
+/// One `[[frames.buildings]]`: a shear building by its masses, relative storey stiffnesses
+/// and bare fundamental period.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FrameBuildingPlan {
+    /// Name in the tables.
+    pub name: String,
+    /// Floor masses, kg, lowest floor first.
+    pub mass_kg: Vec<f64>,
+    /// Relative storey stiffnesses (as many as masses), scaled so that the bare T₁ is
+    /// `fundamental_period_s`.
+    pub stiffness_profile: Vec<f64>,
+    /// The bare frame's fundamental period, s.
+    pub fundamental_period_s: f64,
+}
+
+/// `[frames]`: shear buildings with a friction damper in every storey, under the motions
+/// stage's records.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FramesPlan {
+    /// The buildings, in the order given.
+    pub buildings: Vec<FrameBuildingPlan>,
+    /// Rayleigh damping ratio ξ at the two modes.
+    pub xi: f64,
+    /// The bare-frame modes (1-based) Rayleigh damping puts ξ at; each capped at a building's N.
+    pub rayleigh_modes: (usize, usize),
+    /// Damper models (elastic, the bare frame, is always run as the reference).
+    pub models: Vec<DamperKind>,
+    /// γ² = k_b,i / k_i points.
+    pub gamma2: Vec<f64>,
+    /// τ points (slip load per unit weight).
+    pub tau: Vec<f64>,
+    /// Slip distributions by name (`weight_above`, `uniform`).
+    pub slip_distribution: Vec<String>,
+}
+
 /// `[report]`: which slices of the grids the figures show.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ReportPlan {
@@ -160,6 +195,8 @@ pub struct Plan {
     pub frequency_response: FrequencyPlan,
     /// `[spectra]`.
     pub spectra: SpectraPlan,
+    /// `[frames]`.
+    pub frames: FramesPlan,
     /// `[report]`.
     pub report: ReportPlan,
 }

@@ -14,6 +14,10 @@ pub enum CaseError {
     /// The run stopped without an answer.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// A kernel outside this crate's graph (a shear building's, `frames`) rejected or failed
+    /// the case: its message.
+    #[error("{0}")]
+    Other(String),
     /// The case's code panicked (the message, or `?` if it was not a string).
     #[error("panicked: {0}")]
     Panic(String),

@@ -8,6 +8,7 @@
 //! fingerprint, atomic commit, manifest, one-line summary.
 
 mod analysis;
+mod frames;
 mod frequency_response;
 mod motions;
 mod report;
@@ -34,7 +35,7 @@ use std::time::Instant;
 /// then writes the stage's tables, the same bytes as an unsharded run.
 #[derive(Args, Debug)]
 pub struct StageArgs {
-    /// Stage: motions, validation, frequency_response, spectra, analysis, report.
+    /// Stage: motions, validation, frequency_response, spectra, analysis, frames, report.
     #[arg(value_parser = parse_stage)]
     name: Stage,
     /// Run only part K of N (1 <= K <= N), e.g. `--shard $SLURM_ARRAY_TASK_ID/8`.
@@ -163,6 +164,7 @@ pub fn run(args: &StageArgs) -> anyhow::Result<ExitCode> {
         Stage::FrequencyResponse => frequency_response::run(&plan, commit.dir()),
         Stage::Spectra => spectra::run(&plan, &args.results, commit.dir()),
         Stage::Analysis => analysis::run(&plan, &args.results, commit.dir()),
+        Stage::Frames => frames::run(&plan, &args.results, commit.dir()),
         Stage::Report => report::run(&plan, &args.results, commit.dir(), &prov.git),
     }
     .with_context(|| format!("stage {stage}"))?;
