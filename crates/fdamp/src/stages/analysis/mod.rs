@@ -13,14 +13,17 @@
 mod claims;
 
 use super::Outcome;
+use super::shards::{CASE_INDEX, Rows, Slice};
 use super::spectra::read_records;
 use anyhow::{Context, Result};
+use pipeline::shard::Shard;
 use pipeline::{Plan, Stage};
 use report::schema::{
     model_agreement as MA, model_agreement_summary as MS, no_slip as NS, no_slip_boundary as NB,
     optimal_slip as OS,
 };
 use serde_json::json;
+use std::collections::HashMap;
 use std::path::Path;
 use sweep::analysis::{NoSlip, beta_no_slip, bracket, grid_peak_and_no_slip, no_slip_thresholds};
 use sweep::optimum::{OptimumCase, optimal_slip};
@@ -34,41 +37,111 @@ const BAND: f64 = 0.05;
 
 pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
     let t0 = std::time::Instant::now();
-    let read = |stage: Stage, file: &str| {
-        read_parquet(&results.join(stage.name()).join(file), None)
-            .with_context(|| format!("reading the output of stage {stage}"))
-    };
-    let spectra = read(Stage::Spectra, "spectra.parquet")?;
-    let response = read(Stage::FrequencyResponse, "response.parquet")?;
+    let inputs = Inputs::read(plan, results)?;
+    let (mut rows, _) = sweep_with(plan, &inputs, None)?;
+    rows.wall_s = t0.elapsed().as_secs_f64();
+    finish_with(plan, results, &inputs, rows, out)
+}
+
+/// What every step of the stage reads: the upstream tables, the records and the thresholds τ*.
+struct Inputs {
+    spectra: Table,
+    response: Table,
+    recs: super::spectra::Records,
+    /// `stars[record][gamma2][period]`.
+    stars: Vec<Vec<Vec<NoSlip>>>,
+}
+
+impl Inputs {
+    fn read(plan: &Plan, results: &Path) -> Result<Self> {
+        let read = |stage: Stage, file: &str| {
+            read_parquet(&results.join(stage.name()).join(file), None)
+                .with_context(|| format!("reading the output of stage {stage}"))
+        };
+        let spectra = read(Stage::Spectra, "spectra.parquet")?;
+        let response = read(Stage::FrequencyResponse, "response.parquet")?;
+        let recs = read_records(results).context("reading the output of stage motions")?;
+        let sp = &plan.spectra;
+        let stars = recs
+            .inputs()
+            .iter()
+            .map(|r| no_slip_thresholds(&plan.physics, r, &sp.gamma2, &sp.periods_s, sp.max_step_fraction))
+            .collect();
+        Ok(Self { spectra, response, recs, stars })
+    }
+}
+
+/// The optimum search (the stage's one costly sweep) over `shard`'s cases (all when `None`):
+/// the elasto_plastic rows of `optimal_slip.parquet` with `case_index` and `runs` (exact runs
+/// the search made).
+pub fn sweep(plan: &Plan, results: &Path, shard: Option<Shard>) -> Result<(Rows, Slice)> {
+    sweep_with(plan, &Inputs::read(plan, results)?, shard)
+}
+
+/// `optimal_slip.parquet` and every other table of the stage from the search's rows of every
+/// case, and the manifest's notes and summary.
+pub fn finish(plan: &Plan, results: &Path, rows: Rows, out: &Path) -> Result<Outcome> {
+    let t0 = std::time::Instant::now();
+    let inputs = Inputs::read(plan, results)?;
+    let mut rows = rows;
+    rows.wall_s += t0.elapsed().as_secs_f64();
+    finish_with(plan, results, &inputs, rows, out)
+}
+
+fn finish_with(plan: &Plan, results: &Path, inputs: &Inputs, rows: Rows, out: &Path) -> Result<Outcome> {
+    let t0 = std::time::Instant::now();
     let mut notes = Vec::new();
-    let recs = read_records(results).context("reading the output of stage motions")?;
-    let inputs = recs.inputs();
-    let sp = &plan.spectra;
-    let stars: Vec<Vec<Vec<NoSlip>>> = inputs
-        .iter()
-        .map(|r| no_slip_thresholds(&plan.physics, r, &sp.gamma2, &sp.periods_s, sp.max_step_fraction))
-        .collect();
-    let (n_inconsistent, synthetic) = no_slip(plan, &inputs, &stars, &spectra, out)?;
+    let recs = inputs.recs.inputs();
+    let (spectra, response, stars) = (&inputs.spectra, &inputs.response, &inputs.stars);
+    let (n_inconsistent, synthetic) = no_slip(plan, &recs, stars, spectra, out)?;
     if n_inconsistent > 0 {
         notes.push(format!(
             "no_slip.parquet: {n_inconsistent} rows where the exact threshold τ* does not lie between the grid's \
              last slipping and first sticking τ (column consistent = false)"
         ));
     }
-    let boundary_rows = no_slip_boundary(plan, &response, out)?;
-    let agreement_rows = model_agreement(&spectra, &response, out)?;
-    let (optimum_rows, runs, failures) = optimal_slip_table(plan, &inputs, &stars, &spectra, out)?;
-    notes.extend(super::tables_out::failure_notes("analysis", &failures));
-    super::tables_out::write_failures(out, &failures)?;
-    let n_claims = claims::write(plan, results, out, &inputs)?;
+    let boundary_rows = no_slip_boundary(plan, response, out)?;
+    let agreement_rows = model_agreement(spectra, response, out)?;
+    let runs: i64 = rows.rows.i64s(RUNS)?.iter().sum();
+    let optimum_rows = optimal_slip_table(plan, &recs, stars, spectra, rows.rows, out)?;
+    notes.extend(super::tables_out::failure_notes("analysis", &rows.failures)?);
+    super::tables_out::write_failures(out, &rows.failures)?;
+    let n_claims = claims::write(plan, results, out, &recs)?;
+    let failures = rows.failures.rows();
     Ok(Outcome {
         synthetic,
         notes,
         summary: json!({ "no_slip_inconsistent_rows": n_inconsistent, "no_slip_boundary_rows": boundary_rows,
                          "model_agreement_rows": agreement_rows, "optimal_slip_rows": optimum_rows, "optimum_exact_runs": runs, "claims": n_claims,
-                         "cases": optimum_rows + failures.len(), "failures": failures.len(),
-                         "wall_s": t0.elapsed().as_secs_f64() }),
+                         "cases": optimum_rows + failures, "failures": failures,
+                         "wall_s": rows.wall_s + t0.elapsed().as_secs_f64() }),
     })
+}
+
+/// The rows of the spectra table at each grid point (record, model, γ², period), in table
+/// order: one pass over the table instead of a scan per grid point (a record suite has 10⁶
+/// rows and 10⁵ grid points).
+struct GridIndex {
+    rows: HashMap<(String, String, u64, u64), Vec<usize>>,
+}
+
+impl GridIndex {
+    fn new(rec: &[String], model: &[String], gamma2: &[f64], period: &[f64]) -> Self {
+        let mut rows: HashMap<_, Vec<usize>> = HashMap::new();
+        for k in 0..rec.len() {
+            rows.entry((rec[k].clone(), model[k].clone(), gamma2[k].to_bits(), period[k].to_bits()))
+                .or_default()
+                .push(k);
+        }
+        Self { rows }
+    }
+
+    /// The rows at (record, model, γ², period), in table order (none: empty).
+    fn rows(&self, record: &str, model: &str, gamma2: f64, period: f64) -> &[usize] {
+        self.rows
+            .get(&(record.to_string(), model.to_string(), gamma2.to_bits(), period.to_bits()))
+            .map_or(&[], Vec::as_slice)
+    }
 }
 
 /// `no_slip.parquet` from the thresholds `stars[record][gamma2][period]`; returns the number of
@@ -89,15 +162,14 @@ fn no_slip(
         spectra.f64s("period_s")?,
         spectra.i64s("slip_count")?,
     );
+    let by_point = GridIndex::new(rec, model, g2, period);
     let mut c = NoSlipColumns::default();
     for (ri, input) in recs.iter().enumerate() {
         let (name, star) = (&input.name, &stars[ri]);
         for (gi, &g) in sp.gamma2.iter().enumerate() {
             for (pi, &t) in sp.periods_s.iter().enumerate() {
-                let runs: Vec<(f64, bool)> = (0..spectra.rows())
-                    .filter(|&k| &rec[k] == name && model[k] == EP && g2[k] == g && period[k] == t)
-                    .map(|k| (tau[k], slips[k] > 0))
-                    .collect();
+                let runs: Vec<(f64, bool)> =
+                    by_point.rows(name, EP, g, t).iter().map(|&k| (tau[k], slips[k] > 0)).collect();
                 let s = star[gi][pi];
                 let b = bracket(s.tau_star, &runs);
                 c.record.push(name.clone());
@@ -301,29 +373,23 @@ struct SummaryColumns {
     within: [Vec<f64>; 3],
 }
 
-/// `optimal_slip.parquet`: per record, model, γ² and period, the τ of the smallest normalised
-/// peak — elasto_plastic by a continuous search with the exact integrator over (0, τ*],
-/// damper_assembly on the spectra grid — its 5 % band and τ_opt/τ*.
-fn optimal_slip_table(
+/// The cases of the optimum search: each record, γ² and period that the spectra have.
+fn optimum_cases(
     plan: &Plan,
     recs: &[RecordInput<'_>],
     stars: &[Vec<Vec<NoSlip>>],
     spectra: &Table,
-    out: &Path,
-) -> Result<(usize, usize, Vec<sweep::Failure>)> {
+) -> Result<Vec<OptimumCase>> {
     let sp = &plan.spectra;
-    let (rec, model, g2, tau, period, norm, bare) = (
-        spectra.strs("record")?,
-        spectra.strs("model")?,
-        spectra.f64s("gamma2")?,
-        spectra.f64s("tau")?,
-        spectra.f64s("period_s")?,
-        spectra.f64s("normalized")?,
-        spectra.f64s("bare_peak_disp_m")?,
-    );
+    let (rec, period, bare) =
+        (spectra.strs("record")?, spectra.f64s("period_s")?, spectra.f64s("bare_peak_disp_m")?);
     // the bare frame's peak of each (record, period), as the spectra stage normalised by it
-    let bare_of =
-        |r: &str, t: f64| (0..spectra.rows()).find(|&k| rec[k] == r && period[k] == t).map(|k| bare[k]);
+    // (from its first row)
+    let mut first: HashMap<(&str, u64), usize> = HashMap::new();
+    for k in 0..spectra.rows() {
+        first.entry((rec[k].as_str(), period[k].to_bits())).or_insert(k);
+    }
+    let bare_of = |r: &str, t: f64| first.get(&(r, t.to_bits())).map(|&k| bare[k]);
     let mut cases = Vec::new();
     for (ri, r) in recs.iter().enumerate() {
         for (gi, &g) in sp.gamma2.iter().enumerate() {
@@ -340,7 +406,19 @@ fn optimal_slip_table(
             }
         }
     }
-    let report = optimal_slip(&plan.physics, recs, &cases, BAND, &crate::progress::draw);
+    Ok(cases)
+}
+
+/// The part's column of exact runs per search (summed into the manifest, not a table column).
+const RUNS: &str = "runs";
+
+fn sweep_with(plan: &Plan, inputs: &Inputs, shard: Option<Shard>) -> Result<(Rows, Slice)> {
+    let recs = inputs.recs.inputs();
+    let cases = optimum_cases(plan, &recs, &inputs.stars, &inputs.spectra)?;
+    let slice = Slice::select(&sweep::optimum::optimum_costs(&recs, &cases), shard, 1);
+    let report =
+        optimal_slip(&plan.physics, &recs, &cases[slice.range.clone()], BAND, &crate::progress::draw)
+            .offset(slice.range.start);
     eprintln!("{}", report.summary_line("analysis: optimal slip (elasto_plastic, continuous)"));
     let mut c = OptimumColumns::default();
     for (i, o) in &report.rows {
@@ -355,14 +433,43 @@ fn optimal_slip_table(
             [o.tau_opt, o.normalized_at_opt, o.tau_band_lo, o.tau_band_hi],
         );
     }
+    let t = c
+        .table()?
+        .with(CASE_INDEX, Column::I64(report.rows.iter().map(|(i, _)| *i as i64).collect()))?
+        .with(RUNS, Column::I64(report.rows.iter().map(|(_, o)| o.runs as i64).collect()))?;
+    let failures = super::tables_out::failures_table(&report.failures)?;
+    Ok((Rows { rows: t, failures, wall_s: report.wall_s }, slice))
+}
+
+/// `optimal_slip.parquet`: per record, model, γ² and period, the τ of the smallest normalised
+/// peak — elasto_plastic by a continuous search with the exact integrator over (0, τ*] (the
+/// search's `rows`, in case order), damper_assembly on the spectra grid — its 5 % band and
+/// τ_opt/τ*. Returns its row count.
+fn optimal_slip_table(
+    plan: &Plan,
+    recs: &[RecordInput<'_>],
+    stars: &[Vec<Vec<NoSlip>>],
+    spectra: &Table,
+    rows: Table,
+    out: &Path,
+) -> Result<usize> {
+    let sp = &plan.spectra;
+    let (rec, model, g2, tau, period, norm) = (
+        spectra.strs("record")?,
+        spectra.strs("model")?,
+        spectra.f64s("gamma2")?,
+        spectra.f64s("tau")?,
+        spectra.f64s("period_s")?,
+        spectra.f64s("normalized")?,
+    );
+    let by_point = GridIndex::new(rec, model, g2, period);
+    let mut c = OptimumColumns::default();
     // damper_assembly on the grid
     for (ri, r) in recs.iter().enumerate() {
         for (gi, &g) in sp.gamma2.iter().enumerate() {
             for (pi, &t) in sp.periods_s.iter().enumerate() {
-                let mut runs: Vec<(f64, f64)> = (0..spectra.rows())
-                    .filter(|&k| rec[k] == r.name && model[k] == DA && g2[k] == g && period[k] == t)
-                    .map(|k| (tau[k], norm[k]))
-                    .collect();
+                let mut runs: Vec<(f64, f64)> =
+                    by_point.rows(&r.name, DA, g, t).iter().map(|&k| (tau[k], norm[k])).collect();
                 runs.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let Some(best) = (0..runs.len()).min_by(|&a, &b| runs[a].1.total_cmp(&runs[b].1)) else {
                     continue;
@@ -389,23 +496,9 @@ fn optimal_slip_table(
             }
         }
     }
-    let n = c.record.len();
-    let t = Table::new()
-        .with(OS::RECORD, Column::Str(c.record))?
-        .with(OS::MODEL, Column::Str(c.model))?
-        .with(OS::GAMMA2, Column::F64(c.gamma2))?
-        .with(OS::PERIOD_S, Column::F64(c.period_s))?
-        .with(OS::TAU_OPT, Column::F64(c.tau_opt))?
-        .with(OS::NORMALIZED_AT_OPT, Column::F64(c.normalized))?
-        .with(OS::TAU_STAR, Column::F64(c.tau_star))?
-        .with(OS::TAU_OPT_OVER_TAU_STAR, Column::F64(c.ratio))?
-        .with(OS::TAU_BAND_LO, Column::F64(c.band_lo))?
-        .with(OS::TAU_BAND_HI, Column::F64(c.band_hi))?
-        .with(OS::METHOD, Column::Str(c.method))?
-        .with(OS::AT_SEARCH_FLOOR, Column::Bool(c.at_floor))?;
+    let t = Table::concat(&[rows.without(CASE_INDEX).without(RUNS), c.table()?])?;
     write_parquet(&t, &out.join(OS::FILE))?;
-    let runs = report.rows.iter().map(|(_, o)| o.runs).sum();
-    Ok((n, runs, report.failures))
+    Ok(t.rows())
 }
 
 #[derive(Default)]
@@ -425,6 +518,23 @@ struct OptimumColumns {
 }
 
 impl OptimumColumns {
+    /// `optimal_slip.parquet`'s columns.
+    fn table(self) -> Result<Table> {
+        Ok(Table::new()
+            .with(OS::RECORD, Column::Str(self.record))?
+            .with(OS::MODEL, Column::Str(self.model))?
+            .with(OS::GAMMA2, Column::F64(self.gamma2))?
+            .with(OS::PERIOD_S, Column::F64(self.period_s))?
+            .with(OS::TAU_OPT, Column::F64(self.tau_opt))?
+            .with(OS::NORMALIZED_AT_OPT, Column::F64(self.normalized))?
+            .with(OS::TAU_STAR, Column::F64(self.tau_star))?
+            .with(OS::TAU_OPT_OVER_TAU_STAR, Column::F64(self.ratio))?
+            .with(OS::TAU_BAND_LO, Column::F64(self.band_lo))?
+            .with(OS::TAU_BAND_HI, Column::F64(self.band_hi))?
+            .with(OS::METHOD, Column::Str(self.method))?
+            .with(OS::AT_SEARCH_FLOOR, Column::Bool(self.at_floor))?)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
