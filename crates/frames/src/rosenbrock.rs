@@ -19,46 +19,20 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Conj, Mat, Par};
 use models::DamperKind;
+use solvers::{Rodas4, RosenbrockMethod, Tableau};
 use std::f64::consts::FRAC_2_PI;
 
-// RODAS4's coefficients (Hairer & Wanner, Solving ODEs II, §VI.4; their code RODAS), in the form
-// (I/(hγ) − J) K_i = F(t + α_i h, y + Σ a_ij K_j) + Σ (c_ij/h) K_j + γ_i h ∂F/∂t, y1 = y + Σ m_j K_j.
-const GAMMA: f64 = 0.25;
-const ALPHA: [f64; 6] = [0.0, 0.386, 0.210, 0.630, 1.0, 1.0];
-const GAMMA_I: [f64; 6] = [0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0.0, 0.0];
-const A: [[f64; 6]; 6] = [
-    [0.0; 6],
-    [0.1544e+01, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0, 0.0],
-    [0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817, 0.0, 0.0, 0.0],
-    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 0.0, 0.0],
-    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0, 0.0],
-];
-const C: [[f64; 6]; 6] = [
-    [0.0; 6],
-    [-0.56688e+01, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [-0.2430093356833875e+01, -0.2063599157091915, 0.0, 0.0, 0.0, 0.0],
-    [-0.1073529058151375, -0.9594562251023355e+01, -0.2047028614809616e+02, 0.0, 0.0, 0.0],
-    [
-        0.7496443313967647e+01,
-        -0.1024680431464352e+02,
-        -0.3399990352819905e+02,
-        0.1170890893206160e+02,
-        0.0,
-        0.0,
-    ],
-    [
-        0.8083246795921522e+01,
-        -0.7981132988064893e+01,
-        -0.3152159432874371e+02,
-        0.1631930543123136e+02,
-        -0.6058818238834054e+01,
-        0.0,
-    ],
-];
-const M: [f64; 6] =
-    [0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02, -0.6878860361058950, 1.0, 1.0];
-const E: [f64; 6] = [0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+// RODAS4's coefficients, as `solvers` transcribes them (one transcription for the SDOF frame and
+// the building), in the form (I/(hγ) − J) K_i = F(t + α_i h, y + Σ a_ij K_j) + Σ (c_ij/h) K_j
+// + γ_i h ∂F/∂t, y1 = y + Σ m_j K_j.
+const TAB: Tableau<6> = <Rodas4 as RosenbrockMethod<6>>::TAB;
+const GAMMA: f64 = TAB.gamma();
+const ALPHA: [f64; 6] = *TAB.alpha();
+const GAMMA_I: [f64; 6] = *TAB.gamma_i();
+const A: [[f64; 6]; 6] = *TAB.a();
+const C: [[f64; 6]; 6] = *TAB.c();
+const M: [f64; 6] = *TAB.m();
+const E: [f64; 6] = *TAB.e();
 
 /// The building and its regularised dampers as an ODE.
 struct Model {

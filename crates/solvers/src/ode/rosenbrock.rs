@@ -35,6 +35,37 @@ pub struct Tableau<const S: usize> {
     pub(super) error_order: f64,
 }
 
+impl<const S: usize> Tableau<S> {
+    /// γ of the iteration matrix I/(hγ) − J.
+    pub const fn gamma(&self) -> f64 {
+        self.gamma
+    }
+    /// α_i: stage i's time is t + α_i h.
+    pub const fn alpha(&self) -> &[f64; S] {
+        &self.alpha
+    }
+    /// γ_i: stage i's ∂F/∂t weight.
+    pub const fn gamma_i(&self) -> &[f64; S] {
+        &self.gamma_i
+    }
+    /// a_ij: stage i's state weights.
+    pub const fn a(&self) -> &[[f64; S]; S] {
+        &self.a
+    }
+    /// c_ij: stage i's weights of earlier stages' K_j / h.
+    pub const fn c(&self) -> &[[f64; S]; S] {
+        &self.c
+    }
+    /// m_j: the solution's weights.
+    pub const fn m(&self) -> &[f64; S] {
+        &self.m
+    }
+    /// e_j: the error estimate's weights.
+    pub const fn e(&self) -> &[f64; S] {
+        &self.e
+    }
+}
+
 // RODAS3: 4 stages, 3 function evaluations, order 3 with an embedded 2nd-order estimate,
 // stiffly accurate and L-stable (Sandu et al. 1997; coefficients as in KPP/FATODE).
 const RODAS3: Tableau<4> = Tableau {
