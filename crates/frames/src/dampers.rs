@@ -66,6 +66,24 @@ pub struct StoreyDampers {
 }
 
 impl StoreyDampers {
+    /// (k_b, f_s) per storey for an integrator of the piecewise-linear kinds only: `elastic`
+    /// (no brace: k_b = 0, f_s = ∞) or `elasto_plastic`; any other kind is `Unsupported`,
+    /// naming `integrator` and saying `why`.
+    pub(crate) fn piecewise_linear(
+        &self,
+        n: usize,
+        integrator: &'static str,
+        why: &'static str,
+    ) -> Result<(Vec<f64>, Vec<f64>), FrameError> {
+        match self.kind {
+            DamperKind::Elastic => Ok((vec![0.0; n], vec![f64::INFINITY; n])),
+            DamperKind::ElastoPlastic => {
+                Ok((self.brace_stiffness_n_per_m.clone(), self.slip_force_n.clone()))
+            }
+            other => Err(solvers::SolveError::Unsupported { integrator, model: other.as_str(), why }.into()),
+        }
+    }
+
     /// No dampers in a building of `storeys` storeys.
     pub fn elastic(storeys: usize) -> Self {
         Self {

@@ -64,3 +64,13 @@ pub(crate) fn check(
         Err(FrameError::OutOfRange { name, storey, value, expected })
     }
 }
+
+/// A run's duration must be positive and finite.
+pub(crate) fn check_duration(t_end_s: f64) -> Result<(), FrameError> {
+    if t_end_s > 0.0 && t_end_s.is_finite() {
+        Ok(())
+    } else {
+        Err(solvers::SolveError::BadSetting { name: "t_end_s", value: t_end_s, expected: "a duration > 0 s" }
+            .into())
+    }
+}

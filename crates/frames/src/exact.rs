@@ -30,7 +30,7 @@
 
 use crate::building::Building;
 use crate::dampers::StoreyDampers;
-use crate::error::FrameError;
+use crate::error::{FrameError, check_duration};
 use crate::load::{Accel, GroundLoad};
 use crate::pattern::{Pattern, StepFactors};
 use crate::result::{FrameEnergy, FrameResult, FrameWork};
@@ -166,27 +166,13 @@ pub fn run<S: FrameSink>(
 ) -> Result<FrameResult, FrameError> {
     dampers.validate(building)?;
     load.validate()?;
-    if !(t_end_s > 0.0 && t_end_s.is_finite()) {
-        return Err(solvers::SolveError::BadSetting {
-            name: "t_end_s",
-            value: t_end_s,
-            expected: "a duration > 0 s",
-        }
-        .into());
-    }
+    check_duration(t_end_s)?;
     let n = building.storeys();
-    let (kb, fs) = match dampers.kind {
-        DamperKind::Elastic => (vec![0.0; n], vec![f64::INFINITY; n]),
-        DamperKind::ElastoPlastic => (dampers.brace_stiffness_n_per_m.clone(), dampers.slip_force_n.clone()),
-        other => {
-            return Err(solvers::SolveError::Unsupported {
-                integrator: "exact",
-                model: other.as_str(),
-                why: "not piecewise linear; the exact building integrator runs elastic and elasto_plastic",
-            }
-            .into());
-        }
-    };
+    let (kb, fs) = dampers.piecewise_linear(
+        n,
+        "exact",
+        "not piecewise linear; the exact building integrator runs elastic and elasto_plastic",
+    )?;
     let max_step =
         opts.max_step_s.unwrap_or_else(|| default_max_step(building, dampers, load.forcing_frequency()));
     if !(max_step > 0.0 && max_step.is_finite()) {

@@ -10,12 +10,11 @@
 
 use crate::building::Building;
 use crate::dampers::StoreyDampers;
-use crate::error::FrameError;
+use crate::error::{FrameError, check_duration};
 use crate::load::GroundLoad;
 use crate::result::{FrameEnergy, FrameResult, FrameWork};
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
-use models::DamperKind;
 use std::collections::HashMap;
 
 /// Return map of the brace–slider: (force, tangent, new u_p) for drift `d` from the committed
@@ -47,27 +46,9 @@ pub fn run(
             solvers::SolveError::BadSetting { name: "dt_s", value: dt_s, expected: "a step > 0 s" }.into()
         );
     }
-    if !(t_end_s > 0.0 && t_end_s.is_finite()) {
-        return Err(solvers::SolveError::BadSetting {
-            name: "t_end_s",
-            value: t_end_s,
-            expected: "a duration > 0 s",
-        }
-        .into());
-    }
+    check_duration(t_end_s)?;
     let n = building.storeys();
-    let (kb, fs) = match dampers.kind {
-        DamperKind::Elastic => (vec![0.0; n], vec![f64::INFINITY; n]),
-        DamperKind::ElastoPlastic => (dampers.brace_stiffness_n_per_m.clone(), dampers.slip_force_n.clone()),
-        other => {
-            return Err(solvers::SolveError::Unsupported {
-                integrator: "newmark",
-                model: other.as_str(),
-                why: "newmark runs elastic and elasto_plastic",
-            }
-            .into());
-        }
-    };
+    let (kb, fs) = dampers.piecewise_linear(n, "newmark", "newmark runs elastic and elasto_plastic")?;
     let m = building.mass();
     let kmat = building.stiffness_matrix();
     let cmat = building.damping_matrix();

@@ -12,7 +12,7 @@
 
 use crate::building::Building;
 use crate::dampers::StoreyDampers;
-use crate::error::FrameError;
+use crate::error::{FrameError, check_duration};
 use crate::load::{Accel, GroundLoad};
 use crate::result::{FrameEnergy, FrameResult, FrameWork};
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -199,14 +199,7 @@ pub fn run(
             solvers::SolveError::BadSetting { name: "rtol", value: rtol, expected: "0 < rtol < 1" }.into()
         );
     }
-    if !(t_end_s > 0.0 && t_end_s.is_finite()) {
-        return Err(solvers::SolveError::BadSetting {
-            name: "t_end_s",
-            value: t_end_s,
-            expected: "a duration > 0 s",
-        }
-        .into());
-    }
+    check_duration(t_end_s)?;
     let n = building.storeys();
     let (assembly, friction) = match dampers.kind {
         DamperKind::DamperAssembly => (true, false),
