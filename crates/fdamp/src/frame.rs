@@ -216,6 +216,7 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
             "peak_damper_force_n": result.peak_damper_force_n,
             "accumulated_slip_m": result.accumulated_slip_m,
             "peak_base_shear_n": result.peak_base_shear_n,
+            "peak_roof_disp_m": result.peak_roof_disp_m,
             "energy_residual": e.relative_residual(),
             "counters": {
                 "steps": w.steps,
@@ -235,6 +236,10 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
         println!("  peak damper force   {} N", list(&result.peak_damper_force_n));
         println!("  accumulated slip    {} m", list(&result.accumulated_slip_m));
         println!("  peak base shear     {:.4e} N", result.peak_base_shear_n);
+        println!(
+            "  peak roof disp      {:.4e} m (at {:.4} s)",
+            result.peak_roof_disp_m, result.peak_roof_disp_time_s
+        );
         println!("  energy residual     {:.2e} (relative; input {:.4e} J)", e.relative_residual(), e.input);
         println!(
             "  work                {} steps, {} events, {} pattern factorisations, {} probes",

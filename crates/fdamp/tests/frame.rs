@@ -61,6 +61,7 @@ fn frame_json_has_its_keys_and_one_storey_matches_simulate() {
             "peak_damper_force_n",
             "peak_drift_m",
             "peak_floor_accel_mps2",
+            "peak_roof_disp_m",
             "periods_s"
         ]
     );
@@ -85,6 +86,9 @@ fn frame_json_has_its_keys_and_one_storey_matches_simulate() {
     let f = |x: &serde_json::Value| x.as_f64().expect("number");
     let (drift, disp) = (f(&v["peak_drift_m"][0]), f(&s["peak_disp_m"]));
     assert!((drift - disp).abs() < 1e-10 * disp, "{drift} vs {disp}");
+    // one storey: the roof's displacement is the drift, the SDOF frame's displacement
+    let roof = f(&v["peak_roof_disp_m"]);
+    assert!((roof - disp).abs() < 1e-10 * disp, "roof {roof} vs {disp}");
     let (slip, slip_s) = (f(&v["accumulated_slip_m"][0]), f(&s["accumulated_slip_m"]));
     assert!((slip - slip_s).abs() < 1e-9 * slip_s, "{slip} vs {slip_s}");
     assert!((f(&v["periods_s"][0]) - 0.5).abs() < 1e-12);
@@ -131,6 +135,15 @@ fn frame_runs_a_record_per_storey() {
     assert!(p[0] > p[1] && p[1] > p[2], "longest first: {p:?}");
     let text = std::fs::read_to_string(&hist).expect("history");
     assert!(text.starts_with("t_s,disp_m_1,disp_m_2,disp_m_3,abs_accel_mps2_1"), "{}", &text[..80]);
+    // the roof's continuous peak is at least the history's largest |disp_m_3| (every 0.01 s), and
+    // not far above it (periods of 0.1 s and more)
+    let sampled = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(3).expect("disp_m_3").parse::<f64>().expect("number").abs())
+        .fold(0.0f64, f64::max);
+    let roof = v["peak_roof_disp_m"].as_f64().expect("roof");
+    assert!(roof >= sampled && roof < 1.02 * sampled, "roof {roof} vs sampled {sampled}");
     // uniform: the same slip force in every storey, τ g Σm / N
     let fs = 0.05 * 9.81 * 5.5e5 / 3.0;
     for i in 0..3 {

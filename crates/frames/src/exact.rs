@@ -8,7 +8,7 @@
 //! (sub-steps of the record's samples, at most `max_step_s`), which only says where to look: on
 //! each step every event function (a stuck storey's |k_b,i (d_i − u_p,i)| reaching f_s,i, a
 //! slipping storey's s_i ḋ_i reaching 0) and every peak signal (drifts, absolute floor
-//! accelerations, base shear, damper forces) is examined by the certified searches of
+//! accelerations, base shear, damper forces, roof displacement) is examined by the certified searches of
 //! `search.rs`, so an event or a maximum between the grid points is found wherever it is, and
 //! located to round-off. A storey whose drift velocity reaches zero sticks if the motion does not
 //! keep pushing it (s_i d̈_i ≤ 0, the same in both patterns at that instant); one that reaches its
@@ -130,8 +130,8 @@ struct Run<S> {
     res: FrameResult,
     peak: PeakReading,
     work: FrameWork,
-    /// the waiting peak candidates, one per peak signal (base shear, drifts, floor accelerations,
-    /// brace forces)
+    /// the waiting peak candidates, one per peak signal ([`Slot::index`]: base shear, drifts,
+    /// floor accelerations, brace forces, roof displacement)
     deferred: Vec<Deferred>,
     // workspaces
     /// drifts and four derivatives at a piece's ends, and their bounds
@@ -226,7 +226,7 @@ pub fn run<S: FrameSink>(
         },
         peak: opts.peak,
         work: FrameWork::default(),
-        deferred: (0..3 * n + 1)
+        deferred: (0..Slot::count(n))
             .map(|_| Deferred {
                 waiting: false,
                 pattern: 0,
@@ -605,17 +605,14 @@ impl<S: FrameSink> Run<S> {
         if continuous || t1 == tb {
             let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
             // (signal, offset, scale, which peak) for the base shear, each storey's drift and
-            // floor acceleration, and each stuck brace's force
-            for slot in (0..3 * n + 1).map(|j| match j {
-                0 => Slot::Base,
-                j if j <= n => Slot::Drift(j - 1),
-                j if j <= 2 * n => Slot::Accel(j - n - 1),
-                j => Slot::Force(j - 2 * n - 1),
-            }) {
-                let (sig, c, scale, inc) = match slot {
-                    Slot::Base => (Sig::Base, 0.0, 1.0, self.res.peak_base_shear_n),
-                    Slot::Drift(i) => (Sig::Drift(i), 0.0, 1.0, self.res.peak_drift_m[i]),
-                    Slot::Accel(i) => (Sig::Accel(i), 0.0, 1.0, self.res.peak_floor_accel_mps2[i]),
+            // floor acceleration, each stuck brace's force and the roof displacement
+            for slot_index in 0..Slot::count(n) {
+                let slot = Slot::of(slot_index, n);
+                let (sig, c) = match slot {
+                    Slot::Base => (Sig::Base, 0.0),
+                    Slot::Drift(i) => (Sig::Drift(i), 0.0),
+                    Slot::Accel(i) => (Sig::Accel(i), 0.0),
+                    Slot::Roof => (Sig::Roof, 0.0),
                     Slot::Force(i) => {
                         // a stuck brace's force stays inside ±f_s (reaching it is a yield event,
                         // located above): once the peak is f_s there is nothing to look for
@@ -624,9 +621,10 @@ impl<S: FrameSink> Run<S> {
                         {
                             continue;
                         }
-                        (Sig::Drift(i), self.up[i], self.kb[i], self.res.peak_damper_force_n[i] / self.kb[i])
+                        (Sig::Drift(i), self.up[i])
                     }
                 };
+                let (inc, scale) = self.peak_so_far(slot);
                 let (qa, qb, b4) = match sig {
                     Sig::Drift(i) => {
                         let (da, db) = (self.da[i], self.db[i]);
@@ -640,12 +638,6 @@ impl<S: FrameSink> Run<S> {
                             (ctx.eval_n::<2>(sig, t0, &self.ph.z), qb, ctx.bound(sig, 4, &self.wz))
                         }
                     }
-                };
-                let slot_index = match slot {
-                    Slot::Base => 0,
-                    Slot::Drift(i) => 1 + i,
-                    Slot::Accel(i) => 1 + n + i,
-                    Slot::Force(i) => 1 + 2 * n + i,
                 };
                 let found = if continuous {
                     let (ka, kb_) = ((t0, qa[0], qa[1]), (t1, qb[0], qb[1]));
@@ -693,21 +685,7 @@ impl<S: FrameSink> Run<S> {
                     ((qb[0] - c).abs() > inc).then_some((t1, (qb[0] - c).abs()))
                 };
                 if let Some((t, v)) = found {
-                    match slot {
-                        Slot::Base => {
-                            self.res.peak_base_shear_n = v;
-                            self.res.peak_base_shear_time_s = t;
-                        }
-                        Slot::Drift(i) => {
-                            self.res.peak_drift_m[i] = v;
-                            self.res.peak_drift_time_s[i] = t;
-                        }
-                        Slot::Accel(i) => {
-                            self.res.peak_floor_accel_mps2[i] = v;
-                            self.res.peak_floor_accel_time_s[i] = t;
-                        }
-                        Slot::Force(i) => self.res.peak_damper_force_n[i] = (v * scale).min(self.fs[i]),
-                    }
+                    slot.set(&mut self.res, &self.fs, t, v * scale);
                 }
             }
         }
@@ -789,6 +767,18 @@ impl<S: FrameSink> Run<S> {
         Ok(())
     }
 
+    /// The peak of `slot` so far in the units its signal is searched in, and the scale from
+    /// those to the peak's (a brace's force is searched as its drift from u_p, scaled by k_b).
+    fn peak_so_far(&self, slot: Slot) -> (f64, f64) {
+        match slot {
+            Slot::Base => (self.res.peak_base_shear_n, 1.0),
+            Slot::Drift(i) => (self.res.peak_drift_m[i], 1.0),
+            Slot::Accel(i) => (self.res.peak_floor_accel_mps2[i], 1.0),
+            Slot::Force(i) => (self.res.peak_damper_force_n[i] / self.kb[i], self.kb[i]),
+            Slot::Roof => (self.res.peak_roof_disp_m, 1.0),
+        }
+    }
+
     /// Locate the candidates still waiting (they may beat the peaks found).
     fn resolve_deferred(&mut self) {
         let n = self.n;
@@ -798,35 +788,15 @@ impl<S: FrameSink> Run<S> {
             if !d.waiting {
                 continue;
             }
-            let (inc, scale) = match j {
-                0 => (self.res.peak_base_shear_n, 1.0),
-                j if j <= n => (self.res.peak_drift_m[j - 1], 1.0),
-                j if j <= 2 * n => (self.res.peak_floor_accel_mps2[j - n - 1], 1.0),
-                j => (
-                    self.res.peak_damper_force_n[j - 2 * n - 1] / self.kb[j - 2 * n - 1],
-                    self.kb[j - 2 * n - 1],
-                ),
-            };
+            let slot = Slot::of(j, n);
+            let (inc, scale) = self.peak_so_far(slot);
             if d.upper <= inc {
                 continue;
             }
             let ctx = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
             let mut pr = SigProbe { ctx: &ctx, sig: d.sig, z: &mut self.zt, count: &mut probes };
             if let Some((t, v)) = search::max_abs(&mut pr, d.c, d.a, d.b, d.b4, inc, DEPTH) {
-                match j {
-                    0 => (self.res.peak_base_shear_n, self.res.peak_base_shear_time_s) = (v, t),
-                    j if j <= n => (self.res.peak_drift_m[j - 1], self.res.peak_drift_time_s[j - 1]) = (v, t),
-                    j if j <= 2 * n => {
-                        (
-                            self.res.peak_floor_accel_mps2[j - n - 1],
-                            self.res.peak_floor_accel_time_s[j - n - 1],
-                        ) = (v, t)
-                    }
-                    j => {
-                        let i = j - 2 * n - 1;
-                        self.res.peak_damper_force_n[i] = (v * scale).min(self.fs[i]);
-                    }
-                }
+                slot.set(&mut self.res, &self.fs, t, v * scale);
             }
         }
         for d in &mut self.deferred {
@@ -889,6 +859,37 @@ enum Slot {
     Drift(usize),
     Accel(usize),
     Force(usize),
+    Roof,
+}
+
+impl Slot {
+    /// The number of peak signals of an N-storey building.
+    fn count(n: usize) -> usize {
+        3 * n + 2
+    }
+
+    /// The slot of index j: 0 the base shear, then the N drifts, the N floor accelerations, the
+    /// N brace forces, and the roof displacement last.
+    fn of(j: usize, n: usize) -> Slot {
+        match j {
+            0 => Slot::Base,
+            j if j <= n => Slot::Drift(j - 1),
+            j if j <= 2 * n => Slot::Accel(j - n - 1),
+            j if j <= 3 * n => Slot::Force(j - 2 * n - 1),
+            _ => Slot::Roof,
+        }
+    }
+
+    /// A new peak `v` (in the peak's units) at t; a brace's force is capped at f_s (`fs`).
+    fn set(self, r: &mut FrameResult, fs: &[f64], t: f64, v: f64) {
+        match self {
+            Slot::Base => (r.peak_base_shear_n, r.peak_base_shear_time_s) = (v, t),
+            Slot::Drift(i) => (r.peak_drift_m[i], r.peak_drift_time_s[i]) = (v, t),
+            Slot::Accel(i) => (r.peak_floor_accel_mps2[i], r.peak_floor_accel_time_s[i]) = (v, t),
+            Slot::Force(i) => r.peak_damper_force_n[i] = v.min(fs[i]),
+            Slot::Roof => (r.peak_roof_disp_m, r.peak_roof_disp_time_s) = (v, t),
+        }
+    }
 }
 
 /// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event,

@@ -4,8 +4,9 @@
 //! **For**: a bare frame from floor masses and storey stiffnesses ([`Building`]: K, Rayleigh C
 //! from two of its modes, [`Modes`] with periods, mass-normalised shapes, participation and
 //! effective masses); per-storey dampers ([`StoreyDampers`]); running one building under a
-//! record or a harmonic ground acceleration ([`exact::run`], [`newmark::run`]) to peaks per
-//! storey and floor, damper forces, slips, an energy account and work counters.
+//! record or a harmonic ground acceleration ([`exact::run`], [`newmark::run`],
+//! [`rosenbrock::run`]) to peaks per storey and floor and of the roof, damper forces, slips, an
+//! energy account and work counters.
 //!
 //! **Not for**: sweeps, parallelism, files or tables (the `frames` stage and the CLI do those);
 //! the SDOF frame (that is `models` + `solvers`, which an N = 1 building reproduces to

@@ -4,15 +4,15 @@
 //! parallel per storey, `integrator Newmark 0.5 0.25`, `algorithm Newton`), kept as a familiar
 //! cross-check of [`crate::exact`]. Second order in the step away from yield and stick events.
 //!
-//! Peaks are read at the step instants (drifts also at the cubic Hermite extremum inside a
-//! step); the energy account integrates input and viscous power by the trapezoidal rule, so its
-//! residual is the method's (second order), not round-off.
+//! Peaks are read at the step instants (drifts and the roof displacement also at the cubic
+//! Hermite extremum inside a step); the energy account integrates input and viscous power by the
+//! trapezoidal rule, so its residual is the method's (second order), not round-off.
 
 use crate::building::Building;
 use crate::dampers::StoreyDampers;
 use crate::error::{FrameError, check_duration};
 use crate::load::GroundLoad;
-use crate::result::{FrameEnergy, FrameResult, FrameWork};
+use crate::result::{FrameEnergy, FrameResult, FrameWork, hermite_peak};
 use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use std::collections::HashMap;
@@ -209,12 +209,7 @@ pub fn run(
         for i in 0..n {
             let (d0, d1) = (drift(&un, i), drift(&u, i));
             let (w0, w1) = (drift(&vn, i), drift(&v, i));
-            let mut cand = (t1, d1.abs());
-            if let Some((te, de)) = solvers::hermite_extremum(t, d0, w0, t1, d1, w1)
-                && de.abs() > cand.1
-            {
-                cand = (te, de.abs());
-            }
+            let cand = hermite_peak(t, d0, w0, t1, d1, w1);
             if cand.1 > res.peak_drift_m[i] {
                 res.peak_drift_m[i] = cand.1;
                 res.peak_drift_time_s[i] = cand.0;
@@ -230,6 +225,11 @@ pub fn run(
         if base.abs() > res.peak_base_shear_n {
             res.peak_base_shear_n = base.abs();
             res.peak_base_shear_time_s = t1;
+        }
+        let top = n - 1;
+        let roof = hermite_peak(t, un[top], vn[top], t1, u[top], v[top]);
+        if roof.1 > res.peak_roof_disp_m {
+            (res.peak_roof_disp_time_s, res.peak_roof_disp_m) = roof;
         }
         t = t1;
         work.steps += 1;

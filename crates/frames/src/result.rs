@@ -1,5 +1,5 @@
-//! What a building run returns: peaks per storey and floor, damper forces, slips, the energy
-//! account and the work counters.
+//! What a building run returns: peaks per storey and floor and of the roof, damper forces,
+//! slips, the energy account and the work counters.
 
 /// The energy account of a building run at its end, J (relative-motion form: the input is
 /// ∫ (−M 1 a_g)ᵀ u̇ dt).
@@ -68,6 +68,10 @@ pub struct FrameResult {
     pub peak_base_shear_n: f64,
     /// Time of the peak base shear, s.
     pub peak_base_shear_time_s: f64,
+    /// max |u_N| (the roof's displacement relative to the ground, Σ of the drifts), m.
+    pub peak_roof_disp_m: f64,
+    /// Time of the peak roof displacement, s.
+    pub peak_roof_disp_time_s: f64,
     /// Energy account at the end.
     pub energy: FrameEnergy,
     /// Work counters.
@@ -76,4 +80,17 @@ pub struct FrameResult {
     pub final_disp_m: Vec<f64>,
     /// Final floor velocities, m/s.
     pub final_vel_m_s: Vec<f64>,
+}
+
+/// The largest |q| over a step from its ends (t0, q0, q̇0) and (t1, q1, q̇1): the end value, or the
+/// cubic Hermite extremum inside when it is larger. How the step-based integrators read a peak
+/// displacement (a drift, the roof) between their steps.
+pub(crate) fn hermite_peak(t0: f64, q0: f64, v0: f64, t1: f64, q1: f64, v1: f64) -> (f64, f64) {
+    let mut cand = (t1, q1.abs());
+    if let Some((te, qe)) = solvers::hermite_extremum(t0, q0, v0, t1, q1, v1)
+        && qe.abs() > cand.1
+    {
+        cand = (te, qe.abs());
+    }
+    cand
 }

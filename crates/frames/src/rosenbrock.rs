@@ -14,7 +14,7 @@ use crate::building::Building;
 use crate::dampers::StoreyDampers;
 use crate::error::{FrameError, check_duration};
 use crate::load::{Accel, GroundLoad};
-use crate::result::{FrameEnergy, FrameResult, FrameWork};
+use crate::result::{FrameEnergy, FrameResult, FrameWork, hermite_peak};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Conj, Mat, Par};
@@ -399,12 +399,7 @@ pub fn run(
         for i in 0..n {
             let (d0, d1) = (Model::drift(&y[..n], i), Model::drift(&y1[..n], i));
             let (w0, w1) = (Model::drift(&y[n..2 * n], i), Model::drift(&y1[n..2 * n], i));
-            let mut cand = (t1, d1.abs());
-            if let Some((te, de)) = solvers::hermite_extremum(t, d0, w0, t1, d1, w1)
-                && de.abs() > cand.1
-            {
-                cand = (te, de.abs());
-            }
+            let cand = hermite_peak(t, d0, w0, t1, d1, w1);
             if cand.1 > res.peak_drift_m[i] {
                 res.peak_drift_m[i] = cand.1;
                 res.peak_drift_time_s[i] = cand.0;
@@ -430,6 +425,11 @@ pub fn run(
         if base.abs() > res.peak_base_shear_n {
             res.peak_base_shear_n = base.abs();
             res.peak_base_shear_time_s = t1;
+        }
+        let top = n - 1;
+        let roof = hermite_peak(t, y[top], y[n + top], t1, y1[top], y1[n + top]);
+        if roof.1 > res.peak_roof_disp_m {
+            (res.peak_roof_disp_time_s, res.peak_roof_disp_m) = roof;
         }
         for i in 0..dim {
             runmax[i] = runmax[i].max(y1[i].abs());

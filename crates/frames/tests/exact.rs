@@ -35,10 +35,11 @@ fn samples_on(dt: f64) -> ExactOptions {
     ExactOptions { max_step_s: Some(dt), peak: PeakReading::Samples }
 }
 
-/// Peak drifts and floor accelerations at the samples by modal superposition: each mode is an
-/// SDOF oscillator x_n (ẍ + 2ξ_nω_nẋ + ω_n²x = −a_g) stepped by `solvers::spectrum::nigam_jennings`,
-/// u = Σ Γ_n φ_n x_n, and ü + a_g = −Σ Γ_n φ_n (2ξ_nω_n ẋ_n + ω_n² x_n).
-fn modal_superposition(b: &Building, dt: f64, a: &[f64], steps: usize) -> (Vec<f64>, Vec<f64>) {
+/// Peak drifts, floor accelerations and roof displacement at the samples by modal superposition:
+/// each mode is an SDOF oscillator x_n (ẍ + 2ξ_nω_nẋ + ω_n²x = −a_g) stepped by
+/// `solvers::spectrum::nigam_jennings`, u = Σ Γ_n φ_n x_n, and ü + a_g = −Σ Γ_n φ_n (2ξ_nω_n ẋ_n +
+/// ω_n² x_n).
+fn modal_superposition(b: &Building, dt: f64, a: &[f64], steps: usize) -> (Vec<f64>, Vec<f64>, f64) {
     let n = b.storeys();
     let modes = b.modes();
     let mut x = vec![[0.0f64; 2]; n];
@@ -48,7 +49,7 @@ fn modal_superposition(b: &Building, dt: f64, a: &[f64], steps: usize) -> (Vec<f
             solvers::spectrum::nigam_jennings(w, b.damping_ratio_at(w), dt)
         })
         .collect();
-    let (mut drift, mut accel) = (vec![0.0f64; n], vec![0.0f64; n]);
+    let (mut drift, mut accel, mut roof) = (vec![0.0f64; n], vec![0.0f64; n], 0.0f64);
     for s in 0..steps {
         let (a0, a1) = (a[s], a.get(s + 1).copied().unwrap_or(0.0));
         for j in 0..n {
@@ -72,8 +73,10 @@ fn modal_superposition(b: &Building, dt: f64, a: &[f64], steps: usize) -> (Vec<f
             accel[i] = accel[i].max(acc.abs());
             prev = u;
         }
+        // the loop ended on the top floor: prev is u_N
+        roof = roof.max(prev.abs());
     }
-    (drift, accel)
+    (drift, accel, roof)
 }
 
 #[test]
@@ -85,13 +88,22 @@ fn elastic_response_equals_modal_superposition_with_the_exact_recurrence() {
         let steps = rec.accel_mps2.len() - 1;
         let t_end = steps as f64 * rec.dt_s;
         let r = run(&b, &StoreyDampers::elastic(n), &load, t_end, samples_on(rec.dt_s));
-        let (drift, accel) = modal_superposition(&b, rec.dt_s, &rec.accel_mps2, steps);
+        let (drift, accel, roof) = modal_superposition(&b, rec.dt_s, &rec.accel_mps2, steps);
         let worst_d = (0..n).map(|i| rel(r.peak_drift_m[i], drift[i])).fold(0.0, f64::max);
         let worst_a = (0..n).map(|i| rel(r.peak_floor_accel_mps2[i], accel[i])).fold(0.0, f64::max);
-        eprintln!("N = {n}: peak drift {worst_d:.1e}, floor accel {worst_a:.1e} from modal superposition");
+        let roof_err = rel(r.peak_roof_disp_m, roof);
+        eprintln!(
+            "N = {n}: peak drift {worst_d:.1e}, floor accel {worst_a:.1e}, roof disp {roof_err:.1e} from modal superposition"
+        );
         // the reference's accelerations sum N modal terms that cancel down the height: round-off of
         // a few 1e-12 on the upper floors (its drifts agree with a matrix exponential to 3e-13)
         assert!(worst_d < 1e-11 && worst_a < 5e-11, "N = {n}: {worst_d:e} {worst_a:e}");
+        assert!(roof_err < 1e-11, "N = {n}: roof {roof_err:e}");
+        // sanity: |u_N| ≤ Σ |d_i| at every instant; and these first-mode buildings move their roof
+        // by more than any one storey drifts (not a theorem, a check of the scale)
+        let sum: f64 = r.peak_drift_m.iter().sum();
+        let max = r.peak_drift_m.iter().fold(0.0f64, |a, &b| a.max(b));
+        assert!(r.peak_roof_disp_m <= sum && r.peak_roof_disp_m > max, "{} {sum} {max}", r.peak_roof_disp_m);
         assert!(r.energy.relative_residual().abs() < 1e-10, "{:e}", r.energy.relative_residual());
     }
 }
@@ -115,9 +127,10 @@ fn expm(a: &Mat<f64>) -> Mat<f64> {
     result
 }
 
-/// Peak drifts at the samples of the braced, never-slipping building, stepped by e^{Â dt} of the
-/// augmented system (x, a_g, ȧ_g): ẋ = A x − (0, 1) a_g, ȧ_g = slope, slope' = 0.
-fn van_loan_stiffened(b: &Building, kb: &[f64], dt: f64, acc: &[f64], steps: usize) -> Vec<f64> {
+/// Peak drifts and roof displacement at the samples of the braced, never-slipping building,
+/// stepped by e^{Â dt} of the augmented system (x, a_g, ȧ_g): ẋ = A x − (0, 1) a_g, ȧ_g = slope,
+/// slope' = 0.
+fn van_loan_stiffened(b: &Building, kb: &[f64], dt: f64, acc: &[f64], steps: usize) -> (Vec<f64>, f64) {
     let n = b.storeys();
     let ktot = Building::new(
         b.mass(),
@@ -153,7 +166,7 @@ fn van_loan_stiffened(b: &Building, kb: &[f64], dt: f64, acc: &[f64], steps: usi
     });
     let phi = expm(&aug);
     let mut x = vec![0.0; dim];
-    let mut peaks = vec![0.0f64; n];
+    let (mut peaks, mut roof) = (vec![0.0f64; n], 0.0f64);
     for s in 0..steps {
         let (a0, a1) = (acc[s], acc.get(s + 1).copied().unwrap_or(0.0));
         x[2 * n] = a0;
@@ -164,8 +177,9 @@ fn van_loan_stiffened(b: &Building, kb: &[f64], dt: f64, acc: &[f64], steps: usi
             let d = x[i] - if i > 0 { x[i - 1] } else { 0.0 };
             peaks[i] = peaks[i].max(d.abs());
         }
+        roof = roof.max(x[n - 1].abs());
     }
-    peaks
+    (peaks, roof)
 }
 
 #[test]
@@ -178,10 +192,12 @@ fn braced_building_equals_the_matrix_exponential_and_unreached_dampers_change_no
     let steps = rec.accel_mps2.len() - 1;
     let t_end = steps as f64 * rec.dt_s;
     let stiff = run(&b, &StoreyDampers::stiffened(kb.clone()), &load, t_end, samples_on(rec.dt_s));
-    let reference = van_loan_stiffened(&b, &kb, rec.dt_s, &rec.accel_mps2, steps);
+    let (reference, roof) = van_loan_stiffened(&b, &kb, rec.dt_s, &rec.accel_mps2, steps);
     let worst = (0..n).map(|i| rel(stiff.peak_drift_m[i], reference[i])).fold(0.0, f64::max);
-    eprintln!("braced building vs Van Loan expm: peak drift {worst:.1e}");
+    let roof_err = rel(stiff.peak_roof_disp_m, roof);
+    eprintln!("braced building vs Van Loan expm: peak drift {worst:.1e}, roof disp {roof_err:.1e}");
     assert!(worst < 1e-11, "{worst:e}");
+    assert!(roof_err < 1e-11, "roof {roof_err:e}");
     // elasto-plastic dampers whose slip force is never reached: the braced building exactly
     let continuous = ExactOptions::default();
     let stiff_c = run(&b, &StoreyDampers::stiffened(kb.clone()), &load, t_end, continuous);
@@ -193,6 +209,7 @@ fn braced_building_equals_the_matrix_exponential_and_unreached_dampers_change_no
         assert!(rel(ep.peak_floor_accel_mps2[i], stiff_c.peak_floor_accel_mps2[i]) < 1e-13);
         assert_eq!(ep.accumulated_slip_m[i], 0.0);
     }
+    assert!(rel(ep.peak_roof_disp_m, stiff_c.peak_roof_disp_m) < 1e-13);
     assert!(rel(ep.energy.input, stiff_c.energy.input) < 1e-13);
 }
 
@@ -258,7 +275,9 @@ fn results_do_not_depend_on_the_search_grid() {
                 .max(rel(r.accumulated_slip_m[i], base.accumulated_slip_m[i]))
                 .max(rel(r.peak_damper_force_n[i], base.peak_damper_force_n[i]));
         }
-        worst = worst.max(rel(r.peak_base_shear_n, base.peak_base_shear_n));
+        worst = worst
+            .max(rel(r.peak_base_shear_n, base.peak_base_shear_n))
+            .max(rel(r.peak_roof_disp_m, base.peak_roof_disp_m));
         assert_eq!(r.work.events, base.work.events);
     }
     eprintln!("grids h/2, 2h, dt against h = {h:.4} s: worst relative difference {worst:.1e}");
@@ -267,10 +286,12 @@ fn results_do_not_depend_on_the_search_grid() {
     let samples = run(&b, &d, &load, 45.0, samples_on(rec.dt_s));
     let ratio = |c: &[f64], s: &[f64]| c.iter().zip(s).map(|(c, s)| c / s).fold(0.0f64, f64::max);
     eprintln!(
-        "continuous over sample-instant peaks: drift up to {:.4}, floor acceleration up to {:.4}",
+        "continuous over sample-instant peaks: drift up to {:.4}, floor acceleration up to {:.4}, roof {:.6}",
         ratio(&base.peak_drift_m, &samples.peak_drift_m),
-        ratio(&base.peak_floor_accel_mps2, &samples.peak_floor_accel_mps2)
+        ratio(&base.peak_floor_accel_mps2, &samples.peak_floor_accel_mps2),
+        base.peak_roof_disp_m / samples.peak_roof_disp_m
     );
+    assert!(base.peak_roof_disp_m >= samples.peak_roof_disp_m);
     for i in 0..b.storeys() {
         assert!(base.peak_drift_m[i] >= samples.peak_drift_m[i]);
         assert!(base.peak_floor_accel_mps2[i] >= samples.peak_floor_accel_mps2[i]);

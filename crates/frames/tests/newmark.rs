@@ -35,7 +35,7 @@ fn newmark_converges_at_order_two_to_the_exact_method() {
     for (name, d) in cases {
         let reference =
             exact::run(&b, &d, &load, t_end, &ExactOptions::default(), &mut NullFrameSink).expect("exact");
-        let mut errors = Vec::new();
+        let (mut errors, mut roof_errors) = (Vec::new(), Vec::new());
         for k in 0..4 {
             let dt = rec.dt_s / f64::from(1u32 << (k + 1));
             let r = newmark::run(&b, &d, &load, t_end, dt).expect("newmark");
@@ -46,18 +46,29 @@ fn newmark_converges_at_order_two_to_the_exact_method() {
             let slip_err = (0..3)
                 .map(|i| rel(r.accumulated_slip_m[i], reference.accumulated_slip_m[i].max(1e-300)))
                 .fold(0.0, f64::max);
+            let roof_err = rel(r.peak_roof_disp_m, reference.peak_roof_disp_m);
             eprintln!(
-                "{name} dt = {dt:.5}: final-state error {err:.2e}, peak drift {:.2e}, slip {:.2e}, energy residual {:.1e}",
+                "{name} dt = {dt:.5}: final-state error {err:.2e}, peak drift {:.2e}, roof {roof_err:.2e}, slip {:.2e}, energy residual {:.1e}",
                 rel(r.peak_drift_m[0], reference.peak_drift_m[0]),
                 if name == "elastic" { 0.0 } else { slip_err },
                 r.energy.relative_residual()
             );
             errors.push(err);
+            roof_errors.push(roof_err);
         }
         let p = orders(&errors);
         eprintln!("{name}: observed orders {p:?}");
         let last = p[p.len() - 1];
         assert!((1.8..2.3).contains(&last), "{name}: order {last} ({p:?})");
+        // the roof's peak, one instant, converges too: at order 2 when elastic (measured 2.6e-4,
+        // 6.7e-5, 1.7e-5, 4.2e-6), less regularly across the slip events (7.3e-5 … 1.2e-6)
+        let q = orders(&roof_errors);
+        eprintln!("{name}: roof peak errors {roof_errors:?}, orders {q:.2?}");
+        assert!(roof_errors.windows(2).all(|w| w[1] < w[0]), "{name}: roof {roof_errors:?}");
+        assert!(roof_errors[3] < 1e-5, "{name}: roof {roof_errors:?}");
+        if name == "elastic" {
+            assert!(q.iter().all(|o| (1.8..2.3).contains(o)), "roof orders {q:?}");
+        }
     }
 }
 
@@ -79,6 +90,12 @@ fn one_storey_newmark_equals_the_sdof_newmark() {
         rel(r.final_disp_m[0], sdof.disp),
         rel(r.accumulated_slip_m[0], sink.accumulated_slip)
     );
+    eprintln!(
+        "newmark N = 1: peak drift {:.2e}, roof {:.2e}",
+        rel(r.peak_drift_m[0], sink.peak_disp),
+        rel(r.peak_roof_disp_m, sink.peak_disp)
+    );
+    assert!(rel(r.peak_roof_disp_m, sink.peak_disp) < 1e-9);
     assert!(rel(r.final_disp_m[0], sdof.disp) < 1e-9);
     assert!(rel(r.accumulated_slip_m[0], sink.accumulated_slip) < 1e-9);
     assert!(rel(r.energy.input, sdof.energy.input) < 1e-9);

@@ -49,6 +49,8 @@ fn one_storey_equals_the_sdof_regularised_models() {
             r.work
         );
         assert!(rel(r.peak_drift_m[0], sink.peak_disp) < 1e-6, "{kind} peak");
+        eprintln!("{kind}: roof {:.1e}", rel(r.peak_roof_disp_m, sink.peak_disp));
+        assert!(rel(r.peak_roof_disp_m, sink.peak_disp) < 1e-6, "{kind} roof");
         assert!(rel(r.energy.damper, stats.energy.damper) < 1e-6, "{kind} dissipation");
         assert!(r.energy.relative_residual().abs() < 1e-6, "{kind} residual");
     }

@@ -53,6 +53,9 @@ fn one_storey_equals_the_sdof_exact_integrator_on_a_record() {
             r.work
         );
         assert!(rel(r.peak_drift_m[0], sink.peak_disp) < 1e-11, "{kind} peak");
+        // one storey: the roof is the only floor, its displacement the SDOF frame's
+        eprintln!("{kind}: roof {:.1e}", rel(r.peak_roof_disp_m, sink.peak_disp));
+        assert!(rel(r.peak_roof_disp_m, sink.peak_disp) < 1e-11, "{kind} roof");
         assert!(rel(e.input, stats.energy.input) < 1e-9, "{kind} input");
         assert!(rel(e.viscous, stats.energy.viscous) < 1e-9, "{kind} viscous");
         assert!(e.relative_residual().abs() < 1e-10, "{kind} residual {:e}", e.relative_residual());
@@ -95,6 +98,8 @@ fn one_storey_equals_the_sdof_exact_integrator_under_a_harmonic() {
         r.energy.relative_residual()
     );
     assert!(rel(r.peak_drift_m[0], sink.peak_disp) < 1e-11);
+    eprintln!("harmonic: roof {:.1e}", rel(r.peak_roof_disp_m, sink.peak_disp));
+    assert!(rel(r.peak_roof_disp_m, sink.peak_disp) < 1e-11);
     assert!(rel(r.accumulated_slip_m[0], sink.accumulated_slip) < 1e-9);
     assert!(rel(r.energy.input, stats.energy.input) < 1e-9);
     assert!(rel(r.energy.viscous, stats.energy.viscous) < 1e-9);

@@ -1,5 +1,6 @@
 //! The closed form of a phase, evaluated: the signals the exact integrator's searches examine
-//! (storey drifts and drift velocities, absolute floor accelerations, base shear) and their
+//! (storey drifts and drift velocities, absolute floor accelerations, base shear, the roof's
+//! displacement) and their
 //! derivatives at any instant from the modal state, the particular solution's part of each, and
 //! bounds on their derivatives from the modal amplitudes (the free motion decays, so a bound
 //! at a phase's start holds for the rest of it).
@@ -20,13 +21,15 @@ pub(super) enum Sig {
     Accel(usize),
     /// −Σ m_i (ü_i + a_g)
     Base,
+    /// u_N, the top floor's displacement relative to the ground
+    Roof,
 }
 
 impl Sig {
     /// The power of λ in the free part.
     pub(super) fn power(self) -> i32 {
         match self {
-            Sig::Drift(_) => 0,
+            Sig::Drift(_) | Sig::Roof => 0,
             Sig::DriftVel(_) => 1,
             Sig::Accel(_) | Sig::Base => 2,
         }
@@ -76,6 +79,7 @@ impl Ctx<'_> {
             Sig::Drift(i) | Sig::DriftVel(i) => (&p.dd[i * m2..(i + 1) * m2], 1.0),
             Sig::Accel(i) => (&p.vu[i * m2..(i + 1) * m2], 1.0),
             Sig::Base => (&p.r[..], -1.0),
+            Sig::Roof => (&p.vu[(p.n - 1) * m2..p.n * m2], 1.0),
         };
         let pw = sig.power();
         let mut out = [0.0; NV];
@@ -109,6 +113,10 @@ impl Ctx<'_> {
                     Sig::DriftVel(i) => [-slope * p.bg1[i], 0.0, 0.0, 0.0, 0.0],
                     Sig::Accel(_) => [ag, slope, 0.0, 0.0, 0.0],
                     Sig::Base => [-self.mtot * ag, -self.mtot * slope, 0.0, 0.0, 0.0],
+                    Sig::Roof => {
+                        let i = p.n - 1;
+                        [self.ph.s0[i] - ag * p.g1[i] + slope * p.g2[i], -slope * p.g1[i], 0.0, 0.0, 0.0]
+                    }
                 }
             }
             Accel::Sine { amp, lambda } => {
@@ -142,6 +150,7 @@ impl Ctx<'_> {
             Sig::DriftVel(i) => (-amp * s.bug[i], 0.0, 1),
             Sig::Accel(i) => (amp * (1.0 + l2 * s.ug[i]), 0.0, 0),
             Sig::Base => (-amp * (self.mtot + l2 * s.mu), 0.0, 0),
+            Sig::Roof => (-amp * s.ug[self.p.n - 1], self.ph.s0[self.p.n - 1], 0),
         }
     }
 
@@ -176,6 +185,7 @@ impl Ctx<'_> {
             Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
             Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
             Sig::Base => &p.r_abs[..],
+            Sig::Roof => &p.vu_abs[(p.n - 1) * m2..p.n * m2],
         };
         (0..m2).map(|k| row[k] * z[k].norm() * p.lam_abs[k].powi(j as i32)).sum()
     }
@@ -191,6 +201,7 @@ impl Ctx<'_> {
             Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
             Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
             Sig::Base => &p.r_abs[..],
+            Sig::Roof => &p.vu_abs[(p.n - 1) * m2..p.n * m2],
         };
         let free: f64 = row.iter().zip(&wz[j]).map(|(a, b)| a * b).sum();
         let part = match self.ph.forcing {
