@@ -47,6 +47,13 @@ pub(super) struct Phase {
     pub(super) bs0: Vec<f64>,
 }
 
+impl Phase {
+    /// At rest from t = 0 under `forcing` (z and the offsets zero), for N storeys.
+    pub(super) fn at_rest(n: usize, forcing: Accel) -> Self {
+        Phase { t0: 0.0, z: vec![c64::new(0.0, 0.0); 2 * n], forcing, s0: vec![0.0; n], bs0: vec![0.0; n] }
+    }
+}
+
 /// A pattern's closed form, evaluated.
 pub(super) struct Ctx<'a> {
     pub(super) p: &'a Pattern,

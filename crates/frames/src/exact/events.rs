@@ -1,0 +1,165 @@
+//! The stick/slip events of the exact integrator: a stuck storey's brace force reaching ±f_s,i
+//! (a yield) and a slipping storey's drift velocity reaching zero (a slip end), each the first
+//! crossing of a closed-form signal certified by the Hermite-bound searches, and the switch to
+//! the pattern that follows.
+
+use super::signals::{Ctx, Sig, SigProbe};
+use super::{DEPTH, Run, ZERO};
+use crate::error::FrameError;
+use crate::search::{self, Knot, Probe};
+use crate::sink::FrameSink;
+
+/// What ends a step early.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Event {
+    /// storey i reaches its slip force in direction σ
+    Yield(usize, f64),
+    /// slipping storey i's drift velocity reaches zero
+    SlipEnd(usize),
+}
+
+impl<S: FrameSink> Run<S> {
+    /// The earliest event in (t0, tb] over the storeys that can slip, from the drifts at the
+    /// piece's ends and their bounds ([`Run::piece_ends`]).
+    pub(super) fn first_event(&mut self, t0: f64, tb: f64, probes: &mut u64) -> Option<(f64, Event)> {
+        let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        let mut event: Option<(f64, Event)> = None;
+        for i in 0..self.n {
+            if !self.active[i] {
+                continue;
+            }
+            let (da, db, bd) = (self.da[i], self.db[i], self.dbound[i]);
+            let found = if self.stuck[i] {
+                let sig = Sig::Drift(i);
+                let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1], db[2], db[3]]);
+                let bounds = (bd[1], bd[2], bd[4]);
+                let r = self.fs[i] / self.kb[i];
+                let mut best: Option<(f64, Event)> = None;
+                for sigma in [1.0, -1.0] {
+                    let theta = sigma * self.up[i] + r;
+                    let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut *probes };
+                    if let Some(te) = first_crossing(&mut pr, sigma, theta, (t0, qa), (tb, qb), bounds)
+                        && best.is_none_or(|(tb_, _)| te < tb_)
+                    {
+                        best = Some((te, Event::Yield(i, sigma)));
+                    }
+                }
+                best
+            } else {
+                let sig = Sig::DriftVel(i);
+                let (qa, qb) = ([da[1], da[2], da[3], da[4]], [db[1], db[2], db[3], db[4]]);
+                let bounds = (bd[2], bd[3], bd[5]);
+                let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut *probes };
+                first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), bounds)
+                    .map(|te| (te, Event::SlipEnd(i)))
+            };
+            if let Some((te, ev)) = found
+                && event.is_none_or(|(t_best, _)| te < t_best)
+            {
+                event = Some((te, ev));
+            }
+        }
+        event
+    }
+
+    /// Change the pattern at an event.
+    pub(super) fn switch(&mut self, te: f64, ev: Event) -> Result<(), FrameError> {
+        self.work.events += 1;
+        self.physical(te);
+        let drift = |u: &[f64], i: usize| u[i] - if i > 0 { u[i - 1] } else { 0.0 };
+        match ev {
+            Event::Yield(i, sigma) => {
+                self.stuck[i] = false;
+                self.dir[i] = sigma;
+                self.slip_from[i] = drift(&self.x_u, i);
+                self.res.peak_damper_force_n[i] = self.fs[i];
+            }
+            Event::SlipEnd(i) => {
+                let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+                ctx.z_at(te, &mut self.zt);
+                let [_, acc, jerk, _] = ctx.eval(Sig::DriftVel(i), te, &self.zt);
+                let (a2, a3) = (self.dir[i] * acc, self.dir[i] * jerk);
+                // d̈ decides (the same in both patterns at this instant); where it is round-off of
+                // zero (the drift velocity grazes zero), the jerk does
+                let noise = ZERO * ctx.bound_at(Sig::DriftVel(i), 1, &self.zt);
+                let pushes = if a2.abs() > noise { a2 > 0.0 } else { a3 > 0.0 };
+                if pushes {
+                    // the motion keeps pushing: the slip goes on
+                    return Ok(());
+                }
+                let d = drift(&self.x_u, i);
+                self.slip[i] += (d - self.slip_from[i]).abs();
+                self.stuck[i] = true;
+                self.up[i] = d - self.dir[i] * self.fs[i] / self.kb[i];
+            }
+        }
+        self.cur = self.pattern()?;
+        let forcing = self.ph.forcing;
+        self.start_phase(te, forcing);
+        self.emit(te, true);
+        Ok(())
+    }
+}
+
+/// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event,
+/// or grazing) it must be seen to leave it first: with e = σ q − θ ≈ e' τ + e'' τ²/2 + e''' τ³/6 +
+/// R, |R| ≤ B4 τ⁴/24, the sign of the first non-zero derivative says whether the event is here
+/// at once, and otherwise gives an interval it cannot come back in, after which the search
+/// starts. `bounds` are (B1, B2, B4) on |q'|, |q''|, |q⁗|: a derivative below [`ZERO`] of its
+/// bound is round-off of a zero (the event that just happened made it zero).
+fn first_crossing<P: Probe>(
+    p: &mut P,
+    sigma: f64,
+    theta: f64,
+    (ta, qa): (f64, [f64; 4]),
+    (tb, qb): (f64, [f64; 4]),
+    (b1, b2, b4): (f64, f64, f64),
+) -> Option<f64> {
+    let ea = sigma * qa[0] - theta;
+    let scale = theta.abs().max(qa[0].abs()).max(qb[0].abs()).max(1e-300);
+    let mut a: Knot = (ta, qa[0], qa[1]);
+    if ea >= -1e-9 * scale {
+        let w = tb - ta;
+        let (mut e1, mut e2, e3) = (sigma * qa[1], sigma * qa[2], sigma * qa[3]);
+        if e1.abs() <= ZERO * b1 + 1e-300 {
+            e1 = 0.0;
+        }
+        if e2.abs() <= ZERO * b2 + 1e-300 {
+            e2 = 0.0;
+        }
+        let leaves = if e1 != 0.0 {
+            e1 > 0.0
+        } else if e2 != 0.0 {
+            e2 > 0.0
+        } else {
+            !(e3 < 0.0)
+        };
+        if leaves {
+            return Some(ta);
+        }
+        // Q(τ) = e' + e''τ/2 + e'''τ²/6 + B4τ³/24 ≥ e/τ: Q(0) ≤ 0 and Q has one minimum on
+        // τ > 0, so Q < 0 on (0, τ] if Q(τ) < 0
+        let mut tau = w;
+        let mut ok = false;
+        for _ in 0..60 {
+            if e1 + 0.5 * e2 * tau + e3 * tau * tau / 6.0 + b4 * tau * tau * tau / 24.0 < 0.0 {
+                ok = true;
+                break;
+            }
+            tau *= 0.5;
+        }
+        if !ok {
+            return Some(ta);
+        }
+        if ta + tau >= tb {
+            return None;
+        }
+        let [q, dq, _] = p.at(ta + tau);
+        a = (ta + tau, q, dq);
+        if sigma * q - theta >= 0.0 {
+            // cannot happen if the bound holds; treat as an immediate event
+            return Some(ta);
+        }
+    }
+    search::first_up(p, sigma, theta, a, (tb, qb[0], qb[1]), b4, DEPTH)
+}

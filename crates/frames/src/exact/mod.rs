@@ -1,0 +1,460 @@
+//! The event-driven integrator that is exact between events, for per-storey elasto-plastic
+//! dampers (k_b,i in series with a slider capped at ±f_s,i), the bare building (no dampers) and
+//! the stiffened one (f_s = ∞).
+//!
+//! Each stick/slip pattern is a linear system with constant matrices ([`crate::pattern`]); under
+//! a ramp or sine of ground acceleration its motion is known in closed form at any instant, from
+//! the modal state z (x_free = V z, z_k(t) = e^{λ_k (t − t0)} z_k(t0)). The run steps on a grid
+//! (sub-steps of the record's samples, at most `max_step_s`), which only says where to look: on
+//! each step every event function (a stuck storey's |k_b,i (d_i − u_p,i)| reaching f_s,i, a
+//! slipping storey's s_i ḋ_i reaching 0) and every peak signal (drifts, absolute floor
+//! accelerations, base shear, damper forces, roof displacement) is examined by the certified
+//! searches of `search.rs`, so an event or a maximum between the grid points is found wherever it
+//! is, and located to round-off. A storey whose drift velocity reaches zero sticks if the motion
+//! does not keep pushing it (s_i d̈_i ≤ 0, the same in both patterns at that instant); one that
+//! reaches its slip force slips in the force's direction.
+//!
+//! Energy: the input and viscous work of every step are integrated in closed form along the
+//! modal motion (each is a sum of τʲ e^{wτ} terms); the sliders dissipate Σ f_s,i × slip_i; the
+//! kinetic and strain energies are read at the end. The residual of the account therefore checks
+//! the motion, and is round-off.
+//!
+//! Files: this one is the driver (the run's state, the grid, and a piece of a step from the
+//! closed form at its ends to the counters); `state.rs` moves between the modal and the physical
+//! state (a phase's start, a change of forcing, what a sink gets); `events.rs` locates the yield
+//! and slip-end events and switches the pattern; `peaks.rs` searches the peak signals and keeps
+//! their waiting candidates; `signals.rs` evaluates a phase's closed form and bounds its
+//! derivatives; `work.rs` integrates a step's work. The cut is the SDOF driver's
+//! (`solvers/src/exact/`): a new event kind touches `events.rs`, a new peak signal `peaks.rs` and
+//! `signals.rs`, and the driver only sequences a piece.
+
+use crate::building::Building;
+use crate::dampers::StoreyDampers;
+use crate::error::{FrameError, check_duration};
+use crate::load::{Accel, GroundLoad};
+use crate::pattern::{Pattern, StepFactors};
+use crate::result::{FrameEnergy, FrameResult, FrameWork};
+use crate::sink::FrameSink;
+use faer::{Mat, c64};
+use models::DamperKind;
+use peaks::{Deferred, Slot};
+use signals::{Ctx, Phase, Sig};
+use std::collections::HashMap;
+
+mod events;
+mod peaks;
+mod signals;
+mod state;
+mod work;
+
+pub use study::PeakReading;
+
+/// Options of [`run`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactOptions {
+    /// The longest grid step, s (`None`: [`default_max_step`]). Results do not depend on it
+    /// beyond round-off; it sets how much the searches have to split.
+    pub max_step_s: Option<f64>,
+    /// Peaks as the continuous maxima (default) or read at the grid instants.
+    pub peak: PeakReading,
+}
+
+impl Default for ExactOptions {
+    fn default() -> Self {
+        Self { max_step_s: None, peak: PeakReading::Continuous }
+    }
+}
+
+/// A quarter of the shortest damped period of the bare and the fully braced building (a tenth of
+/// that and of the forcing period under a harmonic load).
+pub fn default_max_step(building: &Building, dampers: &StoreyDampers, forcing_rad_s: Option<f64>) -> f64 {
+    let mut wmax = building.modes().omega_rad_s.last().copied().unwrap_or(1.0);
+    if dampers.kind != DamperKind::Elastic {
+        let k: Vec<f64> =
+            building.stiffness().iter().zip(&dampers.brace_stiffness_n_per_m).map(|(k, b)| k + b).collect();
+        if let Ok(m) = crate::modes::Modes::of(building.mass(), &k) {
+            wmax = wmax.max(m.omega_rad_s.last().copied().unwrap_or(wmax));
+        }
+    }
+    let t_min = 2.0 * std::f64::consts::PI / wmax;
+    match forcing_rad_s {
+        None => t_min / 4.0,
+        Some(l) => t_min.min(2.0 * std::f64::consts::PI / l) / 10.0,
+    }
+}
+
+const DEPTH: u32 = 60;
+
+/// How far (relative) a step may be from the cached grid step and still use its factors.
+const GRID_SLACK: f64 = 1e-9;
+
+/// A derivative of an event function below this fraction of its bound is taken for zero right
+/// after an event: the switch to a new pattern re-projects the state onto that pattern's modes,
+/// which costs about cond(V)·ε of each quantity's scale (measured: 1e-10 of the drift-velocity
+/// bound on a 30-storey building), and the event just made that derivative exactly zero.
+const ZERO: f64 = 1e-7;
+
+/// The run's state.
+struct Run<S> {
+    n: usize,
+    mass: Vec<f64>,
+    mtot: f64,
+    k_frame: Mat<f64>,
+    k_storey: Vec<f64>,
+    c: Mat<f64>,
+    kb: Vec<f64>,
+    fs: Vec<f64>,
+    /// storeys that can slip (k_b > 0 and f_s finite)
+    active: Vec<bool>,
+    lambda: Option<f64>,
+    patterns: Vec<Pattern>,
+    index: HashMap<Vec<bool>, usize>,
+    cur: usize,
+    stuck: Vec<bool>,
+    dir: Vec<f64>,
+    up: Vec<f64>,
+    slip_from: Vec<f64>,
+    slip: Vec<f64>,
+    ph: Phase,
+    t: f64,
+    input: f64,
+    viscous: f64,
+    res: FrameResult,
+    peak: PeakReading,
+    work: FrameWork,
+    /// the waiting peak candidates, one per peak signal ([`Slot::of`]: base shear, drifts,
+    /// floor accelerations, brace forces, roof displacement)
+    deferred: Vec<Deferred>,
+    // workspaces
+    /// drifts and four derivatives at a piece's ends, and their bounds
+    da: Vec<[f64; 5]>,
+    db: Vec<[f64; 5]>,
+    dbound: Vec<[f64; 6]>,
+    zt: Vec<c64>,
+    z1: Vec<c64>,
+    wz: Vec<Vec<f64>>,
+    factors: StepFactors,
+    rhs: Mat<f64>,
+    x_u: Vec<f64>,
+    x_v: Vec<f64>,
+    x_a: Vec<f64>,
+    x_f: Vec<f64>,
+    x_p: Vec<f64>,
+    /// the particular solution (u, u̇) at an instant
+    pu: Vec<f64>,
+    pv: Vec<f64>,
+    sink: S,
+}
+
+/// Run `building` with `dampers` (elastic or elasto_plastic) from rest under `load` to `t_end_s`,
+/// exactly, passing the history to `sink`.
+pub fn run<S: FrameSink>(
+    building: &Building,
+    dampers: &StoreyDampers,
+    load: &GroundLoad<'_>,
+    t_end_s: f64,
+    opts: &ExactOptions,
+    sink: &mut S,
+) -> Result<FrameResult, FrameError> {
+    dampers.validate(building)?;
+    load.validate()?;
+    check_duration(t_end_s)?;
+    let n = building.storeys();
+    let (kb, fs) = dampers.piecewise_linear(
+        n,
+        "exact",
+        "not piecewise linear; the exact building integrator runs elastic and elasto_plastic",
+    )?;
+    let max_step = grid_limit(building, dampers, load, opts)?;
+    let (_, _, first) = load.segment(0);
+    let mut r = Run::new(building, kb, fs, load.forcing_frequency(), first, opts.peak, sink);
+    r.cur = r.pattern()?;
+    r.start_phase(0.0, first);
+    // the state at rest: the ground acceleration at t = 0 is the floors' absolute acceleration
+    let a0 = first.value(0.0);
+    for i in 0..n {
+        r.res.peak_floor_accel_mps2[i] = a0.abs();
+    }
+    r.res.peak_base_shear_n = (r.mtot * a0).abs();
+    r.emit(0.0, false);
+    r.segments(load, t_end_s, max_step)?;
+    Ok(r.finish())
+}
+
+/// The grid's longest step: the option's, else [`default_max_step`].
+fn grid_limit(
+    building: &Building,
+    dampers: &StoreyDampers,
+    load: &GroundLoad<'_>,
+    opts: &ExactOptions,
+) -> Result<f64, FrameError> {
+    let max_step =
+        opts.max_step_s.unwrap_or_else(|| default_max_step(building, dampers, load.forcing_frequency()));
+    if !(max_step > 0.0 && max_step.is_finite()) {
+        return Err(solvers::SolveError::BadSetting {
+            name: "max_step_s",
+            value: max_step,
+            expected: "a grid step > 0 s",
+        }
+        .into());
+    }
+    Ok(max_step)
+}
+
+impl<S: FrameSink> Run<S> {
+    /// A run from rest of `building` with braces `kb` and slip forces `fs` (∞: never slips), the
+    /// load starting with `first` (`lambda`: a harmonic's frequency).
+    fn new(
+        building: &Building,
+        kb: Vec<f64>,
+        fs: Vec<f64>,
+        lambda: Option<f64>,
+        first: Accel,
+        peak: PeakReading,
+        sink: S,
+    ) -> Self {
+        let n = building.storeys();
+        let m2 = 2 * n;
+        let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
+        Run {
+            n,
+            mass: building.mass().to_vec(),
+            mtot: building.total_mass(),
+            k_frame: building.stiffness_matrix(),
+            k_storey: building.stiffness().to_vec(),
+            c: building.damping_matrix(),
+            kb,
+            fs,
+            active,
+            lambda,
+            patterns: Vec::new(),
+            index: HashMap::new(),
+            cur: 0,
+            stuck: vec![true; n],
+            dir: vec![0.0; n],
+            up: vec![0.0; n],
+            slip_from: vec![0.0; n],
+            slip: vec![0.0; n],
+            ph: Phase::at_rest(n, first),
+            t: 0.0,
+            input: 0.0,
+            viscous: 0.0,
+            res: FrameResult {
+                peak_drift_m: vec![0.0; n],
+                peak_drift_time_s: vec![0.0; n],
+                peak_floor_accel_mps2: vec![0.0; n],
+                peak_floor_accel_time_s: vec![0.0; n],
+                peak_damper_force_n: vec![0.0; n],
+                accumulated_slip_m: vec![0.0; n],
+                ..Default::default()
+            },
+            peak,
+            work: FrameWork::default(),
+            deferred: (0..Slot::count(n)).map(|_| Deferred::idle(n, first)).collect(),
+            da: vec![[0.0; 5]; n],
+            db: vec![[0.0; 5]; n],
+            dbound: vec![[0.0; 6]; n],
+            zt: vec![c64::new(0.0, 0.0); m2],
+            z1: vec![c64::new(0.0, 0.0); m2],
+            wz: vec![vec![0.0; m2]; 8],
+            factors: StepFactors::empty(m2),
+            rhs: Mat::zeros(n, 1),
+            x_u: vec![0.0; n],
+            x_v: vec![0.0; n],
+            x_a: vec![0.0; n],
+            x_f: vec![0.0; n],
+            x_p: vec![0.0; n],
+            pu: vec![0.0; n],
+            pv: vec![0.0; n],
+            sink,
+        }
+    }
+
+    /// Step the load's segments on the grid (sub-steps of each, at most `max_step`) to `t_end_s`.
+    fn segments(&mut self, load: &GroundLoad<'_>, t_end_s: f64, max_step: f64) -> Result<(), FrameError> {
+        for seg in 0..load.segment_count() {
+            let (s0, s1, forcing) = load.segment(seg);
+            if s0 >= t_end_s {
+                break;
+            }
+            if seg > 0 {
+                self.change_forcing(s0, forcing);
+            }
+            let s1 = s1.min(t_end_s);
+            // a hair of slack: a record step of exactly max_step is one grid step, whatever its
+            // rounding
+            let n_sub = ((s1 - s0) / max_step - 1e-9).ceil().max(1.0);
+            let h = (s1 - s0) / n_sub;
+            let n_sub = n_sub as u64;
+            for j in 0..n_sub {
+                let tb = if j + 1 == n_sub { s1 } else { s0 + (j + 1) as f64 * h };
+                self.grid_step(tb, h)?;
+                if self.work.steps > 50_000_000 {
+                    return Err(solvers::SolveError::TooManySteps {
+                        t: self.t,
+                        steps: self.work.steps,
+                        limit: 50_000_000,
+                    }
+                    .into());
+                }
+            }
+            if s1 >= t_end_s {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// The pattern of the current stuck set, factorised on first use.
+    fn pattern(&mut self) -> Result<usize, FrameError> {
+        if let Some(&i) = self.index.get(&self.stuck) {
+            return Ok(i);
+        }
+        let kb_stuck: Vec<f64> = (0..self.n).map(|i| if self.stuck[i] { self.kb[i] } else { 0.0 }).collect();
+        let p = Pattern::new(&self.mass, &self.k_frame, &self.c, &kb_stuck, self.lambda)?;
+        self.patterns.push(p);
+        self.work.pattern_factorisations += 1;
+        let i = self.patterns.len() - 1;
+        self.index.insert(self.stuck.clone(), i);
+        Ok(i)
+    }
+
+    /// Advance to the grid point tb (grid step h), through any events on the way.
+    fn grid_step(&mut self, tb: f64, h: f64) -> Result<(), FrameError> {
+        let mut guard = 0;
+        while self.t < tb {
+            let te = self.piece(tb, h)?;
+            if te < tb {
+                guard += 1;
+                if guard > 1000 + 20 * self.n {
+                    return Err(FrameError::LinearAlgebra {
+                        what: format!("more than {guard} events in one step at t = {te} s"),
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One piece of a step: from self.t to the first event in (t, tb] or tb; returns where it
+    /// ended.
+    fn piece(&mut self, tb: f64, grid_h: f64) -> Result<f64, FrameError> {
+        let t0 = self.t;
+        self.move_to(t0);
+        let use_grid = self.piece_ends(t0, tb, grid_h);
+        let mut probes = 0u64;
+        let event = self.first_event(t0, tb, &mut probes);
+        let t1 = event.map_or(tb, |(te, _)| te);
+        if t1 < tb {
+            self.end_piece_at(t1);
+        }
+        if self.peak == PeakReading::Continuous || t1 == tb {
+            self.search_peaks(t0, t1, &mut probes);
+        }
+        self.book_work(t0, t1, use_grid && t1 == tb);
+        // samples for the sink
+        while self.sink.next_sample() <= t1 {
+            let ts = self.sink.next_sample().max(t0);
+            probes += 1;
+            self.emit(ts, false);
+        }
+        self.work.probes += probes;
+        self.work.steps += 1;
+        // advance
+        self.ph.z.copy_from_slice(&self.z1);
+        self.ph.t0 = t1;
+        self.t = t1;
+        if let Some((te, ev)) = event {
+            self.switch(te, ev)?;
+        }
+        Ok(t1)
+    }
+
+    /// The closed form at a piece's ends, which the event and peak searches share: the modal
+    /// bounds |λ|^j |z(t0)|, z at tb, and every storey's drift with four derivatives at both ends
+    /// and their bounds. Returns whether the piece is a grid step (whose factors are cached).
+    fn piece_ends(&mut self, t0: f64, tb: f64, grid_h: f64) -> bool {
+        let n = self.n;
+        let m2 = 2 * n;
+        // |λ|^j |z(t0)|
+        {
+            let p = &self.patterns[self.cur];
+            for k in 0..m2 {
+                let mut w = self.ph.z[k].norm_sqr().sqrt();
+                for j in 0..8 {
+                    self.wz[j][k] = w;
+                    w *= p.lam_abs[k];
+                }
+            }
+        }
+        let h = tb - t0;
+        // the grid's instants carry round-off of ulp(t), so grid steps differ from the cached
+        // length by up to ~1e-12 relative late in a record: within GRID_SLACK the cached factors
+        // are used and corrected by the difference δ (to O((λδ)⁴) for the motion, O(δ²) for the
+        // work, both far below round-off)
+        let use_grid = (h - grid_h).abs() <= GRID_SLACK * grid_h;
+        {
+            let lambda = self.lambda.unwrap_or(0.0);
+            let p = &mut self.patterns[self.cur];
+            if use_grid && !((p.grid.h - grid_h).abs() <= GRID_SLACK * grid_h) {
+                p.grid.fill(&p.lam, grid_h, lambda);
+            }
+        }
+        let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        if use_grid {
+            let delta = h - ctx.p.grid.h;
+            for k in 0..m2 {
+                let x = ctx.p.lam[k] * delta;
+                let corr =
+                    if delta == 0.0 { c64::new(1.0, 0.0) } else { 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) };
+                self.z1[k] = ctx.p.grid.e[k] * corr * self.ph.z[k];
+            }
+        } else {
+            ctx.z_at(tb, &mut self.z1);
+        }
+        for i in 0..n {
+            self.da[i] = ctx.eval_n::<5>(Sig::Drift(i), t0, &self.ph.z);
+            self.db[i] = ctx.eval_n::<5>(Sig::Drift(i), tb, &self.z1);
+            self.dbound[i] = ctx.drift_bounds(i, &self.wz);
+        }
+        use_grid
+    }
+
+    /// End the piece early, at an event at t1: z and the drifts there.
+    fn end_piece_at(&mut self, t1: f64) {
+        let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        ctx.z_at(t1, &mut self.z1);
+        for i in 0..self.n {
+            self.db[i] = ctx.eval_n::<5>(Sig::Drift(i), t1, &self.z1);
+        }
+    }
+
+    fn finish(mut self) -> FrameResult {
+        self.resolve_deferred();
+        let t = self.t;
+        self.physical(t);
+        let n = self.n;
+        let drift = |u: &[f64], i: usize| u[i] - if i > 0 { u[i - 1] } else { 0.0 };
+        for i in 0..n {
+            if !self.stuck[i] {
+                self.slip[i] += (drift(&self.x_u, i) - self.slip_from[i]).abs();
+            }
+        }
+        let kinetic: f64 = (0..n).map(|i| 0.5 * self.mass[i] * self.x_v[i] * self.x_v[i]).sum();
+        let mut strain = 0.0;
+        for i in 0..n {
+            let d = drift(&self.x_u, i);
+            strain += 0.5 * self.k_storey[i] * d * d;
+            if self.kb[i] > 0.0 {
+                strain += 0.5 * self.x_f[i] * self.x_f[i] / self.kb[i];
+            }
+        }
+        let damper: f64 = (0..n).map(|i| if self.active[i] { self.fs[i] * self.slip[i] } else { 0.0 }).sum();
+        self.res.accumulated_slip_m = self.slip.clone();
+        self.res.energy = FrameEnergy { input: self.input, kinetic, strain, viscous: self.viscous, damper };
+        self.res.work = self.work;
+        self.res.final_disp_m = self.x_u.clone();
+        self.res.final_vel_m_s = self.x_v.clone();
+        self.res
+    }
+}

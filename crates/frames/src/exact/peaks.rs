@@ -1,0 +1,249 @@
+//! The peaks of the exact integrator: on every piece, each peak signal (base shear, drifts, floor
+//! accelerations, stuck braces' forces, roof displacement) is bounded from its ends and its fourth
+//! derivative's bound; a piece that may beat the peak so far takes its ends at once and leaves
+//! its interior as a waiting candidate, located only if it still can win (see [`Deferred`]).
+//! Read at the grid instants instead, a peak is the largest end value.
+
+use super::signals::{Ctx, Phase, Sig, SigProbe};
+use super::{DEPTH, Run};
+use crate::load::Accel;
+use crate::result::FrameResult;
+use crate::search::{self, Knot};
+use crate::sink::FrameSink;
+use study::PeakReading;
+
+/// One piece of a peak signal: |q − c| between the knots `a` and `b`, |q⁗| ≤ `b4`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Candidate {
+    sig: Sig,
+    c: f64,
+    a: Knot,
+    b: Knot,
+    b4: f64,
+}
+
+/// A step whose maximum of one peak signal may beat the peak so far but has not been located:
+/// it is located only if it still can at the end of the run, or when a later candidate of the
+/// same signal arrives while it still can (so at most one waits per signal). While a response
+/// grows, each step's end value beats the last step's bound, and the candidates are dropped
+/// without the splits that locating them costs.
+pub(super) struct Deferred {
+    waiting: bool,
+    pattern: usize,
+    ph: Phase,
+    cand: Candidate,
+    /// a bound on the piece's maximum
+    upper: f64,
+}
+
+impl Deferred {
+    /// Nothing waiting (space for an N-storey building's phase).
+    pub(super) fn idle(n: usize, forcing: Accel) -> Self {
+        Deferred {
+            waiting: false,
+            pattern: 0,
+            ph: Phase::at_rest(n, forcing),
+            cand: Candidate { sig: Sig::Base, c: 0.0, a: (0.0, 0.0, 0.0), b: (0.0, 0.0, 0.0), b4: 0.0 },
+            upper: 0.0,
+        }
+    }
+
+    /// Wait with `cand` of the phase `ph` of pattern `pattern` (copied in place: no allocation).
+    fn hold(&mut self, pattern: usize, ph: &Phase, cand: Candidate, upper: f64) {
+        self.waiting = true;
+        self.pattern = pattern;
+        self.ph.t0 = ph.t0;
+        self.ph.z.copy_from_slice(&ph.z);
+        self.ph.forcing = ph.forcing;
+        self.ph.s0.copy_from_slice(&ph.s0);
+        self.ph.bs0.copy_from_slice(&ph.bs0);
+        self.cand = cand;
+        self.upper = upper;
+    }
+}
+
+/// Which peak a signal feeds.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Slot {
+    Base,
+    Drift(usize),
+    Accel(usize),
+    Force(usize),
+    Roof,
+}
+
+impl Slot {
+    /// The number of peak signals of an N-storey building.
+    pub(super) fn count(n: usize) -> usize {
+        3 * n + 2
+    }
+
+    /// The slot of index j: 0 the base shear, then the N drifts, the N floor accelerations, the
+    /// N brace forces, and the roof displacement last.
+    pub(super) fn of(j: usize, n: usize) -> Slot {
+        match j {
+            0 => Slot::Base,
+            j if j <= n => Slot::Drift(j - 1),
+            j if j <= 2 * n => Slot::Accel(j - n - 1),
+            j if j <= 3 * n => Slot::Force(j - 2 * n - 1),
+            _ => Slot::Roof,
+        }
+    }
+
+    /// A new peak `v` (in the peak's units) at t; a brace's force is capped at f_s (`fs`).
+    pub(super) fn set(self, r: &mut FrameResult, fs: &[f64], t: f64, v: f64) {
+        match self {
+            Slot::Base => (r.peak_base_shear_n, r.peak_base_shear_time_s) = (v, t),
+            Slot::Drift(i) => (r.peak_drift_m[i], r.peak_drift_time_s[i]) = (v, t),
+            Slot::Accel(i) => (r.peak_floor_accel_mps2[i], r.peak_floor_accel_time_s[i]) = (v, t),
+            Slot::Force(i) => r.peak_damper_force_n[i] = v.min(fs[i]),
+            Slot::Roof => (r.peak_roof_disp_m, r.peak_roof_disp_time_s) = (v, t),
+        }
+    }
+}
+
+impl<S: FrameSink> Run<S> {
+    /// Every peak signal over the piece [t0, t1] (z1 holds z(t1), da/db the drifts at the ends):
+    /// the continuous maxima, or the values at t1 when the peaks are read at the grid instants.
+    pub(super) fn search_peaks(&mut self, t0: f64, t1: f64, probes: &mut u64) {
+        let continuous = self.peak == PeakReading::Continuous;
+        for slot_index in 0..Slot::count(self.n) {
+            let slot = Slot::of(slot_index, self.n);
+            let Some((sig, c)) = self.signal_of(slot) else { continue };
+            let (inc, scale) = self.peak_so_far(slot);
+            let (qa, qb, b4) = self.ends(sig, t0, t1, continuous);
+            let found = if continuous {
+                let cand = Candidate { sig, c, a: (t0, qa[0], qa[1]), b: (t1, qb[0], qb[1]), b4 };
+                self.candidate(slot_index, cand, inc, probes)
+            } else {
+                ((qb[0] - c).abs() > inc).then_some((t1, (qb[0] - c).abs()))
+            };
+            if let Some((t, v)) = found {
+                slot.set(&mut self.res, &self.fs, t, v * scale);
+            }
+        }
+    }
+
+    /// The signal that feeds `slot` and the offset c its peak is |q − c| of, or none where there
+    /// is nothing to look for.
+    fn signal_of(&self, slot: Slot) -> Option<(Sig, f64)> {
+        Some(match slot {
+            Slot::Base => (Sig::Base, 0.0),
+            Slot::Drift(i) => (Sig::Drift(i), 0.0),
+            Slot::Accel(i) => (Sig::Accel(i), 0.0),
+            Slot::Roof => (Sig::Roof, 0.0),
+            Slot::Force(i) => {
+                // a stuck brace's force stays inside ±f_s (reaching it is a yield event,
+                // located above): once the peak is f_s there is nothing to look for
+                if !(self.stuck[i] && self.kb[i] > 0.0) || self.res.peak_damper_force_n[i] >= self.fs[i] {
+                    return None;
+                }
+                (Sig::Drift(i), self.up[i])
+            }
+        })
+    }
+
+    /// (q, q') of `sig` at the piece's ends and a bound on |q⁗| (the drifts' from
+    /// [`Run::piece_ends`]; only q(t1) when not `continuous`).
+    fn ends(&self, sig: Sig, t0: f64, t1: f64, continuous: bool) -> ([f64; 2], [f64; 2], f64) {
+        match sig {
+            Sig::Drift(i) => {
+                let (da, db) = (self.da[i], self.db[i]);
+                ([da[0], da[1]], [db[0], db[1]], self.dbound[i][4])
+            }
+            _ => {
+                let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+                let qb = ctx.eval_n::<2>(sig, t1, &self.z1);
+                if !continuous {
+                    ([0.0; 2], qb, 0.0)
+                } else {
+                    (ctx.eval_n::<2>(sig, t0, &self.ph.z), qb, ctx.bound(sig, 4, &self.wz))
+                }
+            }
+        }
+    }
+
+    /// The new peak (t, |q − c|) of `cand`'s slot beyond `inc`, if this piece shows one: its
+    /// larger end at once; its interior, if its bound may still win, waits (locating the older
+    /// candidate first, if one was waiting).
+    fn candidate(
+        &mut self,
+        slot_index: usize,
+        cand: Candidate,
+        inc: f64,
+        probes: &mut u64,
+    ) -> Option<(f64, f64)> {
+        let Candidate { c, a: ka, b: kb_, b4, .. } = cand;
+        let (_, hm) = search::hermite_max_abs(ka, kb_, c);
+        let upper = hm + search::value_error(b4, kb_.0 - ka.0);
+        if upper <= inc {
+            return None;
+        }
+        // the ends are exact values: take them at once
+        let (ea, eb) = ((ka.1 - c).abs(), (kb_.1 - c).abs());
+        let ends = if eb >= ea { (kb_.0, eb) } else { (ka.0, ea) };
+        let mut best = (ends.1 > inc).then_some(ends);
+        let inc = inc.max(ends.1);
+        let d = &mut self.deferred[slot_index];
+        if d.waiting && d.upper <= inc {
+            d.waiting = false;
+        }
+        if upper > inc {
+            if d.waiting {
+                // two candidates: locate the older one now
+                let older = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
+                let o = d.cand;
+                let mut pr = SigProbe { ctx: &older, sig: o.sig, z: &mut self.zt, count: &mut *probes };
+                if let Some(r) = search::max_abs(&mut pr, o.c, o.a, o.b, o.b4, inc, DEPTH) {
+                    best = Some(r);
+                }
+            }
+            let inc2 = best.map_or(inc, |r| r.1.max(inc));
+            if upper > inc2 {
+                d.hold(self.cur, &self.ph, cand, upper);
+            } else {
+                d.waiting = false;
+            }
+        }
+        best
+    }
+
+    /// The peak of `slot` so far in the units its signal is searched in, and the scale from
+    /// those to the peak's (a brace's force is searched as its drift from u_p, scaled by k_b).
+    fn peak_so_far(&self, slot: Slot) -> (f64, f64) {
+        match slot {
+            Slot::Base => (self.res.peak_base_shear_n, 1.0),
+            Slot::Drift(i) => (self.res.peak_drift_m[i], 1.0),
+            Slot::Accel(i) => (self.res.peak_floor_accel_mps2[i], 1.0),
+            Slot::Force(i) => (self.res.peak_damper_force_n[i] / self.kb[i], self.kb[i]),
+            Slot::Roof => (self.res.peak_roof_disp_m, 1.0),
+        }
+    }
+
+    /// Locate the candidates still waiting (they may beat the peaks found).
+    pub(super) fn resolve_deferred(&mut self) {
+        let n = self.n;
+        let mut probes = 0;
+        for j in 0..self.deferred.len() {
+            let d = &self.deferred[j];
+            if !d.waiting {
+                continue;
+            }
+            let slot = Slot::of(j, n);
+            let (inc, scale) = self.peak_so_far(slot);
+            if d.upper <= inc {
+                continue;
+            }
+            let ctx = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
+            let o = d.cand;
+            let mut pr = SigProbe { ctx: &ctx, sig: o.sig, z: &mut self.zt, count: &mut probes };
+            if let Some((t, v)) = search::max_abs(&mut pr, o.c, o.a, o.b, o.b4, inc, DEPTH) {
+                slot.set(&mut self.res, &self.fs, t, v * scale);
+            }
+        }
+        for d in &mut self.deferred {
+            d.waiting = false;
+        }
+        self.work.probes += probes;
+    }
+}

@@ -1,0 +1,149 @@
+//! Between the modal and the physical state of the exact integrator: a phase starts from the
+//! physical state (z = V⁻¹ (x − x_p)), a new load segment changes the particular solution but not
+//! the motion, and the physical state at an instant (for a sink, an event, the run's end) is the
+//! particular solution plus V z(t).
+
+use super::Run;
+use super::signals::{Ctx, Sig};
+use crate::load::Accel;
+use crate::sink::{FrameSink, FrameState};
+use faer::c64;
+use faer::linalg::solvers::Solve;
+
+impl<S: FrameSink> Run<S> {
+    /// Start the phase of the current pattern at t from the physical state in (x_u, x_v).
+    pub(super) fn start_phase(&mut self, t: f64, forcing: Accel) {
+        let n = self.n;
+        // F0 = Bᵀ e, e_i = k_b,i u_p,i (stuck) or −s_i f_s,i (slipping)
+        let e = |i: usize| if self.stuck[i] { self.kb[i] * self.up[i] } else { -self.dir[i] * self.fs[i] };
+        for j in 0..n {
+            self.rhs[(j, 0)] = e(j) - if j + 1 < n { e(j + 1) } else { 0.0 };
+        }
+        let p = &self.patterns[self.cur];
+        p.lu.solve_in_place(&mut self.rhs);
+        for j in 0..n {
+            self.ph.s0[j] = self.rhs[(j, 0)];
+        }
+        for j in 0..n {
+            self.ph.bs0[j] = self.ph.s0[j] - if j > 0 { self.ph.s0[j - 1] } else { 0.0 };
+        }
+        self.ph.forcing = forcing;
+        self.ph.t0 = t;
+        // y = x − x_p, z = V⁻¹ y
+        self.particular_state(t);
+        let (up, vp) = (&self.pu, &self.pv);
+        let m2 = 2 * n;
+        let p = &self.patterns[self.cur];
+        for k in 0..m2 {
+            let mut acc = c64::new(0.0, 0.0);
+            for j in 0..n {
+                acc += p.vinv[k * m2 + j] * (self.x_u[j] - up[j])
+                    + p.vinv[k * m2 + n + j] * (self.x_v[j] - vp[j]);
+            }
+            self.ph.z[k] = acc;
+        }
+    }
+
+    /// The particular solution (u, u̇) at t.
+    fn particular_state(&mut self, t: f64) {
+        let n = self.n;
+        let p = &self.patterns[self.cur];
+        match self.ph.forcing {
+            Accel::Ramp { t0, a0, slope } => {
+                let ag = a0 + slope * (t - t0);
+                for j in 0..n {
+                    self.pu[j] = self.ph.s0[j] - ag * p.g1[j] + slope * p.g2[j];
+                    self.pv[j] = -slope * p.g1[j];
+                }
+            }
+            Accel::Sine { amp, lambda } => {
+                let e = c64::new(0.0, lambda * t).exp();
+                let s = p.sine.as_ref();
+                for j in 0..n {
+                    let ug = s.map_or(c64::new(0.0, 0.0), |s| s.ug[j]);
+                    self.pu[j] = self.ph.s0[j] + (-amp * ug * e).im;
+                    self.pv[j] = (-amp * ug * c64::new(0.0, lambda) * e).im;
+                }
+            }
+        }
+    }
+
+    /// A new segment of the load at t: the particular solution changes, the motion does not.
+    pub(super) fn change_forcing(&mut self, t: f64, forcing: Accel) {
+        self.move_to(t);
+        let (old, new) = (self.ph.forcing, forcing);
+        match (old, new) {
+            (Accel::Ramp { slope: s_old, .. }, Accel::Ramp { a0: a_new, slope: s_new, .. }) => {
+                let a_old = old.value(t);
+                let p = &self.patterns[self.cur];
+                let (da, ds) = (a_new - a_old, s_old - s_new);
+                for k in 0..p.m2() {
+                    self.ph.z[k] += p.w1[k] * da + p.w2[k] * ds;
+                }
+                self.ph.forcing = new;
+            }
+            _ => {
+                self.physical(t);
+                self.start_phase(t, new);
+            }
+        }
+    }
+
+    /// Move the phase's reference time to t (z ← z(t)).
+    pub(super) fn move_to(&mut self, t: f64) {
+        if t == self.ph.t0 {
+            return;
+        }
+        let p = &self.patterns[self.cur];
+        let tau = t - self.ph.t0;
+        for k in 0..p.m2() {
+            self.ph.z[k] *= (p.lam[k] * tau).exp();
+        }
+        self.ph.t0 = t;
+    }
+
+    /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
+    pub(super) fn physical(&mut self, t: f64) {
+        let n = self.n;
+        let m2 = 2 * n;
+        self.particular_state(t);
+        let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        ctx.z_at(t, &mut self.zt);
+        let (up, vp) = (&self.pu, &self.pv);
+        let p = &self.patterns[self.cur];
+        for i in 0..n {
+            let (mut u, mut v) = (0.0, 0.0);
+            for k in 0..m2 {
+                u += (p.vu[i * m2 + k] * self.zt[k]).re;
+                v += (p.vv[i * m2 + k] * self.zt[k]).re;
+            }
+            self.x_u[i] = up[i] + u;
+            self.x_v[i] = vp[i] + v;
+            self.x_a[i] = ctx.eval(Sig::Accel(i), t, &self.zt)[0];
+        }
+        for i in 0..n {
+            let d = self.x_u[i] - if i > 0 { self.x_u[i - 1] } else { 0.0 };
+            self.x_f[i] =
+                if !self.stuck[i] { self.dir[i] * self.fs[i] } else { self.kb[i] * (d - self.up[i]) };
+            self.x_p[i] = if self.stuck[i] { self.up[i] } else { d - self.dir[i] * self.fs[i] / self.kb[i] };
+        }
+    }
+
+    /// Pass the sink the state at t (`event`: just after an event, else a sample it asked for).
+    pub(super) fn emit(&mut self, t: f64, event: bool) {
+        self.physical(t);
+        let s = FrameState {
+            t,
+            disp: &self.x_u,
+            vel: &self.x_v,
+            abs_accel: &self.x_a,
+            damper_force: &self.x_f,
+            slip: &self.x_p,
+        };
+        if event {
+            self.sink.event(&s);
+        } else {
+            self.sink.sample(&s);
+        }
+    }
+}
