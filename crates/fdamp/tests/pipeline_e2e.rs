@@ -195,6 +195,8 @@ fn the_study_runs_and_reruns_only_what_changed() {
         "analysis_optimal_slip.svg",
         "analysis_model_agreement.svg",
         "analysis_dissipation_ratio.svg",
+        "frames_profiles.svg",
+        "frames_slip_load.svg",
         "report.html",
     ] {
         assert!(s.results.join("report").join(fig).is_file(), "report/{fig} missing");
@@ -237,6 +239,15 @@ fn the_study_runs_and_reruns_only_what_changed() {
         reproduce(&s),
         vec![Stage::Motions, Stage::Spectra, Stage::Analysis, Stage::Frames, Stage::Report],
         "an input record"
+    );
+    let text = std::fs::read_to_string(&s.config).expect("read");
+    let edited = text.replace("[frames]\ntau = [0.05]", "[frames]\ntau = [0.06]");
+    assert_ne!(edited, text, "the [frames] tau line is where the test expects it");
+    std::fs::write(&s.config, edited).expect("write");
+    assert_eq!(
+        reproduce(&s),
+        vec![Stage::Frames, Stage::Report],
+        "a [frames] value re-runs frames and report only"
     );
     std::fs::remove_file(s.results.join("validation/histories.parquet")).expect("rm");
     // the re-run writes identical tables, so the report downstream stays fresh

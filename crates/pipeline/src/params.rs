@@ -92,6 +92,7 @@ mod tests {
             gamma2: _,
             tau: _,
             slip_distribution: _,
+            optimum_band: _,
         } = p.frames;
         let FrameBuildingPlan { name: _, mass_kg: _, stiffness_profile: _, fundamental_period_s: _ } =
             buildings[0].clone();
@@ -176,6 +177,7 @@ mod tests {
                     p.frames.slip_distribution.pop();
                 }),
             ),
+            ("frames.optimum_band", Box::new(|p| p.frames.optimum_band *= 2.0)),
             ("report.fig05_gamma2", Box::new(|p| p.report.fig05_gamma2 *= 2.0)),
             ("report.fig06_gamma2", Box::new(|p| p.report.fig06_gamma2[0] *= 2.0)),
             ("report.fig06_tau", Box::new(|p| p.report.fig06_tau[0] *= 2.0)),

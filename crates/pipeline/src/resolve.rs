@@ -363,6 +363,12 @@ impl RawFrames {
                 ));
             }
         }
+        if !(self.optimum_band > 0.0 && self.optimum_band < 1.0) {
+            return Err(c.bad(
+                "frames.optimum_band",
+                format!("{} must be in (0, 1), e.g. 0.05 for within 5 % of the minimum", self.optimum_band),
+            ));
+        }
         Ok(FramesPlan {
             buildings,
             xi: self.xi,
@@ -371,6 +377,7 @@ impl RawFrames {
             gamma2: c.grid("frames.gamma2", &self.gamma2)?,
             tau: c.grid("frames.tau", &self.tau)?,
             slip_distribution: self.slip_distribution.clone(),
+            optimum_band: self.optimum_band,
         })
     }
 }

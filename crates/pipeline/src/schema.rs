@@ -290,6 +290,8 @@ pub struct RawFrames {
     pub tau: toml::Value,
     /// Slip distributions: `weight_above`, `uniform`.
     pub slip_distribution: Vec<String>,
+    /// The optimum slip load's tolerance band (0.05: within 5 % of the minimum).
+    pub optimum_band: f64,
 }
 
 impl Default for RawFrames {
@@ -308,6 +310,7 @@ impl Default for RawFrames {
             gamma2: list(&[1.0]),
             tau: list(&[0.02, 0.05, 0.1]),
             slip_distribution: vec!["weight_above".into(), "uniform".into()],
+            optimum_band: 0.05,
         }
     }
 }

@@ -61,6 +61,7 @@ impl Stage {
                 Stage::FrequencyResponse,
                 Stage::Spectra,
                 Stage::Analysis,
+                Stage::Frames,
             ],
         }
     }
@@ -113,7 +114,7 @@ impl Stage {
                 "crates/solvers/src",
                 "crates/sweep/src",
                 "crates/frames/src",
-                "crates/fdamp/src/stages/frames.rs",
+                "crates/fdamp/src/stages/frames",
                 "crates/fdamp/src/stages/spectra.rs",
             ]),
             Stage::Report => paths.extend(["crates/report/src", "crates/fdamp/src/stages/report.rs"]),

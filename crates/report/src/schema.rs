@@ -197,7 +197,35 @@ table!(
         INPUT_ENERGY_J = "input_energy_j", /// The run's relative energy residual.
         ENERGY_RESIDUAL = "energy_residual", /// Peak base shear, N.
         PEAK_BASE_SHEAR_N = "peak_base_shear_n", /// Bare frame's peak base shear, N.
-        BARE_PEAK_BASE_SHEAR_N = "bare_peak_base_shear_n",
+        BARE_PEAK_BASE_SHEAR_N = "bare_peak_base_shear_n", /// peak / bare.
+        BASE_SHEAR_RATIO = "base_shear_ratio", /// Peak |roof displacement| relative to the ground, m.
+        PEAK_ROOF_DISP_M = "peak_roof_disp_m", /// Bare frame's, m.
+        BARE_PEAK_ROOF_DISP_M = "bare_peak_roof_disp_m", /// peak / bare.
+        ROOF_DISP_RATIO = "roof_disp_ratio",
+    }
+);
+
+table!(
+    /// `frames/optimum.parquet`: one row per record, building, γ² and slip distribution: the
+    /// elasto-plastic dampers' slip load minimising the peak roof displacement.
+    frames_optimum, "optimum.parquet", {
+        /// Record name.
+        RECORD = "record", /// Synthetic stand-in?
+        SYNTHETIC = "synthetic", /// Building name.
+        BUILDING = "building", /// Model searched (elasto_plastic).
+        MODEL = "model", /// γ² = k_b,i / k_i.
+        GAMMA2 = "gamma2", /// Slip distribution.
+        SLIP_DISTRIBUTION = "slip_distribution", /// No-slip threshold τ*: no storey slips for τ ≥ τ*.
+        TAU_STAR = "tau_star", /// τ of the smallest peak roof displacement.
+        TAU_OPT = "tau_opt", /// The roof displacement there over the bare frame's.
+        ROOF_DISP_RATIO_AT_OPT = "roof_disp_ratio_at_opt", /// The largest storey drift there over the bare frame's largest.
+        MAX_DRIFT_RATIO_AT_OPT = "max_drift_ratio_at_opt", /// The base shear there over the bare frame's.
+        BASE_SHEAR_RATIO_AT_OPT = "base_shear_ratio_at_opt", /// Lower end of the τ range within the band of the minimum.
+        TAU_BAND_LO = "tau_band_lo", /// Upper end of that range.
+        TAU_BAND_HI = "tau_band_hi", /// The band, as a fraction over the minimum.
+        BAND = "band", /// The minimum lies in the lowest scan interval (τ*/1000 …): τ_opt is the range's floor.
+        AT_SEARCH_FLOOR = "at_search_floor", /// Runs the search made.
+        RUNS = "runs",
     }
 );
 

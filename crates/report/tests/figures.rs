@@ -486,3 +486,66 @@ fn the_dissipation_figure_has_a_panel_per_record_and_a_curve_per_gamma2() {
     let fig = figures::dissipation_ratio(&sp, Some(0.02), "", dir.path()).unwrap();
     assert!(fig.caption.contains("τ = 0.02 (as configured"), "{}", fig.caption);
 }
+
+#[test]
+fn the_frame_profiles_have_a_drift_and_an_acceleration_panel_per_building_and_distribution() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig = figures::frame_profiles(&frames(false), "", dir.path()).unwrap();
+    assert_eq!(fig.file, "frames_profiles.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2 * BLD_BUILDINGS.len() * BLD_DISTRIBUTIONS.len());
+    let mut i = 0;
+    for (b, n) in BLD_BUILDINGS {
+        for d in BLD_DISTRIBUTIONS {
+            for what in ["peak storey drift", "peak floor acceleration"] {
+                let p = ps[i];
+                assert_eq!(panel_title(p), format!("{b}, {d}: {what}"));
+                let cs = curves(p);
+                assert_eq!(cs.len(), 1 + BLD_TAU.len(), "{b} {d} {what}: bare and one per τ");
+                for c in cs {
+                    assert_eq!(point_count(c), n, "a point per storey");
+                }
+                let labels = legend_labels(p);
+                assert_eq!(labels[0], "bare frame");
+                assert!(labels.iter().any(|l| l == "τ = 0.05"), "{labels:?}");
+                i += 1;
+            }
+        }
+    }
+    assert!(fig.notes.is_empty(), "{:?}", fig.notes);
+    assert!(fig.caption.contains("mean over the records (A, B)"), "{}", fig.caption);
+}
+
+#[test]
+fn the_frame_profiles_say_when_a_mean_lacks_a_record() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig = figures::frame_profiles(&frames(true), "", dir.path()).unwrap();
+    assert!(fig.notes.iter().any(|n| n.contains("τ = 0.1: mean over 1 of 2 records")), "{:?}", fig.notes);
+}
+
+#[test]
+fn the_slip_load_figure_has_a_curve_per_distribution_and_each_records_optimum() {
+    let dir = tempfile::tempdir().unwrap();
+    let fig = figures::frame_slip_load(&frames(false), "", dir.path()).unwrap();
+    assert_eq!(fig.file, "frames_slip_load.svg");
+    common_checks(&fig, dir.path());
+    let doc = parse(&fig);
+    let ps = panels(&doc);
+    assert_eq!(ps.len(), 2 * BLD_BUILDINGS.len());
+    for (i, p) in ps.iter().enumerate() {
+        let what = if i % 2 == 0 { "roof displacement" } else { "base shear" };
+        assert_eq!(panel_title(*p), format!("{}: {what}", BLD_BUILDINGS[i / 2].0));
+        let lines = curves(*p);
+        assert_eq!(lines.len(), BLD_DISTRIBUTIONS.len(), "a mean curve per distribution");
+        for c in lines {
+            assert_eq!(point_count(c), BLD_TAU.len(), "a point per grid τ");
+        }
+        let marks = marker_sets(*p);
+        assert_eq!(marks.len(), BLD_DISTRIBUTIONS.len(), "optimum markers per distribution");
+        assert!(marks.iter().all(|(_, n)| *n == BLD_RECORDS.len()), "one per record: {marks:?}");
+        assert_eq!(references(*p).len(), 1, "the bare frame at 1");
+    }
+    assert!(fig.caption.contains("frames/optimum.parquet"));
+}

@@ -162,6 +162,8 @@ pub struct FramesPlan {
     pub tau: Vec<f64>,
     /// Slip distributions by name (`weight_above`, `uniform`).
     pub slip_distribution: Vec<String>,
+    /// The optimum slip load's band: τ within this fraction of the minimum roof displacement.
+    pub optimum_band: f64,
 }
 
 /// `[report]`: which slices of the grids the figures show.

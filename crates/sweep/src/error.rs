@@ -14,10 +14,16 @@ pub enum CaseError {
     /// The run stopped without an answer.
     #[error(transparent)]
     Solve(#[from] SolveError),
-    /// A kernel outside this crate's graph (a shear building's, `frames`) rejected or failed
-    /// the case: its message.
-    #[error("{0}")]
-    Other(String),
+    /// A shear building's run (`frames`) rejected or failed the case.
+    #[error(transparent)]
+    Frame(#[from] frames::FrameError),
+    /// The run the case is normalised by (named: "the bare frame of record …") failed, so the
+    /// case was not run; that run's own failure row says why.
+    #[error("not run: {reference} failed")]
+    ReferenceFailed {
+        /// The reference run.
+        reference: String,
+    },
     /// The case's code panicked (the message, or `?` if it was not a string).
     #[error("panicked: {0}")]
     Panic(String),

@@ -82,15 +82,25 @@ pub fn search(
     c: &OptimumCase,
     band: f64,
 ) -> Result<Optimum, CaseError> {
+    search_by(c.tau_star, band, |tau| normalized_peak(physics, rec, c, tau))
+}
+
+/// The search of [`search`] over any normalised response `f(τ)` with no-slip threshold
+/// `tau_star` (the shear buildings' stage searches its roof displacement with it).
+pub fn search_by<E>(
+    tau_star: f64,
+    band: f64,
+    mut response: impl FnMut(f64) -> Result<f64, E>,
+) -> Result<Optimum, E> {
     let mut runs = 0;
     let mut f = |tau: f64| {
         runs += 1;
-        normalized_peak(physics, rec, c, tau)
+        response(tau)
     };
-    let lo = c.tau_star * 1e-3;
-    let ratio = (c.tau_star / lo).powf(1.0 / (SCAN_POINTS - 1) as f64);
+    let lo = tau_star * 1e-3;
+    let ratio = (tau_star / lo).powf(1.0 / (SCAN_POINTS - 1) as f64);
     let taus: Vec<f64> = (0..SCAN_POINTS)
-        .map(|k| if k + 1 == SCAN_POINTS { c.tau_star } else { lo * ratio.powi(k as i32) })
+        .map(|k| if k + 1 == SCAN_POINTS { tau_star } else { lo * ratio.powi(k as i32) })
         .collect();
     let values: Vec<f64> = taus.iter().map(|&t| f(t)).collect::<Result<_, _>>()?;
     let k = (0..SCAN_POINTS).min_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
@@ -120,7 +130,7 @@ pub fn search(
     while i_hi + 1 < SCAN_POINTS && inside(values[i_hi + 1]) {
         i_hi += 1;
     }
-    let mut edge = |out_tau: f64, in_tau: f64| -> Result<f64, CaseError> {
+    let mut edge = |out_tau: f64, in_tau: f64| -> Result<f64, E> {
         let (mut o, mut i) = (out_tau.ln(), in_tau.ln());
         for _ in 0..EDGE_ITERATIONS {
             let m = 0.5 * (o + i);
@@ -141,11 +151,7 @@ pub fn search(
 }
 
 /// The minimum of `f` over [a, b] by golden-section search in log τ: `(τ, f(τ))`.
-fn golden(
-    f: &mut impl FnMut(f64) -> Result<f64, CaseError>,
-    a: f64,
-    b: f64,
-) -> Result<(f64, f64), CaseError> {
+fn golden<E>(f: &mut impl FnMut(f64) -> Result<f64, E>, a: f64, b: f64) -> Result<(f64, f64), E> {
     let phi = (5f64.sqrt() - 1.0) / 2.0;
     let (mut a, mut b) = (a.ln(), b.ln());
     let (mut x1, mut x2) = (b - phi * (b - a), a + phi * (b - a));

@@ -7,7 +7,7 @@ use super::Outcome;
 use anyhow::{Context, Result};
 use pipeline::workspace::GitRevision;
 use pipeline::{Manifest, Plan, Stage};
-use report::data::{Analysis, FrequencyResponse, Motions, Spectra, Validation};
+use report::data::{Analysis, Frames, FrequencyResponse, Motions, Spectra, Validation};
 use report::figures::{self, Figure};
 use report::page::{self, PageInput, Provenance, StageInfo};
 use serde_json::json;
@@ -53,6 +53,7 @@ struct Tables {
     frequency: FrequencyResponse,
     spectra: Spectra,
     analysis: Analysis,
+    frames: Frames,
 }
 
 impl Tables {
@@ -67,6 +68,7 @@ impl Tables {
                 .with_context(|| read_err(Stage::FrequencyResponse))?,
             spectra: Spectra::read(&dir(Stage::Spectra)).with_context(|| read_err(Stage::Spectra))?,
             analysis: Analysis::read(&dir(Stage::Analysis)).with_context(|| read_err(Stage::Analysis))?,
+            frames: Frames::read(&dir(Stage::Frames)).with_context(|| read_err(Stage::Frames))?,
         })
     }
 }
@@ -141,7 +143,35 @@ fn draw_figures(plan: &Plan, t: &Tables, out: &Path) -> Result<Vec<Figure>> {
         figures::model_agreement(&t.analysis, &agreement_setup, out)?,
         figures::dissipation_ratio(&drawn_spectra, None, &spectra_setup, out)?,
     ]);
+    let frames_setup = frames_setup(plan, &t.frames);
+    figs.extend([
+        figures::frame_profiles(&t.frames, &frames_setup, out)?,
+        figures::frame_slip_load(&t.frames, &frames_setup, out)?,
+    ]);
     Ok(figs)
+}
+
+/// The shear buildings' parameters line: each building's periods and the damping.
+fn frames_setup(plan: &Plan, fr: &Frames) -> String {
+    let f = &plan.frames;
+    let periods: Vec<String> = fr
+        .periods
+        .iter()
+        .map(|(b, p)| {
+            let shown: Vec<String> = p.iter().take(3).map(|t| format!("{t:.3}")).collect();
+            let more = if p.len() > 3 { ", …" } else { "" };
+            format!("{b}: T = {}{more} s", shown.join(", "))
+        })
+        .collect();
+    format!(
+        "records scaled to {} g PGA; {}; Rayleigh ξ = {} at modes {} and {}; the optimum's band {} %",
+        plan.motions.target_pga_g,
+        periods.join("; "),
+        f.xi,
+        f.rayleigh_modes.0,
+        f.rayleigh_modes.1,
+        f.optimum_band * 100.0
+    )
 }
 
 /// The figures' notes, each once, in order.
@@ -194,7 +224,10 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
     let figs = draw_figures(plan, &t, out)?;
     let mut notes = figure_notes(&figs);
     let stages = upstream_stages(results)?;
-    let synthetic = stages.iter().any(|s| s.synthetic) || t.motions.synthetic() || t.spectra.synthetic();
+    let synthetic = stages.iter().any(|s| s.synthetic)
+        || t.motions.synthetic()
+        || t.spectra.synthetic()
+        || t.frames.synthetic();
     let params = pipeline::all_params(plan);
     let provenance = provenance(plan, &params, git);
     let params_json = serde_json::to_string_pretty(&params)?;
@@ -214,7 +247,10 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
         &out.join("report.html"),
     )?;
     if synthetic {
-        notes.push("Fig. 7, the spectra and the analysis figures are drawn from SYNTHETIC records".into());
+        notes.push(
+            "Fig. 7, the spectra, the analysis and the shear-building figures are drawn from SYNTHETIC records"
+                .into(),
+        );
     }
     let sizes: serde_json::Map<String, serde_json::Value> =
         figs.iter().map(|f| (f.file.clone(), json!(f.svg.len()))).collect();

@@ -3,16 +3,18 @@
 //! Each type has `from_tables` (for tables already in memory, as the tests build them) and
 //! `read` (the stage directory's Parquet files, reading only the columns used). Column names and
 //! units are those of `results/README.md`. The `validation` stage's tables are in [`validation`],
-//! the `analysis` stage's in [`analysis`]; the others stay here together (one short reader per
-//! table).
+//! the `analysis` stage's in [`analysis`], the `frames` stage's in [`frames`]; the others stay
+//! here together (one short reader per table).
 
 mod analysis;
+mod frames;
 mod validation;
 
 pub use analysis::{
     Agreement, AgreementDecade, Analysis, AnalysisTables, BoundaryRow, ClaimRow, NoSlipRow, OptimumRow,
     Verdict,
 };
+pub use frames::{FrameOptimumRow, FrameResponseRow, Frames};
 pub use validation::{EnergyHistory, History, Validation, ValidationModel};
 
 use crate::ReportError;

@@ -3,7 +3,10 @@
 //! and the share of the input energy the slider dissipates (E_D/E_I spectra).
 
 use super::panel::{self, Axis, Band, Curve, Guide, Layout, LegendPlace, Marker, Panel};
-use super::{DISSIPATION_RATIO, Figure, MODEL_AGREEMENT, NO_SLIP_THRESHOLD, OPTIMAL_SLIP, num, setup_lines};
+use super::{
+    DISSIPATION_RATIO, Figure, MODEL_AGREEMENT, NO_SLIP_THRESHOLD, OPTIMAL_SLIP, list, log_span, num,
+    record_label, setup_lines, synthetic_caption, synthetic_suffix,
+};
 use crate::ReportError;
 use crate::data::{Analysis, Spectra, distinct, same};
 use plotters::style::RGBColor;
@@ -18,38 +21,6 @@ const STAR: RGBColor = RGBColor(20, 40, 140);
 fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v.sort_by(f64::total_cmp);
     v
-}
-
-fn list(v: &[f64]) -> String {
-    v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ")
-}
-
-/// `SYNTHETIC ` before a synthetic record's name.
-fn record_label(record: &str, synthetic: bool) -> String {
-    format!("{}{record}", if synthetic { "SYNTHETIC " } else { "" })
-}
-
-/// A log range covering the positive `values`, widened by `pad` (a factor) each way.
-fn log_span(values: impl IntoIterator<Item = f64>, pad: f64, fallback: (f64, f64)) -> (f64, f64) {
-    let (lo, hi) = values
-        .into_iter()
-        .filter(|v| v.is_finite() && *v > 0.0)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    if lo > hi {
-        fallback
-    } else if hi / lo < 1.5 {
-        (lo / 1.5, hi * 1.5)
-    } else {
-        (lo / pad, hi * pad)
-    }
-}
-
-fn synthetic_suffix(synthetic: bool) -> &'static str {
-    if synthetic { " (SYNTHETIC records)" } else { "" }
-}
-
-fn synthetic_caption(synthetic: bool) -> &'static str {
-    if synthetic { " Computed from SYNTHETIC records, not the paper's." } else { "" }
 }
 
 /// τ* against period, one panel per record (rows) and γ² of `gamma2` (columns): the exact

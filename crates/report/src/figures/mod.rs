@@ -5,12 +5,13 @@
 //! File names are stable contracts ([`FIG01`], [`FIG03`] … [`FIG07`], [`spectra_file_name`],
 //! the validation case's energy balance [`VALIDATION_ENERGY`], and the analysis figures
 //! [`NO_SLIP_THRESHOLD`], [`OPTIMAL_SLIP`], [`MODEL_AGREEMENT`],
-//! [`DISSIPATION_RATIO`], named by content since the spectra figures' numbers follow the
+//! [`DISSIPATION_RATIO`], the shear buildings' [`FRAME_PROFILES`] and [`FRAME_SLIP_LOAD`], named by content since the spectra figures' numbers follow the
 //! `[report]` list). Every
 //! function takes a `setup` line (the parameters that produced the table, as the caller wants
 //! them shown; may be empty): it is printed under the figure title and in the caption.
 
 mod analysis;
+mod frames;
 mod frequency;
 mod friction;
 mod motions;
@@ -23,6 +24,7 @@ use crate::data::FailedCase;
 use std::path::Path;
 
 pub use analysis::{dissipation_ratio, median_tau, model_agreement, no_slip_threshold, optimal_slip};
+pub use frames::{frame_profiles, frame_slip_load};
 pub use frequency::{freq_response_models, freq_response_tau};
 pub use friction::friction_law;
 pub use motions::ground_motions;
@@ -40,6 +42,10 @@ pub const OPTIMAL_SLIP: &str = "analysis_optimal_slip.svg";
 pub const MODEL_AGREEMENT: &str = "analysis_model_agreement.svg";
 /// Analysis: E_D/E_I spectra.
 pub const DISSIPATION_RATIO: &str = "analysis_dissipation_ratio.svg";
+/// Shear buildings: peak drift and floor acceleration over the height, bare and damped.
+pub const FRAME_PROFILES: &str = "frames_profiles.svg";
+/// Shear buildings: roof displacement and base shear over the bare frame's against τ.
+pub const FRAME_SLIP_LOAD: &str = "frames_slip_load.svg";
 /// The validation case's energy account over time, per model.
 pub const VALIDATION_ENERGY: &str = "validation_energy.svg";
 /// Fig. 3: displacement and velocity histories of the validation case.
@@ -130,4 +136,37 @@ fn marker_note(unconverged: usize, failed: usize) -> String {
 /// `setup` as a subtitle line list (empty: none).
 fn setup_lines(setup: &str) -> Vec<String> {
     if setup.is_empty() { vec![] } else { vec![setup.to_string()] }
+}
+
+/// Grid values as `0.25, 0.5, 1`.
+fn list(v: &[f64]) -> String {
+    v.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ")
+}
+
+/// `SYNTHETIC ` before a synthetic record's name.
+fn record_label(record: &str, synthetic: bool) -> String {
+    format!("{}{record}", if synthetic { "SYNTHETIC " } else { "" })
+}
+
+/// A log range covering the positive `values`, widened by `pad` (a factor) each way.
+fn log_span(values: impl IntoIterator<Item = f64>, pad: f64, fallback: (f64, f64)) -> (f64, f64) {
+    let (lo, hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        fallback
+    } else if hi / lo < 1.5 {
+        (lo / 1.5, hi * 1.5)
+    } else {
+        (lo / pad, hi * pad)
+    }
+}
+
+fn synthetic_suffix(synthetic: bool) -> &'static str {
+    if synthetic { " (SYNTHETIC records)" } else { "" }
+}
+
+fn synthetic_caption(synthetic: bool) -> &'static str {
+    if synthetic { " Computed from SYNTHETIC records, not the paper's." } else { "" }
 }

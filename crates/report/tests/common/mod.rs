@@ -525,3 +525,66 @@ pub fn smallest_font(doc: &roxmltree::Document<'_>) -> f64 {
         .filter_map(|n| n.attribute("font-size").and_then(|s| s.parse::<f64>().ok()))
         .fold(f64::INFINITY, f64::min)
 }
+
+/// Buildings, distributions, τ and records of [`frames`].
+pub const BLD_BUILDINGS: [(&str, usize); 2] = [("two", 2), ("three", 3)];
+pub const BLD_DISTRIBUTIONS: [&str; 2] = ["weight_above", "uniform"];
+pub const BLD_TAU: [f64; 3] = [0.02, 0.05, 0.1];
+pub const BLD_RECORDS: [&str; 2] = ["A", "B"];
+
+/// Stage `frames`'s rows for [`BLD_BUILDINGS`] × [`BLD_DISTRIBUTIONS`] × [`BLD_TAU`] ×
+/// [`BLD_RECORDS`], elasto_plastic at γ² = 1; drifts fall with τ and rise up the building. With
+/// `drop`, the rows of record B at the largest τ are missing (a failed case).
+pub fn frames(drop: bool) -> report::data::Frames {
+    use report::data::{FrameOptimumRow, FrameResponseRow, Frames};
+    let mut response = Vec::new();
+    let mut optimum = Vec::new();
+    for (r, rec) in BLD_RECORDS.iter().enumerate() {
+        for (b, n) in BLD_BUILDINGS {
+            for (d, dist) in BLD_DISTRIBUTIONS.iter().enumerate() {
+                for (k, &tau) in BLD_TAU.iter().enumerate() {
+                    if drop && r == 1 && k + 1 == BLD_TAU.len() {
+                        continue;
+                    }
+                    for storey in 1..=n {
+                        let bare = 0.01 * (1.0 + r as f64) * (n + 1 - storey) as f64;
+                        let ratio = 0.9 - 0.1 * k as f64 - 0.05 * d as f64;
+                        response.push(FrameResponseRow {
+                            record: rec.to_string(),
+                            synthetic: false,
+                            building: b.into(),
+                            model: "elasto_plastic".into(),
+                            gamma2: 1.0,
+                            tau,
+                            slip_distribution: dist.to_string(),
+                            storey: storey as i64,
+                            peak_drift_m: bare * ratio,
+                            bare_peak_drift_m: bare,
+                            peak_floor_accel_mps2: 3.0 + storey as f64 * ratio,
+                            bare_peak_floor_accel_mps2: 3.0 + storey as f64,
+                            roof_disp_ratio: ratio,
+                            base_shear_ratio: ratio + 0.05,
+                        });
+                    }
+                }
+                optimum.push(FrameOptimumRow {
+                    record: rec.to_string(),
+                    synthetic: false,
+                    building: b.into(),
+                    gamma2: 1.0,
+                    slip_distribution: dist.to_string(),
+                    tau_star: 0.4,
+                    tau_opt: 0.08 + 0.01 * r as f64,
+                    roof_disp_ratio_at_opt: 0.6,
+                    base_shear_ratio_at_opt: 0.7,
+                    at_search_floor: false,
+                });
+            }
+        }
+    }
+    let periods = BLD_BUILDINGS
+        .iter()
+        .map(|(b, n)| (b.to_string(), (0..*n).map(|i| 1.0 / (i + 1) as f64).collect()))
+        .collect();
+    Frames { periods, response, optimum, failures: vec![] }
+}
