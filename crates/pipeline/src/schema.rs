@@ -308,7 +308,7 @@ impl Default for RawFrames {
             rayleigh_modes: vec![1, 2],
             models: vec!["elasto_plastic".into()],
             gamma2: list(&[1.0]),
-            tau: list(&[0.02, 0.05, 0.1]),
+            tau: list(&[0.02, 0.05, 0.1, 0.2, 0.5, 1.0]),
             slip_distribution: vec!["weight_above".into(), "uniform".into()],
             optimum_band: 0.05,
         }
