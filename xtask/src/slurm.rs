@@ -429,12 +429,12 @@ mod tests {
         assert_eq!(
             files,
             [
-                "01-motions+validation+frequency_response.sbatch",
+                "01-motions+validation+frequency_response+frames.sbatch",
                 "02-spectra-parts.sbatch",
                 "03-spectra-merge.sbatch",
                 "04-analysis+report.sbatch"
             ],
-            "nothing has run; analysis reads spectra, report everything"
+            "nothing has run; frames reads only motions, analysis reads spectra, report everything"
         );
         let parts = &jobs[1].script;
         for line in [
@@ -458,7 +458,7 @@ mod tests {
         assert_eq!(
             files,
             [
-                "01-motions+validation.sbatch",
+                "01-motions+validation+frames.sbatch",
                 "02-frequency_response-parts.sbatch",
                 "03-frequency_response-merge.sbatch",
                 "04-spectra-parts.sbatch",
