@@ -93,7 +93,10 @@ pub struct FrameArgs {
     /// History sampling interval, s.
     #[arg(long, default_value_t = 0.01)]
     output_interval: f64,
-    /// Print one JSON object instead of text.
+    /// Print one JSON object instead of text: periods_s (bare frame, longest first), per storey
+    /// peak_drift_m, peak_damper_force_n, accumulated_slip_m, per floor peak_floor_accel_mps2
+    /// (absolute), each peak with its *_time_s; peak_base_shear_n and peak_roof_disp_m with
+    /// times; energy_j (input, kinetic, strain, viscous, damper), energy_residual, counters.
     #[arg(long)]
     json: bool,
 }
@@ -212,11 +215,22 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
             "integrator": integrator,
             "periods_s": building.modes().period_s,
             "peak_drift_m": result.peak_drift_m,
+            "peak_drift_time_s": result.peak_drift_time_s,
             "peak_floor_accel_mps2": result.peak_floor_accel_mps2,
+            "peak_floor_accel_time_s": result.peak_floor_accel_time_s,
             "peak_damper_force_n": result.peak_damper_force_n,
             "accumulated_slip_m": result.accumulated_slip_m,
             "peak_base_shear_n": result.peak_base_shear_n,
+            "peak_base_shear_time_s": result.peak_base_shear_time_s,
             "peak_roof_disp_m": result.peak_roof_disp_m,
+            "peak_roof_disp_time_s": result.peak_roof_disp_time_s,
+            "energy_j": {
+                "input": e.input,
+                "kinetic": e.kinetic,
+                "strain": e.strain,
+                "viscous": e.viscous,
+                "damper": e.damper,
+            },
             "energy_residual": e.relative_residual(),
             "counters": {
                 "steps": w.steps,

@@ -54,14 +54,19 @@ fn frame_json_has_its_keys_and_one_storey_matches_simulate() {
         [
             "accumulated_slip_m",
             "counters",
+            "energy_j",
             "energy_residual",
             "integrator",
             "model",
             "peak_base_shear_n",
+            "peak_base_shear_time_s",
             "peak_damper_force_n",
             "peak_drift_m",
+            "peak_drift_time_s",
             "peak_floor_accel_mps2",
+            "peak_floor_accel_time_s",
             "peak_roof_disp_m",
+            "peak_roof_disp_time_s",
             "periods_s"
         ]
     );
@@ -89,6 +94,13 @@ fn frame_json_has_its_keys_and_one_storey_matches_simulate() {
     // one storey: the roof's displacement is the drift, the SDOF frame's displacement
     let roof = f(&v["peak_roof_disp_m"]);
     assert!((roof - disp).abs() < 1e-10 * disp, "roof {roof} vs {disp}");
+    let (t, t_s) = (f(&v["peak_drift_time_s"][0]), f(&s["peak_time_s"]));
+    assert!((t - t_s).abs() < 1e-9, "peak time {t} vs {t_s}");
+    assert_eq!(f(&v["peak_roof_disp_time_s"]), t, "one storey: the roof's peak is the drift's");
+    let (diss, diss_s) = (f(&v["energy_j"]["damper"]), f(&s["dissipated_energy_j"]));
+    assert!((diss - diss_s).abs() < 1e-9 * diss_s, "dissipated {diss} vs {diss_s}");
+    let (input, input_s) = (f(&v["energy_j"]["input"]), f(&s["input_energy_j"]));
+    assert!((input - input_s).abs() < 1e-9 * input_s, "input {input} vs {input_s}");
     let (slip, slip_s) = (f(&v["accumulated_slip_m"][0]), f(&s["accumulated_slip_m"]));
     assert!((slip - slip_s).abs() < 1e-9 * slip_s, "{slip} vs {slip_s}");
     assert!((f(&v["periods_s"][0]) - 0.5).abs() < 1e-12);
