@@ -328,6 +328,18 @@ fn x_ticks(p: roxmltree::Node<'_, '_>) -> Vec<(String, f64)> {
         .collect()
 }
 
+/// Texts of the y ticks of a panel, bottom to top: plotters writes them right-aligned.
+fn y_ticks(p: roxmltree::Node<'_, '_>) -> Vec<String> {
+    let mut ticks: Vec<(f64, String)> = p
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("text-anchor") == Some("end"))
+        .filter_map(|n| Some((n.attribute("y")?.parse().ok()?, n.text()?.trim().to_string())))
+        .filter(|(_, t)| !t.is_empty())
+        .collect();
+    ticks.sort_by(|a, b| b.0.total_cmp(&a.0));
+    ticks.into_iter().map(|(_, t)| t).collect()
+}
+
 #[test]
 fn fig05_and_fig06_mark_the_beta_boundaries() {
     let dir = tempfile::tempdir().unwrap();
@@ -510,6 +522,8 @@ fn the_frame_profiles_have_a_drift_and_an_acceleration_panel_per_building_and_di
                 let labels = legend_labels(p);
                 assert_eq!(labels[0], "bare frame");
                 assert!(labels.iter().any(|l| l == "τ = 0.05"), "{labels:?}");
+                let storeys: Vec<String> = (1..=n).map(|k| k.to_string()).collect();
+                assert_eq!(y_ticks(p), storeys, "{b} {d} {what}: a tick per storey, no fractions");
                 i += 1;
             }
         }

@@ -119,7 +119,7 @@ pub fn frame_profiles(fr: &Frames, setup: &str, dir: &Path) -> Result<Figure, Re
                 let mut p = Panel::new(
                     format!("{b}, {d}: {what}"),
                     Axis::linear(xlabel, (0.0, if hi > 0.0 { hi * 1.08 } else { 1.0 })),
-                    Axis::linear(ylabel, (0.5, n as f64 + 0.5)),
+                    Axis::whole(ylabel, (0.5, n as f64 + 0.5)),
                 );
                 p.curves = curves;
                 panels.push(p);
@@ -130,7 +130,7 @@ pub fn frame_profiles(fr: &Frames, setup: &str, dir: &Path) -> Result<Figure, Re
         let mut p = Panel::new(
             "no rows",
             Axis::linear("peak drift (m)", (0.0, 1.0)),
-            Axis::linear("storey", (0.5, 1.5)),
+            Axis::whole("storey", (0.5, 1.5)),
         );
         p.message = Some("frames/response.parquet has no rows".into());
         panels.push(p);

@@ -1,7 +1,7 @@
 //! plotters' part of a panel: the chart (axes with 1–2–5 log ticks, grid, curves, markers),
 //! drawn into an SVG string.
 
-use super::{Curve, DESC_FONT, Layout, LegendPlace, Panel, Style, TICK_FONT};
+use super::{Axis, Curve, DESC_FONT, Layout, LegendPlace, Panel, Style, TICK_FONT};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, KeyPointWeight, Ranged, ValueFormatter};
 use plotters::coord::types::RangedCoordf64;
@@ -204,14 +204,15 @@ where
     // plotters' linear ticks can land a rounding error off zero (-1.1e-16): snap to the span
     let (xs, ys) = ((p.x.range.1 - p.x.range.0).abs(), (p.y.range.1 - p.y.range.0).abs());
     let snap = |v: f64, span: f64| if v.abs() < 1e-9 * span { 0.0 } else { v };
-    let fmt_x = |v: &f64| fmt_tick(snap(*v, xs));
-    let fmt_y = |v: &f64| fmt_tick(snap(*v, ys));
+    let whole = |a: &Axis, v: f64| !a.whole || (v - v.round()).abs() < 1e-9;
+    let fmt_x = |v: &f64| if whole(&p.x, *v) { fmt_tick(snap(*v, xs)) } else { String::new() };
+    let fmt_y = |v: &f64| if whole(&p.y, *v) { fmt_tick(snap(*v, ys)) } else { String::new() };
     chart
         .configure_mesh()
         .x_desc(p.x.label.as_str())
         .y_desc(p.y.label.as_str())
-        .x_labels(9)
-        .y_labels(7)
+        .x_labels(p.x.labels(9))
+        .y_labels(p.y.labels(7))
         .max_light_lines(4)
         .x_label_formatter(&fmt_x)
         .y_label_formatter(&fmt_y)

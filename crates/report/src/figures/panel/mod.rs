@@ -35,14 +35,30 @@ pub(crate) struct Axis {
     pub label: String,
     pub range: (f64, f64),
     pub log: bool,
+    /// Ticks at whole numbers only (storeys, floors).
+    pub whole: bool,
 }
 
 impl Axis {
     pub fn linear(label: &str, range: (f64, f64)) -> Self {
-        Self { label: label.into(), range, log: false }
+        Self { label: label.into(), range, log: false, whole: false }
     }
     pub fn log(label: &str, range: (f64, f64)) -> Self {
-        Self { label: label.into(), range, log: true }
+        Self { label: label.into(), range, log: true, whole: false }
+    }
+    /// A linear axis of counted things (storey 1, 2, …): labels only at whole numbers.
+    pub fn whole(label: &str, range: (f64, f64)) -> Self {
+        Self { whole: true, ..Self::linear(label, range) }
+    }
+    /// How many tick labels to ask plotters for: `most`, or for a whole-number axis no more
+    /// than the whole numbers in its range (so the step is at least 1).
+    pub fn labels(&self, most: usize) -> usize {
+        if self.whole {
+            let count = (self.range.1.floor() - self.range.0.ceil()).max(0.0) as usize + 1;
+            count.clamp(1, most)
+        } else {
+            most
+        }
     }
 }
 
