@@ -40,14 +40,22 @@ impl<R> SweepReport<R> {
         self
     }
 
-    /// `cases, failures, wall time, cases per second` as one line.
+    /// `cases, failures, wall time, cases per second` as one line (the rate to two significant
+    /// figures below 10 per second: a slow sweep's rate is not 0).
     pub fn summary_line(&self, label: &str) -> String {
+        let rate = self.cases as f64 / self.wall_s.max(1e-9);
+        let digits = if rate >= 10.0 {
+            0
+        } else if rate >= 1.0 {
+            1
+        } else {
+            2
+        };
         format!(
-            "{label}: {} cases, {} failures, {:.2} s, {:.0} cases/s",
+            "{label}: {} cases, {} failures, {:.2} s, {rate:.digits$} cases/s",
             self.cases,
             self.failures.len(),
             self.wall_s,
-            self.cases as f64 / self.wall_s.max(1e-9)
         )
     }
 }
@@ -129,6 +137,14 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_summary_line_gives_a_slow_sweeps_rate() {
+        let report = |cases, wall_s| SweepReport::<()> { rows: vec![], failures: vec![], cases, wall_s };
+        assert_eq!(report(16, 40.0).summary_line("x"), "x: 16 cases, 0 failures, 40.00 s, 0.40 cases/s");
+        assert_eq!(report(16, 4.0).summary_line("x"), "x: 16 cases, 0 failures, 4.00 s, 4.0 cases/s");
+        assert_eq!(report(960, 3.0).summary_line("x"), "x: 960 cases, 0 failures, 3.00 s, 320 cases/s");
+    }
 
     #[test]
     fn order_is_kept_and_failures_do_not_stop_the_sweep() {
