@@ -5,7 +5,9 @@
 //! its verdict.
 
 use crate::ReportError;
-use crate::data::{Analysis, FrequencyResponse, Motions, Spectra, Validation, Verdict, distinct, same};
+use crate::data::{
+    Analysis, Frames, FrequencyResponse, Motions, Spectra, Validation, Verdict, distinct, same,
+};
 use crate::figures::{Figure, esc};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -63,6 +65,8 @@ pub struct PageInput<'a> {
     pub spectra: &'a Spectra,
     /// Stage `analysis`.
     pub analysis: &'a Analysis,
+    /// Stage `frames`.
+    pub frames: &'a Frames,
     /// The figures, in order.
     pub figures: &'a [Figure],
     /// The report's own notes (slices without rows, …).
@@ -452,6 +456,37 @@ fn headlines(h: &mut String, p: &PageInput<'_>) {
         "Response spectra (spectra/spectra.parquet): min and max normalized over every record, τ and period",
         &spectra_headlines(p.spectra),
     );
+    frames_optimum_table(h, p.frames);
+}
+
+/// The shear buildings' optimum slip load per record, building, γ² and distribution.
+fn frames_optimum_table(h: &mut String, fr: &Frames) {
+    h.push_str(
+        "<h3>Shear buildings: optimum slip load of elasto_plastic dampers (frames/optimum.parquet)</h3>\n\
+         <table>\n<tr><th>building</th><th>slip distribution</th><th>γ²</th><th>record</th>\
+         <th>τ* (no slip above)</th><th>τ_opt (least roof displacement)</th><th>roof displacement / bare</th>\
+         <th>base shear / bare</th></tr>\n",
+    );
+    for o in &fr.optimum {
+        let floor = if o.at_search_floor { " (at the search's floor τ*/1000)" } else { "" };
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"num\">{}</td>\
+             <td class=\"num\">{}{floor}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
+            esc(&o.building),
+            esc(&o.slip_distribution),
+            num(o.gamma2),
+            esc(&o.record),
+            sig(o.tau_star, 3),
+            sig(o.tau_opt, 3),
+            sig(o.roof_disp_ratio_at_opt, 3),
+            sig(o.base_shear_ratio_at_opt, 3),
+        );
+    }
+    if fr.optimum.is_empty() {
+        h.push_str("<tr><td colspan=\"8\">no rows (no frames stage, or every search failed)</td></tr>\n");
+    }
+    h.push_str("</table>\n");
 }
 
 fn headline_table(h: &mut String, title: &str, rows: &[Headline]) {

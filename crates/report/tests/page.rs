@@ -29,6 +29,8 @@ fn all_figures(dir: &std::path::Path) -> Vec<Figure> {
     figs.push(figures::optimal_slip(&an, &SP_GAMMA2, "setup", dir).unwrap());
     figs.push(figures::model_agreement(&an, "setup", dir).unwrap());
     figs.push(figures::dissipation_ratio(&sp, None, "setup", dir).unwrap());
+    figs.push(figures::frame_profiles(&frames(false), "setup", dir).unwrap());
+    figs.push(figures::frame_slip_load(&frames(false), "setup", dir).unwrap());
     figs
 }
 
@@ -62,6 +64,7 @@ fn page_html(dir: &std::path::Path) -> (String, Vec<Figure>) {
     ];
     let (m, v, fr, sp, an) =
         (motions(), validation(&VALIDATION_MODELS, &[]), frequency(), spectra(), analysis());
+    let bld = frames(false);
     let input = PageInput {
         provenance: &prov,
         stages: &stages,
@@ -70,6 +73,7 @@ fn page_html(dir: &std::path::Path) -> (String, Vec<Figure>) {
         frequency: &fr,
         spectra: &sp,
         analysis: &an,
+        frames: &bld,
         figures: &figs,
         notes: &["Fig. 5: a note of the report".to_string()],
         params_json: "{\n  \"report\": {}\n}",
@@ -98,6 +102,25 @@ fn the_page_holds_every_figure_inline_with_its_caption() {
         );
     }
     assert!(!html.contains("<img") && !html.contains("<object") && !html.contains("<iframe"));
+}
+
+#[test]
+fn the_page_tabulates_each_buildings_optimum_slip_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let (html, _) = page_html(dir.path());
+    let start = html.find("Shear buildings: optimum slip load").expect("the frames table");
+    let table = &html[start..start + html[start..].find("</table>").unwrap()];
+    let rows = table.matches("<tr><td>").count();
+    assert_eq!(rows, BLD_RECORDS.len() * BLD_BUILDINGS.len() * BLD_DISTRIBUTIONS.len());
+    // record B of building "three", uniform: τ_opt = 0.08 + 0.01, τ* = 0.4, ratios 0.6 and 0.7, to
+    // three significant digits
+    assert!(
+        table.contains(
+            "<tr><td>three</td><td>uniform</td><td class=\"num\">1</td><td>B</td><td class=\"num\">0.400</td>\
+             <td class=\"num\">0.0900</td><td class=\"num\">0.600</td><td class=\"num\">0.700</td></tr>"
+        ),
+        "{table}"
+    );
 }
 
 #[test]

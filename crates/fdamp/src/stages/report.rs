@@ -240,6 +240,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path, git: &GitRevision) -> Result
             frequency: &t.frequency,
             spectra: &t.spectra,
             analysis: &t.analysis,
+            frames: &t.frames,
             figures: &figs,
             notes: &notes,
             params_json: &params_json,
