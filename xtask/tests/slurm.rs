@@ -30,6 +30,16 @@ periods_s = [0.2, 0.5, 1.0, 2.0]
 gamma2 = [1.0]
 tau = [0.02, 0.1]
 
+[frames]
+tau = [0.05]
+slip_distribution = ["uniform"]
+
+[[frames.buildings]]
+name = "two"
+mass_kg = [1.0, 1.0]
+stiffness_profile = [1.0, 1.0]
+fundamental_period_s = 0.4
+
 [report]
 fig05_gamma2 = 1.0
 fig06_gamma2 = [1.0]
@@ -130,7 +140,7 @@ fn a_four_part_job_array_merges_into_the_unsharded_tables() {
     assert_eq!(
         files,
         [
-            "01-motions+validation+frequency_response.sbatch",
+            "01-motions+validation+frequency_response+frames.sbatch",
             "02-spectra-parts.sbatch",
             "03-spectra-merge.sbatch",
             "04-analysis+report.sbatch"
@@ -205,7 +215,7 @@ fn a_four_part_job_array_merges_into_the_unsharded_tables() {
         .expect("xtask runs");
     let status = String::from_utf8_lossy(&st.stdout);
     assert!(status.contains("4/4 parts ready"), "{status}{}", String::from_utf8_lossy(&st.stderr));
-    for stage in ["motions", "spectra", "analysis", "report"] {
+    for stage in ["motions", "frames", "spectra", "analysis", "report"] {
         assert!(results.join(stage).join("manifest.json").is_file(), "{stage} did not commit");
     }
 
