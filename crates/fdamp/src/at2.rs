@@ -1,11 +1,13 @@
 //! `fdamp at2 info` and `fdamp at2 synth`.
 
 use serde_json::json;
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Print each file's header and measures; errors go to stderr and the other files still print.
 pub fn info(files: &[PathBuf], as_json: bool) -> anyhow::Result<ExitCode> {
+    let mut out = std::io::stdout().lock();
     let mut failed = 0;
     for f in files {
         match motion::read_at2(f) {
@@ -23,21 +25,22 @@ pub fn info(files: &[PathBuf], as_json: bool) -> anyhow::Result<ExitCode> {
                         "pga_g": r.pga_g(),
                         "peak_time_s": peak.time_s,
                     });
-                    println!("{obj}");
+                    writeln!(out, "{obj}")?;
                 } else {
-                    println!("{}", f.display());
-                    println!("  title       {}", r.header.title);
-                    println!("  event       {}", r.header.event);
-                    println!("  units       {}", r.header.units);
-                    println!("  npts        {}", r.npts());
-                    println!("  dt_s        {}", r.dt_s());
-                    println!("  duration_s  {}", r.duration_s());
-                    println!(
+                    writeln!(out, "{}", f.display())?;
+                    writeln!(out, "  title       {}", r.header.title)?;
+                    writeln!(out, "  event       {}", r.header.event)?;
+                    writeln!(out, "  units       {}", r.header.units)?;
+                    writeln!(out, "  npts        {}", r.npts())?;
+                    writeln!(out, "  dt_s        {}", r.dt_s())?;
+                    writeln!(out, "  duration_s  {}", r.duration_s())?;
+                    writeln!(
+                        out,
                         "  pga_g       {} (signed peak {:+} at t = {} s)",
                         r.pga_g(),
                         peak.signed,
                         peak.time_s
-                    );
+                    )?;
                 }
             }
             Err(e) => {

@@ -6,6 +6,7 @@ use frames::exact::{ExactOptions, PeakReading};
 use frames::{Building, FrameHistory, FrameResult, GroundLoad, SlipDistribution, StoreyDampers};
 use models::DamperKind;
 use serde_json::json;
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -209,6 +210,7 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
     }
     let w = result.work;
     let e = result.energy;
+    let mut out = std::io::stdout().lock();
     if a.json {
         let obj = json!({
             "model": a.model.as_str(),
@@ -240,25 +242,32 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
                 "iterations": w.iterations,
             },
         });
-        println!("{obj}");
+        writeln!(out, "{obj}")?;
     } else {
-        println!("{n}-storey building, {} with {integrator} ({t_end} s)", a.model);
+        writeln!(out, "{n}-storey building, {} with {integrator} ({t_end} s)", a.model)?;
         let list = |v: &[f64]| v.iter().map(|x| format!("{x:.4e}")).collect::<Vec<_>>().join(", ");
-        println!("  periods             {} s", list(&building.modes().period_s));
-        println!("  peak drift          {} m", list(&result.peak_drift_m));
-        println!("  peak floor accel    {} m/s²", list(&result.peak_floor_accel_mps2));
-        println!("  peak damper force   {} N", list(&result.peak_damper_force_n));
-        println!("  accumulated slip    {} m", list(&result.accumulated_slip_m));
-        println!("  peak base shear     {:.4e} N", result.peak_base_shear_n);
-        println!(
+        writeln!(out, "  periods             {} s", list(&building.modes().period_s))?;
+        writeln!(out, "  peak drift          {} m", list(&result.peak_drift_m))?;
+        writeln!(out, "  peak floor accel    {} m/s²", list(&result.peak_floor_accel_mps2))?;
+        writeln!(out, "  peak damper force   {} N", list(&result.peak_damper_force_n))?;
+        writeln!(out, "  accumulated slip    {} m", list(&result.accumulated_slip_m))?;
+        writeln!(out, "  peak base shear     {:.4e} N", result.peak_base_shear_n)?;
+        writeln!(
+            out,
             "  peak roof disp      {:.4e} m (at {:.4} s)",
             result.peak_roof_disp_m, result.peak_roof_disp_time_s
-        );
-        println!("  energy residual     {:.2e} (relative; input {:.4e} J)", e.relative_residual(), e.input);
-        println!(
+        )?;
+        writeln!(
+            out,
+            "  energy residual     {:.2e} (relative; input {:.4e} J)",
+            e.relative_residual(),
+            e.input
+        )?;
+        writeln!(
+            out,
             "  work                {} steps, {} events, {} pattern factorisations, {} probes",
             w.steps, w.events, w.pattern_factorisations, w.probes
-        );
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

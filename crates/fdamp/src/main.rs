@@ -79,9 +79,19 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
+        // the reader of stdout has gone (`fdamp frame --json | head -c 100`): it has what it
+        // wanted, nothing is left to say
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// Whether `e` is, or was caused by, writing to a pipe whose reader has closed it.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>().is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }

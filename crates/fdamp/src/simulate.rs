@@ -5,6 +5,7 @@ use clap::Args;
 use models::{DamperKind, DamperSpec, Frame, GroundMotion, Harmonic, Observation, SlipLoad};
 use serde_json::json;
 use solvers::{Case, Excitation, HistorySink, Integrator, Pair, PeakSink};
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -150,6 +151,7 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         write_history(path, &h.finish())?;
     }
     let w = stats.work;
+    let mut out = std::io::stdout().lock();
     if a.json {
         let obj = json!({
             "model": a.model.as_str(),
@@ -169,21 +171,27 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
             "lu_decompositions": w.lu_decompositions,
             "events": w.events,
         });
-        println!("{obj}");
+        writeln!(out, "{obj}")?;
     } else {
-        println!("{} with {} ({} s)", a.model, integrator.name(), case.t_end_s);
-        println!("  peak |u|            {:.6e} m at t = {:.4} s", peak.peak_disp, peak.peak_time);
-        println!("  max |damper force|  {:.6e} N (slip force {slip} N)", peak.max_damper_force);
-        println!(
+        writeln!(out, "{} with {} ({} s)", a.model, integrator.name(), case.t_end_s)?;
+        writeln!(out, "  peak |u|            {:.6e} m at t = {:.4} s", peak.peak_disp, peak.peak_time)?;
+        writeln!(out, "  max |damper force|  {:.6e} N (slip force {slip} N)", peak.max_damper_force)?;
+        writeln!(
+            out,
             "  accumulated slip    {:.6e} m over {} slip episodes",
             peak.accumulated_slip, peak.slip_count
-        );
-        println!("  dissipated energy   {:.6e} J of {:.6e} J input", stats.energy.damper, stats.energy.input);
-        println!("  energy residual     {:.2e} (relative)", stats.energy.relative_residual());
-        println!(
+        )?;
+        writeln!(
+            out,
+            "  dissipated energy   {:.6e} J of {:.6e} J input",
+            stats.energy.damper, stats.energy.input
+        )?;
+        writeln!(out, "  energy residual     {:.2e} (relative)", stats.energy.relative_residual())?;
+        writeln!(
+            out,
             "  work                {} steps, {} rejected, {} force evaluations, {} Jacobians, {} events",
             w.steps, w.rejected, w.rhs_evals, w.jacobian_evals, w.events
-        );
+        )?;
     }
     Ok(ExitCode::SUCCESS)
 }

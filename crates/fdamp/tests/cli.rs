@@ -147,3 +147,52 @@ fn bad_parameters_are_named() {
     ]);
     assert!(!o.status.success() && stderr(&o).contains("exact"), "{}", stderr(&o));
 }
+
+#[test]
+fn a_closed_stdout_ends_the_run_quietly() {
+    // stdout is a pipe whose reader is gone before fdamp writes (as under `| head -c 0`):
+    // println! would panic; the run must end with success and say nothing
+    let cases: [&[&str]; 2] = [
+        &[
+            "frame",
+            "--mass-kg",
+            "1,1",
+            "--stiffness-n-per-m",
+            "100,100",
+            "--model",
+            "elastic",
+            "--harmonic",
+            "1,5",
+            "--t-end",
+            "1",
+            "--json",
+        ],
+        &[
+            "simulate",
+            "--model",
+            "elasto_plastic",
+            "--omega",
+            "1",
+            "--gamma2",
+            "1",
+            "--slip-force",
+            "0.4",
+            "--harmonic",
+            "1,0.4",
+            "--t-end",
+            "1",
+        ],
+    ];
+    for args in cases {
+        let (reader, writer) = std::io::pipe().expect("pipe");
+        drop(reader);
+        let o = Command::new(env!("CARGO_BIN_EXE_fdamp"))
+            .args(args)
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .expect("fdamp runs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success() && err.is_empty(), "{}: {:?} {err}", args[0], o.status);
+    }
+}
