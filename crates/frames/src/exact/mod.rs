@@ -38,7 +38,7 @@ use crate::sink::FrameSink;
 use faer::{Mat, c64};
 use models::DamperKind;
 use peaks::{Deferred, Slot};
-use signals::{Ctx, Phase, Sig};
+use signals::{Ctx, POWERS, Phase, Sig};
 use std::collections::HashMap;
 
 mod events;
@@ -132,6 +132,9 @@ struct Run<S> {
     dbound: Vec<[f64; 6]>,
     zt: Vec<c64>,
     z1: Vec<c64>,
+    /// λ^j z at the piece's start and end ([`Ctx::powers`])
+    zp0: Vec<c64>,
+    zp1: Vec<c64>,
     wz: Vec<Vec<f64>>,
     factors: StepFactors,
     rhs: Mat<f64>,
@@ -256,6 +259,8 @@ impl<S: FrameSink> Run<S> {
             dbound: vec![[0.0; 6]; n],
             zt: vec![c64::new(0.0, 0.0); m2],
             z1: vec![c64::new(0.0, 0.0); m2],
+            zp0: vec![c64::new(0.0, 0.0); m2 * POWERS],
+            zp1: vec![c64::new(0.0, 0.0); m2 * POWERS],
             wz: vec![vec![0.0; m2]; 8],
             factors: StepFactors::empty(m2),
             rhs: Mat::zeros(n, 1),
@@ -412,9 +417,11 @@ impl<S: FrameSink> Run<S> {
         } else {
             ctx.z_at(tb, &mut self.z1);
         }
+        ctx.powers(&self.ph.z, &mut self.zp0);
+        ctx.powers(&self.z1, &mut self.zp1);
         for i in 0..n {
-            self.da[i] = ctx.eval_n::<5>(Sig::Drift(i), t0, &self.ph.z);
-            self.db[i] = ctx.eval_n::<5>(Sig::Drift(i), tb, &self.z1);
+            self.da[i] = ctx.eval_powers::<5>(Sig::Drift(i), t0, &self.zp0);
+            self.db[i] = ctx.eval_powers::<5>(Sig::Drift(i), tb, &self.zp1);
             self.dbound[i] = ctx.drift_bounds(i, &self.wz);
         }
         use_grid
@@ -424,8 +431,9 @@ impl<S: FrameSink> Run<S> {
     fn end_piece_at(&mut self, t1: f64) {
         let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
         ctx.z_at(t1, &mut self.z1);
+        ctx.powers(&self.z1, &mut self.zp1);
         for i in 0..self.n {
-            self.db[i] = ctx.eval_n::<5>(Sig::Drift(i), t1, &self.z1);
+            self.db[i] = ctx.eval_powers::<5>(Sig::Drift(i), t1, &self.zp1);
         }
     }
 

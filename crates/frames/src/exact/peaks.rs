@@ -153,11 +153,11 @@ impl<S: FrameSink> Run<S> {
             }
             _ => {
                 let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
-                let qb = ctx.eval_n::<2>(sig, t1, &self.z1);
+                let qb = ctx.eval_powers::<2>(sig, t1, &self.zp1);
                 if !continuous {
                     ([0.0; 2], qb, 0.0)
                 } else {
-                    (ctx.eval_n::<2>(sig, t0, &self.ph.z), qb, ctx.bound(sig, 4, &self.wz))
+                    (ctx.eval_powers::<2>(sig, t0, &self.zp0), qb, ctx.bound(sig, 4, &self.wz))
                 }
             }
         }
