@@ -42,7 +42,8 @@ enum Command {
 
 #[derive(Subcommand, Debug)]
 enum At2Command {
-    /// Header fields, npts, dt_s, duration_s, pga_g (unscaled) and the time of the peak.
+    /// Header fields, npts, dt_s, duration_s, pga_g (unscaled), the time of the peak, and whether
+    /// fdamp generated the record (synthetic).
     Info {
         /// AT2 files (any number; a bad one is reported and the others still are).
         #[arg(required = true)]
@@ -52,8 +53,9 @@ enum At2Command {
         json: bool,
     },
     /// Write N synthetic records (the four stand-in presets in turn, each with its own seed),
-    /// for a record-suite study: `[motions] dir = "DIR"`, `records = "*.AT2"`. Their headers say
-    /// SYNTHETIC (the tables' `synthetic` column marks only the built-in fallback set).
+    /// for a record-suite study: `[motions] dir = "DIR"`, `records = "*.AT2"`. Their first line
+    /// says SYNTHETIC, and a study that reads them marks them so in every table (`synthetic`),
+    /// manifest and the report.
     Synth {
         /// How many records.
         #[arg(long, default_value_t = 100)]

@@ -43,9 +43,21 @@ fn at2_info_json_has_exactly_its_keys_and_reports_every_file() {
     keys.sort_unstable();
     assert_eq!(
         keys,
-        ["dt_s", "duration_s", "event", "file", "npts", "peak_time_s", "pga_g", "title", "units"]
+        [
+            "dt_s",
+            "duration_s",
+            "event",
+            "file",
+            "npts",
+            "peak_time_s",
+            "pga_g",
+            "synthetic",
+            "title",
+            "units"
+        ]
     );
     assert_eq!(v["npts"], 600);
+    assert_eq!(v["synthetic"], true, "motion::synthesize wrote it");
 }
 
 #[test]

@@ -112,7 +112,10 @@ fn the_study_runs_and_reruns_only_what_changed() {
     // --- tables: columns are a contract; a few values physics fixes
     let summary = table(&s, "motions", "summary.parquet");
     assert_eq!(summary.strs("record").expect("col"), &["A", "B"], "listed records present, in order");
-    assert!(summary.bools("synthetic").expect("col").iter().all(|x| !x), "read from files: not synthetic");
+    assert!(
+        summary.bools("synthetic").expect("col").iter().all(|&x| x),
+        "read from files that motion::synthesize wrote: synthetic all the same"
+    );
     for col in ["npts", "dt_s", "duration_s", "pga_g", "scale_factor", "sha256", "source_file"] {
         assert!(summary.names().iter().any(|n| n == col), "summary.parquet lacks {col}");
     }

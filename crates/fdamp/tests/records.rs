@@ -71,7 +71,13 @@ fn a_pattern_takes_every_matching_record_in_name_order() {
     assert_eq!(summary.strs("record").expect("col"), sorted.as_slice(), "all twelve, in name order");
     let m = Manifest::read(&t.path().join("results"), Stage::Motions).expect("readable").expect("written");
     assert_eq!(m.inputs.len(), 12, "every file is an input of the fingerprint");
-    assert!(!m.synthetic);
+    // the files were written by motion::synthesize: generated, wherever they are read from
+    assert!(
+        m.synthetic && m.notes.iter().any(|n| n.contains("12 of the 12 records are SYNTHETIC")),
+        "{:?}",
+        m.notes
+    );
+    assert!(summary.bools("synthetic").expect("col").iter().all(|&s| s));
 
     // a pattern that matches nothing is an error naming it
     let out = motions(t.path(), "[motions]\ndir = \"suite\"\nrecords = \"*.at2\"\n");
@@ -115,4 +121,32 @@ fn figures_draw_the_first_records_and_the_tables_hold_all() {
     assert!(svg.contains("REC000") && svg.contains("REC002"), "the first three are drawn");
     assert!(!svg.contains("REC003") && !svg.contains("REC006"), "the others are not");
     assert!(svg.contains("records 1–3 of 7"), "and the figure says so");
+}
+
+#[test]
+fn a_recorded_file_beside_a_generated_one_is_marked_per_record() {
+    let t = tempfile::tempdir().expect("tempdir");
+    let gm = t.path().join("gm");
+    std::fs::create_dir_all(&gm).expect("mkdir");
+    write_record(&gm.join("GEN.AT2"), 1);
+    // the same values under a recorded record's title line
+    let mut spec = motion::SyntheticSpec::preset_set()[0].clone();
+    spec.duration_s = 3.0;
+    spec.strong_end_s = 1.5;
+    let mut rec = motion::synthesize(&spec);
+    rec.header.title = "PEER NGA STRONG MOTION DATABASE RECORD".into();
+    std::fs::write(gm.join("REC.AT2"), motion::write_at2(&rec)).expect("write");
+    let out = motions(t.path(), "[motions]\ndir = \"gm\"\nrecords = [\"REC.AT2\", \"GEN.AT2\"]\n");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let summary =
+        tables::read_parquet(&t.path().join("results/motions/summary.parquet"), None).expect("table");
+    assert_eq!(summary.strs("record").expect("col"), &["REC", "GEN"]);
+    assert_eq!(summary.bools("synthetic").expect("col"), &[false, true]);
+    let m = Manifest::read(&t.path().join("results"), Stage::Motions).expect("readable").expect("written");
+    assert!(m.synthetic, "a stage with any generated input says so");
+    assert!(
+        m.notes.iter().any(|n| n.contains("1 of the 2 records are SYNTHETIC") && n.contains("GEN")),
+        "{:?}",
+        m.notes
+    );
 }

@@ -69,7 +69,7 @@ mod write;
 pub use error::{At2Error, MotionError};
 pub use parse::{MAX_FILE_BYTES, NPTS_SEARCH_LINES, parse_at2, read_at2};
 pub use record::{Header, Peak, Quantity, Record, ScaledMotion};
-pub use synthetic::{MAX_SYNTHETIC_NPTS, SyntheticSpec, synthesize, try_synthesize};
+pub use synthetic::{MAX_SYNTHETIC_NPTS, SYNTHETIC_TITLE, SyntheticSpec, synthesize, try_synthesize};
 pub use write::write_at2;
 
 /// SHA-256 of `bytes` as 64 lower-case hex digits (for fingerprinting input files).

@@ -229,8 +229,13 @@ fn generate(spec: &SyntheticSpec, substeps: usize) -> Result<Record, MotionError
     Ok(Record { name: spec.name.clone(), header: synthetic_header(spec, npts), values })
 }
 
+/// How the first line of every record [`synthesize`] makes begins: a file written from one
+/// ([`crate::write_at2`]) keeps it, so the record is known for generated wherever it goes
+/// ([`crate::Header::is_synthetic`]).
+pub const SYNTHETIC_TITLE: &str = "SYNTHETIC GROUND MOTION, NOT A RECORDED EARTHQUAKE";
+
 fn synthetic_header(spec: &SyntheticSpec, npts: usize) -> Header {
-    let title = "SYNTHETIC GROUND MOTION, NOT A RECORDED EARTHQUAKE (fdamp motion::synthesize)".to_string();
+    let title = format!("{SYNTHETIC_TITLE} (fdamp motion::synthesize)");
     let event = format!(
         "SYNTHETIC {}, seed {}, Kanai-Tajimi wg={} rad/s zg={}, Clough-Penzien wf={} rad/s zf={}, \
          Jennings envelope t1={} s t2={} s c={} 1/s, baseline-corrected, PGA {} g",

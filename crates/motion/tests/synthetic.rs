@@ -72,3 +72,17 @@ fn synthetic_records_round_trip_through_at2_unchanged() {
         assert_eq!(write_at2(&back), text);
     }
 }
+
+#[test]
+fn a_generated_record_read_back_is_still_synthetic_and_a_recorded_one_is_not() {
+    let mut rec = synthesize(&SyntheticSpec::preset_set()[0]);
+    assert!(rec.header.is_synthetic());
+    let back = parse_at2(write_at2(&rec).as_bytes(), "gen.AT2").unwrap();
+    assert!(back.header.is_synthetic(), "title {:?}", back.header.title);
+    rec.header.title = "PEER NGA STRONG MOTION DATABASE RECORD".into();
+    let recorded = parse_at2(write_at2(&rec).as_bytes(), "rec.AT2").unwrap();
+    assert!(!recorded.header.is_synthetic());
+    // the word alone, elsewhere in the title, does not make a record synthetic
+    rec.header.title = "PEER RECORD (NOT SYNTHETIC GROUND MOTION)".into();
+    assert!(!parse_at2(write_at2(&rec).as_bytes(), "r.AT2").unwrap().header.is_synthetic());
+}
