@@ -88,7 +88,8 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
             });
         }
     }
-    // a file that motion::synthesize wrote is generated, wherever it is read from
+    // a record motion::synthesize made is generated, wherever it is read from (the fallback
+    // set's records are among them)
     let generated: Vec<&str> =
         inputs.iter().filter(|i| i.record.header.is_synthetic()).map(|i| i.record.name.as_str()).collect();
     if !synthetic && !generated.is_empty() {
@@ -101,7 +102,7 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
             generated.join(", ")
         ));
     }
-    let any_synthetic = synthetic || !generated.is_empty();
+    let any_synthetic = !generated.is_empty();
     let g = plan.physics.g_mps2;
     let mut summary = SummaryColumns::default();
     let (mut rec_col, mut t_col, mut a_col) = (Vec::new(), Vec::new(), Vec::new());
@@ -109,7 +110,7 @@ pub fn run(plan: &Plan, out: &Path) -> anyhow::Result<Outcome> {
         let r = &inp.record;
         let scaled =
             r.scale_to_pga(m.target_pga_g, g).with_context(|| format!("scaling {}", inp.source_file))?;
-        summary.push(inp, scaled.scale_factor, synthetic || r.header.is_synthetic());
+        summary.push(inp, scaled.scale_factor, r.header.is_synthetic());
         for (i, a) in scaled.accel_mps2.iter().enumerate() {
             rec_col.push(r.name.clone());
             t_col.push(i as f64 * scaled.dt_s);

@@ -125,6 +125,19 @@ impl Ctx<'_> {
         }
     }
 
+    /// The moduli of the modal row of `sig` (for the bounds).
+    #[inline]
+    fn abs_row(&self, sig: Sig) -> &[f64] {
+        let p = self.p;
+        let m2 = p.m2();
+        match sig {
+            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
+            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
+            Sig::Base => &p.r_abs[..],
+            Sig::Roof => &p.vu_abs[(p.n - 1) * m2..p.n * m2],
+        }
+    }
+
     /// The first `NV` (≤ 5) of q, q', q'', … of `sig` at t, given z(t).
     #[inline]
     pub(super) fn eval_n<const NV: usize>(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; NV] {
@@ -228,31 +241,17 @@ impl Ctx<'_> {
     /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the modal state `z` on (one-off: it computes the
     /// powers of |λ| itself).
     pub(super) fn bound_at(&self, sig: Sig, order: usize, z: &[c64]) -> f64 {
-        let p = self.p;
-        let m2 = p.m2();
         let j = sig.power() as usize + order;
-        let row: &[f64] = match sig {
-            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
-            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
-            Sig::Base => &p.r_abs[..],
-            Sig::Roof => &p.vu_abs[(p.n - 1) * m2..p.n * m2],
-        };
-        (0..m2).map(|k| row[k] * z[k].norm() * p.lam_abs[k].powi(j as i32)).sum()
+        let row = self.abs_row(sig);
+        row.iter().zip(z).zip(&self.p.lam_abs).map(|((a, zk), l)| a * zk.norm() * l.powi(j as i32)).sum()
     }
 
     /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the phase's start on, given |λ_k|^j |z_k(t0)| in
     /// `wz[j]` (the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
     #[inline]
     pub(super) fn bound(&self, sig: Sig, order: usize, wz: &[Vec<f64>]) -> f64 {
-        let p = self.p;
-        let m2 = p.m2();
         let j = sig.power() as usize + order;
-        let row: &[f64] = match sig {
-            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
-            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
-            Sig::Base => &p.r_abs[..],
-            Sig::Roof => &p.vu_abs[(p.n - 1) * m2..p.n * m2],
-        };
+        let row = self.abs_row(sig);
         let free: f64 = row.iter().zip(&wz[j]).map(|(a, b)| a * b).sum();
         let part = match self.ph.forcing {
             Accel::Ramp { .. } => 0.0,
