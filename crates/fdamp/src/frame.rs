@@ -3,7 +3,7 @@
 use anyhow::{Context, bail};
 use clap::Args;
 use frames::exact::{ExactOptions, PeakReading};
-use frames::{Building, FrameHistory, FrameResult, GroundLoad, SlipDistribution, StoreyDampers};
+use frames::{Building, FrameHistory, FrameResult, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers};
 use models::DamperKind;
 use serde_json::json;
 use std::io::Write as _;
@@ -196,7 +196,12 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
                 max_step_s: a.max_step,
                 peak: if a.sample_peaks { PeakReading::Samples } else { PeakReading::Continuous },
             };
-            frames::exact::run(&building, &dampers, &load, t_end, &opts, &mut history)?
+            // the history is assembled only when it is written
+            if a.history.is_some() {
+                frames::exact::run(&building, &dampers, &load, t_end, &opts, &mut history)?
+            } else {
+                frames::exact::run(&building, &dampers, &load, t_end, &opts, &mut NullFrameSink)?
+            }
         }
         "newmark" => {
             let dt = a.dt.context("--integrator newmark needs --dt (s)")?;

@@ -29,6 +29,11 @@ pub trait FrameSink {
     fn sample(&mut self, _state: &FrameState<'_>) {}
     /// The state just after a located event. Default: ignored.
     fn event(&mut self, _state: &FrameState<'_>) {}
+    /// Whether the sink keeps the states after events ([`FrameSink::event`]); an integrator
+    /// need not assemble them otherwise. Default: no.
+    fn wants_events(&self) -> bool {
+        false
+    }
 }
 
 /// Keeps nothing.
@@ -88,6 +93,9 @@ impl FrameSink for FrameHistory {
     fn event(&mut self, s: &FrameState<'_>) {
         self.push(s);
     }
+    fn wants_events(&self) -> bool {
+        true
+    }
 }
 
 impl<T: FrameSink + ?Sized> FrameSink for &mut T {
@@ -99,5 +107,8 @@ impl<T: FrameSink + ?Sized> FrameSink for &mut T {
     }
     fn event(&mut self, s: &FrameState<'_>) {
         (**self).event(s);
+    }
+    fn wants_events(&self) -> bool {
+        (**self).wants_events()
     }
 }

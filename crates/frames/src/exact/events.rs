@@ -96,7 +96,9 @@ impl<S: FrameSink> Run<S> {
         self.cur = self.pattern()?;
         let forcing = self.ph.forcing;
         self.start_phase(te, forcing);
-        self.emit(te, true);
+        if self.sink.wants_events() {
+            self.emit(te, true);
+        }
         Ok(())
     }
 }
