@@ -3,7 +3,9 @@
 use anyhow::{Context, bail};
 use clap::Args;
 use frames::exact::{ExactOptions, PeakReading};
-use frames::{Building, FrameHistory, FrameResult, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers};
+use frames::{
+    Building, FrameHistory, FrameResult, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers,
+};
 use models::DamperKind;
 use serde_json::json;
 use std::io::Write as _;

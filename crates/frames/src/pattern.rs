@@ -21,110 +21,57 @@ pub(crate) struct SineParts {
     /// U_gᵀ C U_g and U_gᴴ C U_g
     pub ucu: c64,
     pub ucub: f64,
-    /// U_gᵀ C V_v,k and conj(U_g)ᵀ C V_v,k
-    pub cu: Vec<c64>,
-    pub cub: Vec<c64>,
+    /// the work potentials of a harmonic (see [`Pattern::gq`]): 1ᵀ M V_v,k / (λ_k ± iλ),
+    /// U_gᵀ C V_v,k / (λ_k + iλ), conj(U_g)ᵀ C V_v,k / (λ_k − iλ)
+    pub rv_p: Vec<c64>,
+    pub rv_m: Vec<c64>,
+    pub cu_p: Vec<c64>,
+    pub cub_m: Vec<c64>,
 }
 
-/// The factors of the energy integrals and of Φ for one step length h.
+/// e^{λ_k h} for one step length h (the run's grid step, cached per pattern).
 pub(crate) struct StepFactors {
     pub h: f64,
-    /// e^{λ_k h}
     pub e: Vec<c64>,
-    /// ∫₀ʰ e^{λ_k τ} dτ and ∫₀ʰ τ e^{λ_k τ} dτ
-    pub e0: Vec<c64>,
-    pub e1: Vec<c64>,
-    /// ∫₀ʰ e^{(λ_k + λ_l) τ} dτ, row-major 2N × 2N, upper triangle (l ≥ k) only
-    pub e0kl: Vec<c64>,
-    /// ∫₀ʰ e^{(λ_k ± iλ) τ} dτ and ∫₀ʰ e^{2iλτ} dτ (harmonic loads)
-    pub e0p: Vec<c64>,
-    pub e0m: Vec<c64>,
-    pub e02: c64,
 }
 
 impl StepFactors {
     pub(crate) fn empty(m2: usize) -> Self {
-        let z = c64::new(0.0, 0.0);
-        Self {
-            h: f64::NAN,
-            e: vec![z; m2],
-            e0: vec![z; m2],
-            e1: vec![z; m2],
-            e0kl: vec![z; m2 * m2],
-            e0p: vec![z; m2],
-            e0m: vec![z; m2],
-            e02: z,
-        }
+        Self { h: f64::NAN, e: vec![c64::new(0.0, 0.0); m2] }
     }
 
-    /// Fill for step `h` of `lam` (and the sine frequency `lambda`, 0 for none).
-    pub(crate) fn fill(&mut self, lam: &[c64], h: f64, lambda: f64) {
-        let m2 = lam.len();
+    /// Fill for step `h` of `lam`.
+    pub(crate) fn fill(&mut self, lam: &[c64], h: f64) {
         self.h = h;
-        for k in 0..m2 {
-            let e = (lam[k] * h).exp();
-            self.e[k] = e;
-            let (i0, i1) = phi_integrals(lam[k] * h, e);
-            self.e0[k] = i0 * h;
-            self.e1[k] = i1 * h * h;
-        }
-        // symmetric in (k, l): the upper triangle only (`exact::step_work` reads that)
-        for k in 0..m2 {
-            for l in k..m2 {
-                let w = (lam[k] + lam[l]) * h;
-                self.e0kl[k * m2 + l] = phi1(w, self.e[k] * self.e[l]) * h;
-            }
-        }
-        if lambda != 0.0 {
-            let il = c64::new(0.0, lambda * h);
-            let el = il.exp();
-            for k in 0..m2 {
-                self.e0p[k] = phi_integrals(lam[k] * h + il, self.e[k] * el).0 * h;
-                self.e0m[k] = phi_integrals(lam[k] * h - il, self.e[k] * el.conj()).0 * h;
-            }
-            self.e02 = phi_integrals(il * 2.0, el * el).0 * h;
+        for (e, l) in self.e.iter_mut().zip(lam) {
+            *e = (l * h).exp();
         }
     }
 }
 
-/// (1/(j+1)!, 1/(j! (j+2))), j = 0..18: the series of [`phi_integrals`].
-const SERIES: [(f64, f64); 18] = {
-    let mut c = [(0.0, 0.0); 18];
+/// 1/(j+1)!, j = 0..18: the series of [`phi1`].
+const SERIES: [f64; 18] = {
+    let mut c = [0.0; 18];
     let mut fact = 1.0;
     let mut j = 0;
     while j < 18 {
         if j > 0 {
             fact *= j as f64;
         }
-        c[j] = (1.0 / (fact * (j + 1) as f64), 1.0 / (fact * (j + 2) as f64));
+        c[j] = 1.0 / (fact * (j + 1) as f64);
         j += 1;
     }
     c
 };
 
-/// (∫₀¹ e^{xs} ds, ∫₀¹ s e^{xs} ds) given eˣ, by series where |x| < 1/2 (the closed forms cancel;
-/// 18 terms bring |x|¹⁸/18! below 1e-21).
-pub(crate) fn phi_integrals(x: c64, ex: c64) -> (c64, c64) {
-    if x.norm_sqr() < 0.25 {
-        let (mut p, mut q) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
-        for j in (0..18).rev() {
-            p = p * x + SERIES[j].0;
-            q = q * x + SERIES[j].1;
-        }
-        (p, q)
-    } else {
-        let phi = (ex - 1.0) / x;
-        (phi, (ex - phi) / x)
-    }
-}
-
-/// [`phi_integrals`]' first value alone.
+/// φ₁(x) = ∫₀¹ e^{xs} ds = (eˣ − 1)/x given eˣ, by series where |x| < 1/2 (the closed form
+/// cancels; 18 terms bring |x|¹⁸/18! below 1e-21).
 #[inline]
 pub(crate) fn phi1(x: c64, ex: c64) -> c64 {
     if x.norm_sqr() < 0.25 {
         let mut p = c64::new(0.0, 0.0);
         for j in (0..18).rev() {
-            p = p * x + SERIES[j].0;
+            p = p * x + SERIES[j];
         }
         p
     } else {
@@ -160,14 +107,26 @@ pub(crate) struct Pattern {
     /// jumps (the particular solution changes, the motion does not)
     pub w1: Vec<c64>,
     pub w2: Vec<c64>,
-    /// 1ᵀ M V_u (base shear) and 1ᵀ M V_v (input work), 2N
+    /// 1ᵀ M V_u (base shear), 2N
     pub r: Vec<c64>,
     pub r_abs: Vec<f64>,
-    pub rv: Vec<c64>,
-    /// g1ᵀ C V_v,k
-    pub cg1: Vec<c64>,
-    /// V_v,kᵀ C V_v,l, row-major 2N × 2N
-    pub gmat: Vec<c64>,
+    /// the free motion's viscous work potential: V_v,kᵀ C V_v,l / (λ_k + λ_l), row-major
+    /// 2N × 2N. ∫ u̇ᵀCu̇ of the free motion z(τ) = e^{Λτ} z0 over a piece is Q(z1) − Q(z0),
+    /// Q(z) = zᵀ G_q z (every λ_k + λ_l has a negative real part), so a piece of any length
+    /// needs no factors of its own
+    pub gq: Vec<c64>,
+    /// G_q w1, G_q w2 and w1ᵀG_q w1, w1ᵀG_q w2, w2ᵀG_q w2: Q after a ramp's jump
+    /// ([`Pattern::w1`]) without re-evaluating it
+    pub gw1: Vec<c64>,
+    pub gw2: Vec<c64>,
+    pub q11: c64,
+    pub q12: c64,
+    pub q22: c64,
+    /// 1ᵀ M V_v,k / λ_k and / λ_k², g1ᵀ C V_v,k / λ_k: the input and cross work's potentials
+    /// (∫ e^{λτ} = (e^{λh} − 1)/λ, ∫ τ e^{λτ} = h e^{λh}/λ − (e^{λh} − 1)/λ²)
+    pub rv_l: Vec<c64>,
+    pub rv_l2: Vec<c64>,
+    pub cg1_l: Vec<c64>,
     /// 1ᵀ M g1, g1ᵀ C g1
     pub mg1: f64,
     pub g1cg1: f64,
@@ -287,7 +246,18 @@ impl Pattern {
         let vv_m = Mat::from_fn(n, m2, |i, k| vv[i * m2 + k]);
         let cvv_m = Mat::from_fn(n, m2, |i, k| cvv[i * m2 + k]);
         let g_m = vv_m.transpose() * &cvv_m;
-        let gmat: Vec<c64> = (0..m2 * m2).map(|x| g_m[(x / m2, x % m2)]).collect();
+        let gq: Vec<c64> =
+            (0..m2 * m2).map(|x| g_m[(x / m2, x % m2)] / (lam[x / m2] + lam[x % m2])).collect();
+        let gdot = |w: &[c64]| -> Vec<c64> {
+            (0..m2).map(|k| (0..m2).map(|l| gq[k * m2 + l] * w[l]).sum()).collect()
+        };
+        let dotc = |a: &[c64], b: &[c64]| -> c64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
+        let gw1 = gdot(&w1);
+        let gw2 = gdot(&w2);
+        let (q11, q12, q22) = (dotc(&w1, &gw1), dotc(&w1, &gw2), dotc(&w2, &gw2));
+        let rv_l: Vec<c64> = (0..m2).map(|k| rv[k] / lam[k]).collect();
+        let rv_l2: Vec<c64> = (0..m2).map(|k| rv[k] / (lam[k] * lam[k])).collect();
+        let cg1_l: Vec<c64> = (0..m2).map(|k| cg1[k] / lam[k]).collect();
         let mg1 = (0..n).map(|i| mass[i] * g1[i]).sum();
         let g1cg1 = (0..n).map(|i| g1[i] * cg[(i, 0)]).sum();
         let sine = match lambda {
@@ -311,9 +281,15 @@ impl Pattern {
                 let cu_vec: Vec<c64> = (0..n).map(|i| (0..n).map(|j| ug[j] * c[(i, j)]).sum()).collect();
                 let ucu = (0..n).map(|i| ug[i] * cu_vec[i]).sum();
                 let ucub = (0..n).map(|i| (ug[i].conj() * cu_vec[i]).re).sum();
-                let cu = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i]).sum()).collect();
-                let cub = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i].conj()).sum()).collect();
-                Some(SineParts { ug, bug, mu, ucu, ucub, cu, cub })
+                let cu: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i]).sum()).collect();
+                let cub: Vec<c64> =
+                    (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * ug[i].conj()).sum()).collect();
+                let il = c64::new(0.0, l);
+                let rv_p = (0..m2).map(|k| rv[k] / (lam[k] + il)).collect();
+                let rv_m = (0..m2).map(|k| rv[k] / (lam[k] - il)).collect();
+                let cu_p = (0..m2).map(|k| cu[k] / (lam[k] + il)).collect();
+                let cub_m = (0..m2).map(|k| cub[k] / (lam[k] - il)).collect();
+                Some(SineParts { ug, bug, mu, ucu, ucub, rv_p, rv_m, cu_p, cub_m })
             }
         };
         Ok(Self {
@@ -335,9 +311,15 @@ impl Pattern {
             w1,
             w2,
             r,
-            rv,
-            cg1,
-            gmat,
+            gq,
+            gw1,
+            gw2,
+            q11,
+            q12,
+            q22,
+            rv_l,
+            rv_l2,
+            cg1_l,
             mg1,
             g1cg1,
             sine,
@@ -349,5 +331,22 @@ impl Pattern {
     #[inline]
     pub(crate) fn m2(&self) -> usize {
         2 * self.n
+    }
+
+    /// The viscous work potential Q(z) = zᵀ G_q z ([`Pattern::gq`]; symmetric: the diagonal
+    /// once, the rest twice).
+    #[inline]
+    pub(crate) fn viscous_potential(&self, z: &[c64]) -> c64 {
+        let m2 = self.m2();
+        let mut q = c64::new(0.0, 0.0);
+        for k in 0..m2 {
+            let row = &self.gq[k * m2..(k + 1) * m2];
+            let mut acc = c64::new(0.0, 0.0);
+            for l in k + 1..m2 {
+                acc += row[l] * z[l];
+            }
+            q += z[k] * (acc * 2.0 + row[k] * z[k]);
+        }
+        q
     }
 }

@@ -14,8 +14,9 @@
 //! does not keep pushing it (s_i d̈_i ≤ 0, the same in both patterns at that instant); one that
 //! reaches its slip force slips in the force's direction.
 //!
-//! Energy: the input and viscous work of every step are integrated in closed form along the
-//! modal motion (each is a sum of τʲ e^{wτ} terms); the sliders dissipate Σ f_s,i × slip_i; the
+//! Energy: the input and viscous work of every piece are integrated in closed form along the
+//! modal motion (each is a sum of τʲ e^{wτ} terms, whose integrals are differences of potentials
+//! at the piece's ends); the sliders dissipate Σ f_s,i × slip_i; the
 //! kinetic and strain energies are read at the end. The residual of the account therefore checks
 //! the motion, and is round-off.
 //!
@@ -32,7 +33,7 @@ use crate::building::Building;
 use crate::dampers::StoreyDampers;
 use crate::error::{FrameError, check_duration};
 use crate::load::{Accel, GroundLoad};
-use crate::pattern::{Pattern, StepFactors};
+use crate::pattern::Pattern;
 use crate::result::{FrameEnergy, FrameResult, FrameWork};
 use crate::sink::FrameSink;
 use faer::{Mat, c64};
@@ -136,7 +137,10 @@ struct Run<S> {
     zp0: Vec<c64>,
     zp1: Vec<c64>,
     wz: Vec<Vec<f64>>,
-    factors: StepFactors,
+    /// the viscous work potential Q(z) of the current phase's z (`None`: not known, evaluate
+    /// it) and at the end of the last piece ([`Pattern::viscous_potential`])
+    q_start: Option<c64>,
+    q_end: c64,
     rhs: Mat<f64>,
     x_u: Vec<f64>,
     x_v: Vec<f64>,
@@ -262,7 +266,8 @@ impl<S: FrameSink> Run<S> {
             zp0: vec![c64::new(0.0, 0.0); m2 * POWERS],
             zp1: vec![c64::new(0.0, 0.0); m2 * POWERS],
             wz: vec![vec![0.0; m2]; 8],
-            factors: StepFactors::empty(m2),
+            q_start: None,
+            q_end: c64::new(0.0, 0.0),
             rhs: Mat::zeros(n, 1),
             x_u: vec![0.0; n],
             x_v: vec![0.0; n],
@@ -346,7 +351,7 @@ impl<S: FrameSink> Run<S> {
     fn piece(&mut self, tb: f64, grid_h: f64) -> Result<f64, FrameError> {
         let t0 = self.t;
         self.move_to(t0);
-        let use_grid = self.piece_ends(t0, tb, grid_h);
+        self.piece_ends(t0, tb, grid_h);
         let mut probes = 0u64;
         let event = self.first_event(t0, tb, &mut probes);
         let t1 = event.map_or(tb, |(te, _)| te);
@@ -356,7 +361,7 @@ impl<S: FrameSink> Run<S> {
         if self.peak == PeakReading::Continuous || t1 == tb {
             self.search_peaks(t0, t1, &mut probes);
         }
-        self.book_work(t0, t1, use_grid && t1 == tb);
+        self.book_work(t0, t1);
         // samples for the sink
         while self.sink.next_sample() <= t1 {
             let ts = self.sink.next_sample().max(t0);
@@ -367,6 +372,7 @@ impl<S: FrameSink> Run<S> {
         self.work.steps += 1;
         // advance
         self.ph.z.copy_from_slice(&self.z1);
+        self.q_start = Some(self.q_end);
         self.ph.t0 = t1;
         self.t = t1;
         if let Some((te, ev)) = event {
@@ -377,8 +383,8 @@ impl<S: FrameSink> Run<S> {
 
     /// The closed form at a piece's ends, which the event and peak searches share: the modal
     /// bounds |λ|^j |z(t0)|, z at tb, and every storey's drift with four derivatives at both ends
-    /// and their bounds. Returns whether the piece is a grid step (whose factors are cached).
-    fn piece_ends(&mut self, t0: f64, tb: f64, grid_h: f64) -> bool {
+    /// and their bounds.
+    fn piece_ends(&mut self, t0: f64, tb: f64, grid_h: f64) {
         let n = self.n;
         let m2 = 2 * n;
         // |λ|^j |z(t0)|
@@ -394,15 +400,14 @@ impl<S: FrameSink> Run<S> {
         }
         let h = tb - t0;
         // the grid's instants carry round-off of ulp(t), so grid steps differ from the cached
-        // length by up to ~1e-12 relative late in a record: within GRID_SLACK the cached factors
-        // are used and corrected by the difference δ (to O((λδ)⁴) for the motion, O(δ²) for the
-        // work, both far below round-off)
+        // length by up to ~1e-12 relative late in a record: within GRID_SLACK the cached
+        // e^{λh} are used and corrected by the difference δ (to O((λδ)⁴), far below round-off);
+        // the work needs no factors (`work.rs`)
         let use_grid = (h - grid_h).abs() <= GRID_SLACK * grid_h;
         {
-            let lambda = self.lambda.unwrap_or(0.0);
             let p = &mut self.patterns[self.cur];
             if use_grid && !((p.grid.h - grid_h).abs() <= GRID_SLACK * grid_h) {
-                p.grid.fill(&p.lam, grid_h, lambda);
+                p.grid.fill(&p.lam, grid_h);
             }
         }
         let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
@@ -424,7 +429,6 @@ impl<S: FrameSink> Run<S> {
             self.db[i] = ctx.eval_powers::<5>(Sig::Drift(i), tb, &self.zp1);
             self.dbound[i] = ctx.drift_bounds(i, &self.wz);
         }
-        use_grid
     }
 
     /// End the piece early, at an event at t1: z and the drifts there.

@@ -42,6 +42,7 @@ impl<S: FrameSink> Run<S> {
             }
             self.ph.z[k] = acc;
         }
+        self.q_start = None;
     }
 
     /// The particular solution (u, u̇) at t.
@@ -77,8 +78,19 @@ impl<S: FrameSink> Run<S> {
                 let a_old = old.value(t);
                 let p = &self.patterns[self.cur];
                 let (da, ds) = (a_new - a_old, s_old - s_new);
+                // Q(z + δ) = Q(z) + 2 zᵀG_q δ + δᵀG_q δ for δ = w1 da + w2 ds
+                let (mut g1, mut g2) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
                 for k in 0..p.m2() {
+                    g1 += self.ph.z[k] * p.gw1[k];
+                    g2 += self.ph.z[k] * p.gw2[k];
                     self.ph.z[k] += p.w1[k] * da + p.w2[k] * ds;
+                }
+                if let Some(q) = self.q_start {
+                    let jump = (g1 * da + g2 * ds) * 2.0
+                        + p.q11 * (da * da)
+                        + p.q12 * (2.0 * da * ds)
+                        + p.q22 * (ds * ds);
+                    self.q_start = Some(q + jump);
                 }
                 self.ph.forcing = new;
             }
@@ -100,6 +112,7 @@ impl<S: FrameSink> Run<S> {
             self.ph.z[k] *= (p.lam[k] * tau).exp();
         }
         self.ph.t0 = t;
+        self.q_start = None;
     }
 
     /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
