@@ -40,6 +40,19 @@ impl Accel {
             Accel::Sine { amp, lambda } => amp * (lambda * t).sin(),
         }
     }
+
+    /// a_g and its first three derivatives at t.
+    #[inline]
+    pub(crate) fn derivatives(&self, t: f64) -> [f64; 4] {
+        match *self {
+            Accel::Ramp { t0, a0, slope } => [a0 + slope * (t - t0), slope, 0.0, 0.0],
+            Accel::Sine { amp, lambda } => {
+                let (s, c) = (lambda * t).sin_cos();
+                let (a1, a2) = (amp * lambda, amp * lambda * lambda);
+                [amp * s, a1 * c, -a2 * s, -a2 * lambda * c]
+            }
+        }
+    }
 }
 
 impl GroundLoad<'_> {

@@ -98,6 +98,10 @@ pub(crate) struct Pattern {
     pub vinv: Vec<c64>,
     /// LU of K_S
     pub lu: PartialPivLu<f64>,
+    /// K_S's diagonal and off-diagonal (a shear building's stiffness is tridiagonal): the
+    /// equation of motion's derivatives ([`crate::exact`]'s `state.rs`)
+    pub ks_diag: Vec<f64>,
+    pub ks_off: Vec<f64>,
     /// K_S⁻¹ M 1, K_S⁻¹ C K_S⁻¹ M 1, and B of each
     pub g1: Vec<f64>,
     pub g2: Vec<f64>,
@@ -213,6 +217,8 @@ impl Pattern {
             }
         }
         let lu = ks.partial_piv_lu();
+        let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
+        let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
         let ones_m = Mat::from_fn(n, 1, |i, _| mass[i]);
         let g1m = lu.solve(&ones_m);
         let g1: Vec<f64> = (0..n).map(|i| g1m[(i, 0)]).collect();
@@ -304,6 +310,8 @@ impl Pattern {
             dd,
             vinv,
             lu,
+            ks_diag,
+            ks_off,
             bg1: drift(&g1),
             bg2: drift(&g2),
             g1,

@@ -22,7 +22,8 @@
 //!
 //! Files: this one is the driver (the run's state, the grid, and a piece of a step from the
 //! closed form at its ends to the counters); `state.rs` moves between the modal and the physical
-//! state (a phase's start, a change of forcing, what a sink gets); `events.rs` locates the yield
+//! state (a phase's start, a change of forcing, what a sink gets, u's derivatives at a piece's
+//! ends); `events.rs` locates the yield
 //! and slip-end events and switches the pattern; `peaks.rs` searches the peak signals and keeps
 //! their waiting candidates; `signals.rs` evaluates a phase's closed form and bounds its
 //! derivatives; `work.rs` integrates a step's work. The cut is the SDOF driver's
@@ -39,7 +40,7 @@ use crate::sink::FrameSink;
 use faer::{Mat, c64};
 use models::DamperKind;
 use peaks::{Deferred, Slot};
-use signals::{Ctx, POWERS, Phase, Sig};
+use signals::{Ctx, Phase};
 use std::collections::HashMap;
 
 mod events;
@@ -95,6 +96,19 @@ const GRID_SLACK: f64 = 1e-9;
 /// bound on a 30-storey building), and the event just made that derivative exactly zero.
 const ZERO: f64 = 1e-7;
 
+/// Which end of a piece [`Run::derivatives_at`] fills.
+#[derive(Clone, Copy, Debug)]
+enum Which {
+    Start,
+    End,
+}
+
+/// Storey i's drift and four derivatives from the floors' (y[i][j] = u_i⁽ʲ⁾).
+#[inline]
+fn drift_of(y: &[[f64; 5]], i: usize) -> [f64; 5] {
+    if i == 0 { y[0] } else { std::array::from_fn(|j| y[i][j] - y[i - 1][j]) }
+}
+
 /// The run's state.
 struct Run<S> {
     n: usize,
@@ -133,9 +147,17 @@ struct Run<S> {
     dbound: Vec<[f64; 6]>,
     zt: Vec<c64>,
     z1: Vec<c64>,
-    /// λ^j z at the piece's start and end ([`Ctx::powers`])
-    zp0: Vec<c64>,
-    zp1: Vec<c64>,
+    /// u and four derivatives per floor at the piece's start and end, and a_g with three
+    /// ([`Run::derivatives_at`])
+    ya: Vec<[f64; 5]>,
+    yb: Vec<[f64; 5]>,
+    ag_a: [f64; 4],
+    ag_b: [f64; 4],
+    /// the current phase's constant force F0 = Bᵀe (the slips' and stuck braces' offsets)
+    f0: Vec<f64>,
+    /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
+    c_diag: Vec<f64>,
+    c_off: Vec<f64>,
     wz: Vec<Vec<f64>>,
     /// the viscous work potential Q(z) of the current phase's z (`None`: not known, evaluate
     /// it) and at the end of the last piece ([`Pattern::viscous_potential`])
@@ -223,13 +245,16 @@ impl<S: FrameSink> Run<S> {
         let n = building.storeys();
         let m2 = 2 * n;
         let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
+        let c = building.damping_matrix();
         Run {
             n,
             mass: building.mass().to_vec(),
             mtot: building.total_mass(),
             k_frame: building.stiffness_matrix(),
             k_storey: building.stiffness().to_vec(),
-            c: building.damping_matrix(),
+            c_diag: (0..n).map(|i| c[(i, i)]).collect(),
+            c_off: (0..n.saturating_sub(1)).map(|i| c[(i, i + 1)]).collect(),
+            c,
             kb,
             fs,
             active,
@@ -263,8 +288,11 @@ impl<S: FrameSink> Run<S> {
             dbound: vec![[0.0; 6]; n],
             zt: vec![c64::new(0.0, 0.0); m2],
             z1: vec![c64::new(0.0, 0.0); m2],
-            zp0: vec![c64::new(0.0, 0.0); m2 * POWERS],
-            zp1: vec![c64::new(0.0, 0.0); m2 * POWERS],
+            ya: vec![[0.0; 5]; n],
+            yb: vec![[0.0; 5]; n],
+            ag_a: [0.0; 4],
+            ag_b: [0.0; 4],
+            f0: vec![0.0; n],
             wz: vec![vec![0.0; m2]; 8],
             q_start: None,
             q_end: c64::new(0.0, 0.0),
@@ -382,8 +410,8 @@ impl<S: FrameSink> Run<S> {
     }
 
     /// The closed form at a piece's ends, which the event and peak searches share: the modal
-    /// bounds |λ|^j |z(t0)|, z at tb, and every storey's drift with four derivatives at both ends
-    /// and their bounds.
+    /// bounds |λ|^j |z(t0)|, z at tb, the floors' u with four derivatives at both ends (from the
+    /// equation of motion) and so every storey's drift, and the drifts' bounds.
     fn piece_ends(&mut self, t0: f64, tb: f64, grid_h: f64) {
         let n = self.n;
         let m2 = 2 * n;
@@ -422,12 +450,18 @@ impl<S: FrameSink> Run<S> {
         } else {
             ctx.z_at(tb, &mut self.z1);
         }
-        ctx.powers(&self.ph.z, &mut self.zp0);
-        ctx.powers(&self.z1, &mut self.zp1);
         for i in 0..n {
-            self.da[i] = ctx.eval_powers::<5>(Sig::Drift(i), t0, &self.zp0);
-            self.db[i] = ctx.eval_powers::<5>(Sig::Drift(i), tb, &self.zp1);
             self.dbound[i] = ctx.drift_bounds(i, &self.wz);
+        }
+        let z0 = std::mem::take(&mut self.ph.z);
+        self.derivatives_at(t0, &z0, Which::Start);
+        self.ph.z = z0;
+        let z1 = std::mem::take(&mut self.z1);
+        self.derivatives_at(tb, &z1, Which::End);
+        self.z1 = z1;
+        for i in 0..n {
+            self.da[i] = drift_of(&self.ya, i);
+            self.db[i] = drift_of(&self.yb, i);
         }
     }
 
@@ -435,9 +469,11 @@ impl<S: FrameSink> Run<S> {
     fn end_piece_at(&mut self, t1: f64) {
         let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
         ctx.z_at(t1, &mut self.z1);
-        ctx.powers(&self.z1, &mut self.zp1);
+        let z1 = std::mem::take(&mut self.z1);
+        self.derivatives_at(t1, &z1, Which::End);
+        self.z1 = z1;
         for i in 0..self.n {
-            self.db[i] = ctx.eval_powers::<5>(Sig::Drift(i), t1, &self.zp1);
+            self.db[i] = drift_of(&self.yb, i);
         }
     }
 

@@ -111,7 +111,7 @@ impl<S: FrameSink> Run<S> {
             let slot = Slot::of(slot_index, self.n);
             let Some((sig, c)) = self.signal_of(slot) else { continue };
             let (inc, scale) = self.peak_so_far(slot);
-            let (qa, qb, b4) = self.ends(sig, t0, t1, continuous);
+            let (qa, qb, b4) = self.ends(sig, continuous);
             let found = if continuous {
                 let cand = Candidate { sig, c, a: (t0, qa[0], qa[1]), b: (t1, qb[0], qb[1]), b4 };
                 self.candidate(slot_index, cand, inc, probes)
@@ -145,20 +145,41 @@ impl<S: FrameSink> Run<S> {
 
     /// (q, q') of `sig` at the piece's ends and a bound on |q⁗| (the drifts' from
     /// [`Run::piece_ends`]; only q(t1) when not `continuous`).
-    fn ends(&self, sig: Sig, t0: f64, t1: f64, continuous: bool) -> ([f64; 2], [f64; 2], f64) {
+    fn ends(&self, sig: Sig, continuous: bool) -> ([f64; 2], [f64; 2], f64) {
         match sig {
             Sig::Drift(i) => {
                 let (da, db) = (self.da[i], self.db[i]);
                 ([da[0], da[1]], [db[0], db[1]], self.dbound[i][4])
             }
             _ => {
-                let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
-                let qb = ctx.eval_powers::<2>(sig, t1, &self.zp1);
+                let qb = self.knot(sig, &self.yb, self.ag_b);
                 if !continuous {
                     ([0.0; 2], qb, 0.0)
                 } else {
-                    (ctx.eval_powers::<2>(sig, t0, &self.zp0), qb, ctx.bound(sig, 4, &self.wz))
+                    let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+                    (self.knot(sig, &self.ya, self.ag_a), qb, ctx.bound(sig, 4, &self.wz))
                 }
+            }
+        }
+    }
+
+    /// (q, q') of a signal other than a drift from the floors' derivatives `y` and a_g's `ag` at
+    /// one end of the piece.
+    fn knot(&self, sig: Sig, y: &[[f64; 5]], ag: [f64; 4]) -> [f64; 2] {
+        match sig {
+            Sig::Accel(i) => [y[i][2] + ag[0], y[i][3] + ag[1]],
+            Sig::Base => {
+                let (mut q, mut dq) = (0.0, 0.0);
+                for (m, yi) in self.mass.iter().zip(y) {
+                    q -= m * (yi[2] + ag[0]);
+                    dq -= m * (yi[3] + ag[1]);
+                }
+                [q, dq]
+            }
+            Sig::Roof => [y[self.n - 1][0], y[self.n - 1][1]],
+            Sig::Drift(i) | Sig::DriftVel(i) => {
+                let d = super::drift_of(y, i);
+                if matches!(sig, Sig::Drift(_)) { [d[0], d[1]] } else { [d[1], d[2]] }
             }
         }
     }

@@ -10,10 +10,6 @@ use crate::pattern::Pattern;
 use crate::search::Probe;
 use faer::c64;
 
-/// The powers of λ a table of [`Ctx::powers`] holds: the drifts' value and four derivatives,
-/// the accelerations' (power 2) value and first derivative.
-pub(super) const POWERS: usize = 5;
-
 /// The signals the searches examine.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Sig {
@@ -79,37 +75,6 @@ impl Ctx<'_> {
     #[inline]
     pub(super) fn eval(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; 4] {
         self.eval_n::<4>(sig, t, z)
-    }
-
-    /// λ_k^j z_k for j < [`POWERS`] into `out[k * POWERS + j]`: computed once per instant, it
-    /// serves every signal there (each derivative is then one real part of a product per mode).
-    #[inline]
-    pub(super) fn powers(&self, z: &[c64], out: &mut [c64]) {
-        for (k, &zk) in z.iter().enumerate() {
-            let l = self.p.lam[k];
-            let mut w = zk;
-            for o in &mut out[k * POWERS..(k + 1) * POWERS] {
-                *o = w;
-                w *= l;
-            }
-        }
-    }
-
-    /// As [`Ctx::eval_n`], from the table of [`Ctx::powers`] at t (power + `NV` ≤ [`POWERS`]).
-    #[inline]
-    pub(super) fn eval_powers<const NV: usize>(&self, sig: Sig, t: f64, zp: &[c64]) -> [f64; NV] {
-        let (row, scale) = self.row(sig);
-        let pw = sig.power() as usize;
-        debug_assert!(pw + NV <= POWERS, "{sig:?}: {NV} values from {POWERS} powers");
-        let mut out = [0.0; NV];
-        for (k, r) in row.iter().enumerate() {
-            let w = &zp[k * POWERS + pw..k * POWERS + pw + NV];
-            for (o, wk) in out.iter_mut().zip(w) {
-                *o += r.re * wk.re - r.im * wk.im;
-            }
-        }
-        let part = self.particular(sig, t);
-        std::array::from_fn(|j| out[j] * scale + part[j])
     }
 
     /// The modal row of `sig` and its sign.

@@ -1,10 +1,13 @@
 //! Between the modal and the physical state of the exact integrator: a phase starts from the
 //! physical state (z = V⁻¹ (x − x_p)), a new load segment changes the particular solution but not
 //! the motion, and the physical state at an instant (for a sink, an event, the run's end) is the
-//! particular solution plus V z(t).
+//! particular solution plus V z(t). At a piece's ends the searches need u's higher derivatives
+//! too: they come from the equation of motion, M u⁽ʲ⁺²⁾ = F0 [j = 0] − C u⁽ʲ⁺¹⁾ − K_S u⁽ʲ⁾ −
+//! M 1 a_g⁽ʲ⁾, whose matrices are tridiagonal, so each order costs O(N) where the modal sums cost
+//! O(N²).
 
-use super::Run;
 use super::signals::{Ctx, Sig};
+use super::{Run, Which};
 use crate::load::Accel;
 use crate::sink::{FrameSink, FrameState};
 use faer::c64;
@@ -20,6 +23,9 @@ impl<S: FrameSink> Run<S> {
             self.rhs[(j, 0)] = e(j) - if j + 1 < n { e(j + 1) } else { 0.0 };
         }
         let p = &self.patterns[self.cur];
+        for j in 0..n {
+            self.f0[j] = self.rhs[(j, 0)];
+        }
         p.lu.solve_in_place(&mut self.rhs);
         for j in 0..n {
             self.ph.s0[j] = self.rhs[(j, 0)];
@@ -43,6 +49,54 @@ impl<S: FrameSink> Run<S> {
             self.ph.z[k] = acc;
         }
         self.q_start = None;
+    }
+
+    /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t;
+    /// `ag` gets a_g and its first three derivatives there.
+    pub(super) fn derivatives_at(&mut self, t: f64, z: &[c64], y: Which) {
+        let n = self.n;
+        let m2 = 2 * n;
+        self.particular_state(t);
+        let p = &self.patterns[self.cur];
+        let ag = self.ph.forcing.derivatives(t);
+        let out = match y {
+            Which::Start => &mut self.ya,
+            Which::End => &mut self.yb,
+        };
+        for i in 0..n {
+            let (vu, vv) = (&p.vu[i * m2..(i + 1) * m2], &p.vv[i * m2..(i + 1) * m2]);
+            let (mut u, mut v) = (0.0, 0.0);
+            for k in 0..m2 {
+                u += vu[k].re * z[k].re - vu[k].im * z[k].im;
+                v += vv[k].re * z[k].re - vv[k].im * z[k].im;
+            }
+            out[i][0] = self.pu[i] + u;
+            out[i][1] = self.pv[i] + v;
+        }
+        // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}
+        let band = |d: &[f64], o: &[f64], y: &[[f64; 5]], i: usize, j: usize| -> f64 {
+            let mut s = d[i] * y[i][j];
+            if i > 0 {
+                s += o[i - 1] * y[i - 1][j];
+            }
+            if i + 1 < n {
+                s += o[i] * y[i + 1][j];
+            }
+            s
+        };
+        for j in 0..3 {
+            for i in 0..n {
+                let f = if j == 0 { self.f0[i] } else { 0.0 };
+                let r = f
+                    - band(&self.c_diag, &self.c_off, out, i, j + 1)
+                    - band(&p.ks_diag, &p.ks_off, out, i, j);
+                out[i][j + 2] = r / self.mass[i] - ag[j];
+            }
+        }
+        match y {
+            Which::Start => self.ag_a = ag,
+            Which::End => self.ag_b = ag,
+        }
     }
 
     /// The particular solution (u, u̇) at t.
