@@ -55,6 +55,14 @@ fn critical_points(a: Knot, b: Knot) -> [Option<f64>; 2] {
     [inside(r1), inside(r2)]
 }
 
+/// A bound on max |H − c| over [a, b] from the knots alone, without H's critical points: H's
+/// value weights are non-negative and sum to one, each slope weight is at most 4/27 in modulus.
+#[inline]
+pub(crate) fn hermite_abs_bound(a: Knot, b: Knot, c: f64) -> f64 {
+    let w = b.0 - a.0;
+    (a.1 - c).abs().max((b.1 - c).abs()) + 4.0 / 27.0 * w * (a.2.abs() + b.2.abs())
+}
+
 /// max of H over [a, b] (signed) and where.
 #[inline]
 pub(crate) fn hermite_max(a: Knot, b: Knot) -> (f64, f64) {
@@ -171,6 +179,11 @@ pub(crate) fn first_up<P: Probe>(
     let eb: Knot = (b.0, sigma * b.1 - theta, sigma * b.2);
     let w = b.0 - a.0;
     let err0 = value_error(b4, w);
+    // H ≤ its larger end plus 4/27 of w times the slopes ([`hermite_abs_bound`]): most steps
+    // are ruled out without H's critical points
+    if ea.1.max(eb.1) + 4.0 / 27.0 * w * (ea.2.abs() + eb.2.abs()) + err0 < 0.0 {
+        return None;
+    }
     let (tm, hmax) = hermite_max(ea, eb);
     if hmax + err0 < 0.0 {
         return None;
@@ -263,6 +276,33 @@ mod tests {
             self.1 += 1;
             (self.0)(t)
         }
+    }
+
+    #[test]
+    fn the_knot_bound_holds_and_is_reached() {
+        // a deterministic spread of knots (values, slopes, widths, offsets of both signs)
+        let mut x = 0.123_f64;
+        let mut next = || {
+            x = (x * 9301.0 + 0.4927).fract();
+            2.0 * x - 1.0
+        };
+        for _ in 0..10_000 {
+            let w = 0.01 + next().abs();
+            let a = (1.0, next(), 10.0 * next());
+            let b = (1.0 + w, next(), 10.0 * next());
+            let c = 0.5 * next();
+            let exact = hermite_max_abs(a, b, c).1;
+            // and H on a fine grid never exceeds it either
+            let grid = (0..=200)
+                .map(|j| (hermite(a, b, a.0 + w * j as f64 / 200.0).0 - c).abs())
+                .fold(0.0, f64::max);
+            let bound = hermite_abs_bound(a, b, c);
+            assert!(bound >= exact * (1.0 - 1e-12) && bound >= grid * (1.0 - 1e-12), "{a:?} {b:?} {c}");
+        }
+        // reached: zero end values, slopes w·h10's and h11's extremes (s = 1/3 and 2/3 of the
+        // same sign add up at neither, so take one slope at a time)
+        let (a, b) = ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0));
+        assert!((hermite_max_abs(a, b, 0.0).1 - hermite_abs_bound(a, b, 0.0)).abs() < 1e-15);
     }
 
     #[test]

@@ -153,6 +153,8 @@ struct Run<S> {
     yb: Vec<[f64; 5]>,
     ag_a: [f64; 4],
     ag_b: [f64; 4],
+    /// whether ya's u and u̇ are the current state (the last piece's end, the phase unchanged)
+    start_known: bool,
     /// the current phase's constant force F0 = Bᵀe (the slips' and stuck braces' offsets)
     f0: Vec<f64>,
     /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
@@ -292,6 +294,7 @@ impl<S: FrameSink> Run<S> {
             yb: vec![[0.0; 5]; n],
             ag_a: [0.0; 4],
             ag_b: [0.0; 4],
+            start_known: false,
             f0: vec![0.0; n],
             wz: vec![vec![0.0; m2]; 8],
             q_start: None,
@@ -401,6 +404,8 @@ impl<S: FrameSink> Run<S> {
         // advance
         self.ph.z.copy_from_slice(&self.z1);
         self.q_start = Some(self.q_end);
+        std::mem::swap(&mut self.ya, &mut self.yb);
+        self.start_known = true;
         self.ph.t0 = t1;
         self.t = t1;
         if let Some((te, ev)) = event {
@@ -453,9 +458,14 @@ impl<S: FrameSink> Run<S> {
         for i in 0..n {
             self.dbound[i] = ctx.drift_bounds(i, &self.wz);
         }
-        let z0 = std::mem::take(&mut self.ph.z);
-        self.derivatives_at(t0, &z0, Which::Start);
-        self.ph.z = z0;
+        if self.start_known {
+            // the last piece's end: u and u̇ are the same, the forcing's slope may not be
+            self.higher_derivatives(t0, Which::Start);
+        } else {
+            let z0 = std::mem::take(&mut self.ph.z);
+            self.derivatives_at(t0, &z0, Which::Start);
+            self.ph.z = z0;
+        }
         let z1 = std::mem::take(&mut self.z1);
         self.derivatives_at(tb, &z1, Which::End);
         self.z1 = z1;

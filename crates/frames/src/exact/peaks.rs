@@ -195,8 +195,12 @@ impl<S: FrameSink> Run<S> {
         probes: &mut u64,
     ) -> Option<(f64, f64)> {
         let Candidate { c, a: ka, b: kb_, b4, .. } = cand;
+        let err = search::value_error(b4, kb_.0 - ka.0);
+        if search::hermite_abs_bound(ka, kb_, c) + err <= inc {
+            return None;
+        }
         let (_, hm) = search::hermite_max_abs(ka, kb_, c);
-        let upper = hm + search::value_error(b4, kb_.0 - ka.0);
+        let upper = hm + err;
         if upper <= inc {
             return None;
         }

@@ -49,16 +49,16 @@ impl<S: FrameSink> Run<S> {
             self.ph.z[k] = acc;
         }
         self.q_start = None;
+        self.start_known = false;
     }
 
-    /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t;
-    /// `ag` gets a_g and its first three derivatives there.
+    /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t; the end's
+    /// a_g with three derivatives goes with it.
     pub(super) fn derivatives_at(&mut self, t: f64, z: &[c64], y: Which) {
         let n = self.n;
         let m2 = 2 * n;
         self.particular_state(t);
         let p = &self.patterns[self.cur];
-        let ag = self.ph.forcing.derivatives(t);
         let out = match y {
             Which::Start => &mut self.ya,
             Which::End => &mut self.yb,
@@ -73,6 +73,18 @@ impl<S: FrameSink> Run<S> {
             out[i][0] = self.pu[i] + u;
             out[i][1] = self.pv[i] + v;
         }
+        self.higher_derivatives(t, y);
+    }
+
+    /// u⁽²⁾ … u⁽⁴⁾ of `y` from its u and u̇ at t, by the equation of motion of the current phase.
+    pub(super) fn higher_derivatives(&mut self, t: f64, y: Which) {
+        let n = self.n;
+        let p = &self.patterns[self.cur];
+        let ag = self.ph.forcing.derivatives(t);
+        let out = match y {
+            Which::Start => &mut self.ya,
+            Which::End => &mut self.yb,
+        };
         // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}
         let band = |d: &[f64], o: &[f64], y: &[[f64; 5]], i: usize, j: usize| -> f64 {
             let mut s = d[i] * y[i][j];
@@ -167,6 +179,7 @@ impl<S: FrameSink> Run<S> {
         }
         self.ph.t0 = t;
         self.q_start = None;
+        self.start_known = false;
     }
 
     /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
