@@ -187,19 +187,22 @@ impl Pattern {
         }
         let vmat = Mat::from_fn(m2, m2, |i, j| u[(i, j)]);
         let vinv_m = vmat.partial_piv_lu().inverse();
-        // a defective or nearly defective A (a critically damped mode) has no usable V⁻¹
-        let prod = &vmat * &vinv_m;
+        // a defective or nearly defective A (a critically damped mode) has no usable V⁻¹:
+        // V (V⁻¹ r) misses r by about ε cond(V), seen on two vectors no pattern singles out
+        // (the whole product V V⁻¹ costs as much as the inverse)
         let mut worst = 0.0f64;
-        for i in 0..m2 {
-            for j in 0..m2 {
-                let target = if i == j { 1.0 } else { 0.0 };
-                worst = worst.max((prod[(i, j)] - target).norm());
+        for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j % 2 == 0 { 1.0 } else { -0.61 }] {
+            let y: Vec<c64> = (0..m2).map(|k| (0..m2).map(|j| vinv_m[(k, j)] * r(j)).sum()).collect();
+            let scale = (0..m2).map(r).fold(0.0f64, |a, b| a.max(b.abs()));
+            for i in 0..m2 {
+                let back: c64 = (0..m2).map(|k| vmat[(i, k)] * y[k]).sum();
+                worst = worst.max((back - r(i)).norm() / scale);
             }
         }
         if !(worst < 1e-8) {
             return Err(FrameError::LinearAlgebra {
                 what: format!(
-                    "a pattern's eigenvectors are nearly dependent (|V V⁻¹ − I| = {worst:e}): a mode is critically damped"
+                    "a pattern's eigenvectors are nearly dependent (|V V⁻¹ r − r| = {worst:e} |r|): a mode is critically damped"
                 ),
             });
         }
