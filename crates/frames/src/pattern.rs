@@ -191,7 +191,8 @@ impl Pattern {
         // V (V⁻¹ r) misses r by about ε cond(V), seen on two vectors no pattern singles out
         // (the whole product V V⁻¹ costs as much as the inverse)
         let mut worst = 0.0f64;
-        for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j % 2 == 0 { 1.0 } else { -0.61 }] {
+        for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j.is_multiple_of(2) { 1.0 } else { -0.61 }]
+        {
             let y: Vec<c64> = (0..m2).map(|k| (0..m2).map(|j| vinv_m[(k, j)] * r(j)).sum()).collect();
             let scale = (0..m2).map(r).fold(0.0f64, |a, b| a.max(b.abs()));
             for i in 0..m2 {
