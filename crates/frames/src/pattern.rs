@@ -79,6 +79,9 @@ pub(crate) fn phi1(x: c64, ex: c64) -> c64 {
     }
 }
 
+/// The orders of the drifts' derivative bounds a pattern tabulates (0 … 5).
+pub(crate) const DRIFT_ORDERS: usize = 6;
+
 /// One pattern's closed form.
 pub(crate) struct Pattern {
     /// storeys
@@ -94,6 +97,13 @@ pub(crate) struct Pattern {
     /// |B V_u| and |V_u| elementwise, for derivative bounds
     pub dd_abs: Vec<f64>,
     pub vu_abs: Vec<f64>,
+    /// |B V_u|_ik |λ_k|ʲ, laid out [i][j][k] for j < [`DRIFT_ORDERS`]: the drifts' derivative
+    /// bounds are then one contiguous dot product with |z| each
+    pub dd_pow: Vec<f64>,
+    /// the fourth derivative's bound rows of the other peak signals, [`PEAK4_ROWS`] × 2N: the N
+    /// floor accelerations |V_u|_ik |λ_k|⁶, the base shear |1ᵀ M V_u|_k |λ_k|⁶, the roof
+    /// |V_u|_(N−1)k |λ_k|⁴
+    pub peak4: Vec<f64>,
     /// V⁻¹, row-major 2N × 2N
     pub vinv: Vec<c64>,
     /// LU of K_S
@@ -302,13 +312,35 @@ impl Pattern {
                 Some(SineParts { ug, bug, mu, ucu, ucub, rv_p, rv_m, cu_p, cub_m })
             }
         };
+        let lam_abs: Vec<f64> = lam.iter().map(|l| l.norm()).collect();
+        let dd_abs: Vec<f64> = dd.iter().map(|x| x.norm()).collect();
+        let vu_abs: Vec<f64> = vu.iter().map(|x| x.norm()).collect();
+        let r_abs: Vec<f64> = r.iter().map(|x| x.norm()).collect();
+        let mut dd_pow = vec![0.0; n * DRIFT_ORDERS * m2];
+        for i in 0..n {
+            for k in 0..m2 {
+                let mut w = dd_abs[i * m2 + k];
+                for j in 0..DRIFT_ORDERS {
+                    dd_pow[(i * DRIFT_ORDERS + j) * m2 + k] = w;
+                    w *= lam_abs[k];
+                }
+            }
+        }
+        let mut peak4 = Vec::with_capacity((n + 2) * m2);
+        for i in 0..n {
+            peak4.extend((0..m2).map(|k| vu_abs[i * m2 + k] * lam_abs[k].powi(6)));
+        }
+        peak4.extend((0..m2).map(|k| r_abs[k] * lam_abs[k].powi(6)));
+        peak4.extend((0..m2).map(|k| vu_abs[(n - 1) * m2 + k] * lam_abs[k].powi(4)));
         Ok(Self {
             n,
-            lam_abs: lam.iter().map(|l| l.norm()).collect(),
+            lam_abs,
             lam,
-            dd_abs: dd.iter().map(|x| x.norm()).collect(),
-            vu_abs: vu.iter().map(|x| x.norm()).collect(),
-            r_abs: r.iter().map(|x| x.norm()).collect(),
+            dd_abs,
+            vu_abs,
+            r_abs,
+            dd_pow,
+            peak4,
             vu,
             vv,
             dd,

@@ -160,7 +160,8 @@ struct Run<S> {
     /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
     c_diag: Vec<f64>,
     c_off: Vec<f64>,
-    wz: Vec<Vec<f64>>,
+    /// |z_k| at the piece's start
+    zabs: Vec<f64>,
     /// the viscous work potential Q(z) of the current phase's z (`None`: not known, evaluate
     /// it) and at the end of the last piece ([`Pattern::viscous_potential`])
     q_start: Option<c64>,
@@ -296,7 +297,7 @@ impl<S: FrameSink> Run<S> {
             ag_b: [0.0; 4],
             start_known: false,
             f0: vec![0.0; n],
-            wz: vec![vec![0.0; m2]; 8],
+            zabs: vec![0.0; m2],
             q_start: None,
             q_end: c64::new(0.0, 0.0),
             rhs: Mat::zeros(n, 1),
@@ -415,21 +416,13 @@ impl<S: FrameSink> Run<S> {
     }
 
     /// The closed form at a piece's ends, which the event and peak searches share: the modal
-    /// bounds |λ|^j |z(t0)|, z at tb, the floors' u with four derivatives at both ends (from the
+    /// amplitudes |z(t0)|, z at tb, the floors' u with four derivatives at both ends (from the
     /// equation of motion) and so every storey's drift, and the drifts' bounds.
     fn piece_ends(&mut self, t0: f64, tb: f64, grid_h: f64) {
         let n = self.n;
         let m2 = 2 * n;
-        // |λ|^j |z(t0)|
-        {
-            let p = &self.patterns[self.cur];
-            for k in 0..m2 {
-                let mut w = self.ph.z[k].norm_sqr().sqrt();
-                for j in 0..8 {
-                    self.wz[j][k] = w;
-                    w *= p.lam_abs[k];
-                }
-            }
+        for (a, z) in self.zabs.iter_mut().zip(&self.ph.z) {
+            *a = z.norm_sqr().sqrt();
         }
         let h = tb - t0;
         // the grid's instants carry round-off of ulp(t), so grid steps differ from the cached
@@ -456,7 +449,7 @@ impl<S: FrameSink> Run<S> {
             ctx.z_at(tb, &mut self.z1);
         }
         for i in 0..n {
-            self.dbound[i] = ctx.drift_bounds(i, &self.wz);
+            self.dbound[i] = ctx.drift_bounds(i, &self.zabs);
         }
         if self.start_known {
             // the last piece's end: u and u̇ are the same, the forcing's slope may not be

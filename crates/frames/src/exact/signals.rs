@@ -6,7 +6,7 @@
 //! at a phase's start holds for the rest of it).
 
 use crate::load::Accel;
-use crate::pattern::Pattern;
+use crate::pattern::{DRIFT_ORDERS, Pattern};
 use crate::search::Probe;
 use faer::c64;
 
@@ -182,18 +182,15 @@ impl Ctx<'_> {
         }
     }
 
-    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on (as [`Ctx::bound`], in one pass).
+    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on, given |z_k(t0)| in `zabs` (the
+    /// free motion decays: |z_k(t)| ≤ |z_k(t0)|).
     #[inline]
-    pub(super) fn drift_bounds(&self, i: usize, wz: &[Vec<f64>]) -> [f64; 6] {
+    pub(super) fn drift_bounds(&self, i: usize, zabs: &[f64]) -> [f64; DRIFT_ORDERS] {
         let p = self.p;
         let m2 = p.m2();
-        let row = &p.dd_abs[i * m2..(i + 1) * m2];
-        let mut out = [0.0; 6];
-        for k in 0..m2 {
-            for (j, o) in out.iter_mut().enumerate() {
-                *o += row[k] * wz[j][k];
-            }
-        }
+        let rows = &p.dd_pow[i * DRIFT_ORDERS * m2..(i + 1) * DRIFT_ORDERS * m2];
+        let mut out: [f64; DRIFT_ORDERS] =
+            std::array::from_fn(|j| rows[j * m2..(j + 1) * m2].iter().zip(zabs).map(|(a, b)| a * b).sum());
         if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
             let c = (amp * s.bug[i]).norm();
             for (j, o) in out.iter_mut().enumerate() {
@@ -211,18 +208,24 @@ impl Ctx<'_> {
         row.iter().zip(z).zip(&self.p.lam_abs).map(|((a, zk), l)| a * zk.norm() * l.powi(j as i32)).sum()
     }
 
-    /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the phase's start on, given |λ_k|^j |z_k(t0)| in
-    /// `wz[j]` (the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
+    /// A bound on |q⁗| of `sig` (not a drift: those are [`Ctx::drift_bounds`]) from the phase's
+    /// start on, given |z_k(t0)| in `zabs`.
     #[inline]
-    pub(super) fn bound(&self, sig: Sig, order: usize, wz: &[Vec<f64>]) -> f64 {
-        let j = sig.power() as usize + order;
-        let row = self.abs_row(sig);
-        let free: f64 = row.iter().zip(&wz[j]).map(|(a, b)| a * b).sum();
+    pub(super) fn bound4(&self, sig: Sig, zabs: &[f64]) -> f64 {
+        let p = self.p;
+        let m2 = p.m2();
+        let row = match sig {
+            Sig::Accel(i) => i,
+            Sig::Base => p.n,
+            Sig::Roof => p.n + 1,
+            Sig::Drift(_) | Sig::DriftVel(_) => unreachable!("drift bounds come from drift_bounds"),
+        };
+        let free: f64 = p.peak4[row * m2..(row + 1) * m2].iter().zip(zabs).map(|(a, b)| a * b).sum();
         let part = match self.ph.forcing {
             Accel::Ramp { .. } => 0.0,
             Accel::Sine { amp, lambda } => {
                 let (coef, _, shift) = self.sine_coef(sig, amp, lambda);
-                coef.norm() * lambda.powi(shift as i32 + order as i32)
+                coef.norm() * lambda.powi(shift as i32 + 4)
             }
         };
         // a relative margin for the rounding of the sums
