@@ -153,8 +153,6 @@ struct Run<S> {
     yb: Vec<[f64; 5]>,
     ag_a: [f64; 4],
     ag_b: [f64; 4],
-    /// whether ya's u and u̇ are the current state (the last piece's end, the phase unchanged)
-    start_known: bool,
     /// the current phase's constant force F0 = Bᵀe (the slips' and stuck braces' offsets)
     f0: Vec<f64>,
     /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
@@ -295,7 +293,6 @@ impl<S: FrameSink> Run<S> {
             yb: vec![[0.0; 5]; n],
             ag_a: [0.0; 4],
             ag_b: [0.0; 4],
-            start_known: false,
             f0: vec![0.0; n],
             zabs: vec![0.0; m2],
             q_start: None,
@@ -405,8 +402,6 @@ impl<S: FrameSink> Run<S> {
         // advance
         self.ph.z.copy_from_slice(&self.z1);
         self.q_start = Some(self.q_end);
-        std::mem::swap(&mut self.ya, &mut self.yb);
-        self.start_known = true;
         self.ph.t0 = t1;
         self.t = t1;
         if let Some((te, ev)) = event {
@@ -451,14 +446,12 @@ impl<S: FrameSink> Run<S> {
         for i in 0..n {
             self.dbound[i] = ctx.drift_bounds(i, &self.zabs);
         }
-        if self.start_known {
-            // the last piece's end: u and u̇ are the same, the forcing's slope may not be
-            self.higher_derivatives(t0, Which::Start);
-        } else {
-            let z0 = std::mem::take(&mut self.ph.z);
-            self.derivatives_at(t0, &z0, Which::Start);
-            self.ph.z = z0;
-        }
+        // from the phase's own z, not the last piece's end: the same state, but the knots then
+        // agree with the closed form the searches probe to the last bit (reusing the end's u and
+        // u̇ across a change of forcing cost 14 % more probes)
+        let z0 = std::mem::take(&mut self.ph.z);
+        self.derivatives_at(t0, &z0, Which::Start);
+        self.ph.z = z0;
         let z1 = std::mem::take(&mut self.z1);
         self.derivatives_at(tb, &z1, Which::End);
         self.z1 = z1;

@@ -49,7 +49,6 @@ impl<S: FrameSink> Run<S> {
             self.ph.z[k] = acc;
         }
         self.q_start = None;
-        self.start_known = false;
     }
 
     /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t; the end's
@@ -77,7 +76,7 @@ impl<S: FrameSink> Run<S> {
     }
 
     /// u⁽²⁾ … u⁽⁴⁾ of `y` from its u and u̇ at t, by the equation of motion of the current phase.
-    pub(super) fn higher_derivatives(&mut self, t: f64, y: Which) {
+    fn higher_derivatives(&mut self, t: f64, y: Which) {
         let n = self.n;
         let p = &self.patterns[self.cur];
         let ag = self.ph.forcing.derivatives(t);
@@ -179,7 +178,6 @@ impl<S: FrameSink> Run<S> {
         }
         self.ph.t0 = t;
         self.q_start = None;
-        self.start_known = false;
     }
 
     /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
