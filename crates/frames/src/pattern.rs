@@ -197,16 +197,21 @@ impl Pattern {
         }
         let vmat = Mat::from_fn(m2, m2, |i, j| u[(i, j)]);
         let vinv_m = vmat.partial_piv_lu().inverse();
+        let vrows: Vec<c64> = (0..m2 * m2).map(|x| vmat[(x / m2, x % m2)]).collect();
+        let vinv: Vec<c64> = (0..m2 * m2).map(|x| vinv_m[(x / m2, x % m2)]).collect();
         // a defective or nearly defective A (a critically damped mode) has no usable V⁻¹:
         // V (V⁻¹ r) misses r by about ε cond(V), seen on two vectors no pattern singles out
         // (the whole product V V⁻¹ costs as much as the inverse)
         let mut worst = 0.0f64;
+        let mut y = vec![c64::new(0.0, 0.0); m2];
         for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j.is_multiple_of(2) { 1.0 } else { -0.61 }]
         {
-            let y: Vec<c64> = (0..m2).map(|k| (0..m2).map(|j| vinv_m[(k, j)] * r(j)).sum()).collect();
+            for (k, yk) in y.iter_mut().enumerate() {
+                *yk = vinv[k * m2..(k + 1) * m2].iter().enumerate().map(|(j, v)| v * r(j)).sum();
+            }
             let scale = (0..m2).map(r).fold(0.0f64, |a, b| a.max(b.abs()));
             for i in 0..m2 {
-                let back: c64 = (0..m2).map(|k| vmat[(i, k)] * y[k]).sum();
+                let back: c64 = vrows[i * m2..(i + 1) * m2].iter().zip(&y).map(|(v, yk)| v * yk).sum();
                 worst = worst.max((back - r(i)).norm() / scale);
             }
         }
@@ -217,12 +222,8 @@ impl Pattern {
                 ),
             });
         }
-        let vu: Vec<c64> =
-            (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(i, k)]).collect();
-        let vv: Vec<c64> =
-            (0..n).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vmat[(n + i, k)]).collect();
-        let vinv: Vec<c64> =
-            (0..m2).flat_map(|i| (0..m2).map(move |k| (i, k))).map(|(i, k)| vinv_m[(i, k)]).collect();
+        let vu: Vec<c64> = vrows[..n * m2].to_vec();
+        let vv: Vec<c64> = vrows[n * m2..].to_vec();
         let mut dd = vec![c64::new(0.0, 0.0); n * m2];
         for i in 0..n {
             for k in 0..m2 {
@@ -266,8 +267,15 @@ impl Pattern {
         let vv_m = Mat::from_fn(n, m2, |i, k| vv[i * m2 + k]);
         let cvv_m = Mat::from_fn(n, m2, |i, k| cvv[i * m2 + k]);
         let g_m = vv_m.transpose() * &cvv_m;
-        let gq: Vec<c64> =
-            (0..m2 * m2).map(|x| g_m[(x / m2, x % m2)] / (lam[x / m2] + lam[x % m2])).collect();
+        // symmetric: the upper triangle divided, mirrored below
+        let mut gq = vec![c64::new(0.0, 0.0); m2 * m2];
+        for k in 0..m2 {
+            for l in k..m2 {
+                let g = g_m[(k, l)] / (lam[k] + lam[l]);
+                gq[k * m2 + l] = g;
+                gq[l * m2 + k] = g;
+            }
+        }
         let gdot = |w: &[c64]| -> Vec<c64> {
             (0..m2).map(|k| (0..m2).map(|l| gq[k * m2 + l] * w[l]).sum()).collect()
         };
@@ -312,10 +320,12 @@ impl Pattern {
                 Some(SineParts { ug, bug, mu, ucu, ucub, rv_p, rv_m, cu_p, cub_m })
             }
         };
-        let lam_abs: Vec<f64> = lam.iter().map(|l| l.norm()).collect();
-        let dd_abs: Vec<f64> = dd.iter().map(|x| x.norm()).collect();
-        let vu_abs: Vec<f64> = vu.iter().map(|x| x.norm()).collect();
-        let r_abs: Vec<f64> = r.iter().map(|x| x.norm()).collect();
+        // |x| as √(x x̄): hypot's care for overflow is not needed here and costs 420 calls
+        let modulus = |v: &[c64]| -> Vec<f64> { v.iter().map(|x| x.norm_sqr().sqrt()).collect() };
+        let lam_abs = modulus(&lam);
+        let dd_abs = modulus(&dd);
+        let vu_abs = modulus(&vu);
+        let r_abs = modulus(&r);
         let mut dd_pow = vec![0.0; n * DRIFT_ORDERS * m2];
         for i in 0..n {
             for k in 0..m2 {
