@@ -88,6 +88,10 @@ pub(crate) struct Pattern {
     pub n: usize,
     /// eigenvalues λ_k of A (2N)
     pub lam: Vec<c64>,
+    /// whether the modes come in exact conjugate pairs (2j, 2j + 1), λ and V's columns both (as
+    /// faer returns an underdamped building's): e^{λ̄τ} is then conj(e^{λτ}) bit for bit, and
+    /// [`Pattern::exp_into`] computes half the exponentials
+    pub conj_pairs: bool,
     pub lam_abs: Vec<f64>,
     /// V's displacement and velocity halves, row-major N × 2N
     pub vu: Vec<c64>,
@@ -222,6 +226,12 @@ impl Pattern {
                 ),
             });
         }
+        let conj_pairs = (0..n).all(|j| {
+            let (a, b) = (2 * j, 2 * j + 1);
+            lam[b] == lam[a].conj()
+                && lam[a].im != 0.0
+                && (0..m2).all(|i| vrows[i * m2 + b] == vrows[i * m2 + a].conj())
+        });
         let vu: Vec<c64> = vrows[..n * m2].to_vec();
         let vv: Vec<c64> = vrows[n * m2..].to_vec();
         let mut dd = vec![c64::new(0.0, 0.0); n * m2];
@@ -346,6 +356,7 @@ impl Pattern {
             n,
             lam_abs,
             lam,
+            conj_pairs,
             dd_abs,
             vu_abs,
             r_abs,
@@ -385,6 +396,23 @@ impl Pattern {
     #[inline]
     pub(crate) fn m2(&self) -> usize {
         2 * self.n
+    }
+
+    /// e^{λ_k τ} z_k into `out[k]`, for every mode.
+    #[inline]
+    pub(crate) fn exp_into(&self, tau: f64, z: &[c64], out: &mut [c64]) {
+        if self.conj_pairs {
+            for j in 0..self.n {
+                let (a, b) = (2 * j, 2 * j + 1);
+                let e = (self.lam[a] * tau).exp();
+                out[a] = e * z[a];
+                out[b] = e.conj() * z[b];
+            }
+        } else {
+            for k in 0..out.len() {
+                out[k] = (self.lam[k] * tau).exp() * z[k];
+            }
+        }
     }
 
     /// The viscous work potential Q(z) = zᵀ G_q z ([`Pattern::gq`]; symmetric: the diagonal

@@ -65,10 +65,7 @@ impl Ctx<'_> {
     /// z(t) into `out`.
     #[inline]
     pub(super) fn z_at(&self, t: f64, out: &mut [c64]) {
-        let tau = t - self.ph.t0;
-        for k in 0..out.len() {
-            out[k] = (self.p.lam[k] * tau).exp() * self.ph.z[k];
-        }
+        self.p.exp_into(t - self.ph.t0, &self.ph.z, out);
     }
 
     /// (q, q', q'', q‴) of `sig` at t, given z(t).
