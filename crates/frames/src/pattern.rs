@@ -101,10 +101,13 @@ pub(crate) struct Pattern {
     /// |B V_u| and |V_u| elementwise, for derivative bounds
     pub dd_abs: Vec<f64>,
     pub vu_abs: Vec<f64>,
-    /// |B V_u|_ik |λ_k|ʲ, laid out [i][j][k] for j < [`DRIFT_ORDERS`]: the drifts' derivative
-    /// bounds are then one contiguous dot product with |z| each
+    /// the number of mode groups the bound tables sum over ([`Pattern::group_moduli`]): N
+    /// conjugate pairs, or the 2N modes one by one
+    pub bound_width: usize,
+    /// |B V_u|_ik |λ_k|ʲ per group, laid out [i][j][g] for j < [`DRIFT_ORDERS`]: the drifts'
+    /// derivative bounds are then one contiguous dot product with the groups' |z| each
     pub dd_pow: Vec<f64>,
-    /// the fourth derivative's bound rows of the other peak signals, [`PEAK4_ROWS`] × 2N: the N
+    /// the fourth derivative's bound rows of the other peak signals, (N + 2) groups wide: the N
     /// floor accelerations |V_u|_ik |λ_k|⁶, the base shear |1ᵀ M V_u|_k |λ_k|⁶, the roof
     /// |V_u|_(N−1)k |λ_k|⁴
     pub peak4: Vec<f64>,
@@ -336,22 +339,27 @@ impl Pattern {
         let dd_abs = modulus(&dd);
         let vu_abs = modulus(&vu);
         let r_abs = modulus(&r);
-        let mut dd_pow = vec![0.0; n * DRIFT_ORDERS * m2];
+        // the bound tables sum over mode groups: a conjugate pair's |row| and |λ| are equal, so
+        // its two terms are one with |z_a| + |z_b| (half the products); else each mode alone
+        let width = if conj_pairs { n } else { m2 };
+        let member = |g: usize| if conj_pairs { 2 * g } else { g };
+        let mut dd_pow = vec![0.0; n * DRIFT_ORDERS * width];
         for i in 0..n {
-            for k in 0..m2 {
+            for g in 0..width {
+                let k = member(g);
                 let mut w = dd_abs[i * m2 + k];
                 for j in 0..DRIFT_ORDERS {
-                    dd_pow[(i * DRIFT_ORDERS + j) * m2 + k] = w;
+                    dd_pow[(i * DRIFT_ORDERS + j) * width + g] = w;
                     w *= lam_abs[k];
                 }
             }
         }
-        let mut peak4 = Vec::with_capacity((n + 2) * m2);
+        let mut peak4 = Vec::with_capacity((n + 2) * width);
         for i in 0..n {
-            peak4.extend((0..m2).map(|k| vu_abs[i * m2 + k] * lam_abs[k].powi(6)));
+            peak4.extend((0..width).map(|g| vu_abs[i * m2 + member(g)] * lam_abs[member(g)].powi(6)));
         }
-        peak4.extend((0..m2).map(|k| r_abs[k] * lam_abs[k].powi(6)));
-        peak4.extend((0..m2).map(|k| vu_abs[(n - 1) * m2 + k] * lam_abs[k].powi(4)));
+        peak4.extend((0..width).map(|g| r_abs[member(g)] * lam_abs[member(g)].powi(6)));
+        peak4.extend((0..width).map(|g| vu_abs[(n - 1) * m2 + member(g)] * lam_abs[member(g)].powi(4)));
         Ok(Self {
             n,
             lam_abs,
@@ -360,6 +368,7 @@ impl Pattern {
             dd_abs,
             vu_abs,
             r_abs,
+            bound_width: width,
             dd_pow,
             peak4,
             vu,
@@ -396,6 +405,20 @@ impl Pattern {
     #[inline]
     pub(crate) fn m2(&self) -> usize {
         2 * self.n
+    }
+
+    /// The bound tables' |z| per mode group: |z_a| + |z_b| for each conjugate pair, else |z_k|.
+    #[inline]
+    pub(crate) fn group_moduli(&self, z: &[c64], out: &mut [f64]) {
+        if self.conj_pairs {
+            for (j, o) in out.iter_mut().enumerate() {
+                *o = z[2 * j].norm_sqr().sqrt() + z[2 * j + 1].norm_sqr().sqrt();
+            }
+        } else {
+            for (o, zk) in out.iter_mut().zip(z) {
+                *o = zk.norm_sqr().sqrt();
+            }
+        }
     }
 
     /// e^{λ_k τ} z_k into `out[k]`, for every mode.

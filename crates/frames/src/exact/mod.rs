@@ -158,7 +158,8 @@ struct Run<S> {
     /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
     c_diag: Vec<f64>,
     c_off: Vec<f64>,
-    /// |z_k| at the piece's start
+    /// the bound tables' |z| per mode group at the piece's start (its first
+    /// [`Pattern::bound_width`])
     zabs: Vec<f64>,
     /// the viscous work potential Q(z) of the current phase's z (`None`: not known, evaluate
     /// it) and at the end of the last piece ([`Pattern::viscous_potential`])
@@ -416,8 +417,9 @@ impl<S: FrameSink> Run<S> {
     fn piece_ends(&mut self, t0: f64, tb: f64, grid_h: f64) {
         let n = self.n;
         let m2 = 2 * n;
-        for (a, z) in self.zabs.iter_mut().zip(&self.ph.z) {
-            *a = z.norm_sqr().sqrt();
+        {
+            let p = &self.patterns[self.cur];
+            p.group_moduli(&self.ph.z, &mut self.zabs[..p.bound_width]);
         }
         let h = tb - t0;
         // the grid's instants carry round-off of ulp(t), so grid steps differ from the cached

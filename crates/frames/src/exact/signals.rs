@@ -179,15 +179,15 @@ impl Ctx<'_> {
         }
     }
 
-    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on, given |z_k(t0)| in `zabs` (the
-    /// free motion decays: |z_k(t)| ≤ |z_k(t0)|).
+    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on, given the groups' |z(t0)| in
+    /// `zabs` ([`Pattern::group_moduli`]; the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
     #[inline]
     pub(super) fn drift_bounds(&self, i: usize, zabs: &[f64]) -> [f64; DRIFT_ORDERS] {
         let p = self.p;
-        let m2 = p.m2();
-        let rows = &p.dd_pow[i * DRIFT_ORDERS * m2..(i + 1) * DRIFT_ORDERS * m2];
+        let g = p.bound_width;
+        let rows = &p.dd_pow[i * DRIFT_ORDERS * g..(i + 1) * DRIFT_ORDERS * g];
         let mut out: [f64; DRIFT_ORDERS] =
-            std::array::from_fn(|j| rows[j * m2..(j + 1) * m2].iter().zip(zabs).map(|(a, b)| a * b).sum());
+            std::array::from_fn(|j| rows[j * g..(j + 1) * g].iter().zip(zabs).map(|(a, b)| a * b).sum());
         if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
             let c = (amp * s.bug[i]).norm();
             for (j, o) in out.iter_mut().enumerate() {
@@ -206,18 +206,18 @@ impl Ctx<'_> {
     }
 
     /// A bound on |q⁗| of `sig` (not a drift: those are [`Ctx::drift_bounds`]) from the phase's
-    /// start on, given |z_k(t0)| in `zabs`.
+    /// start on, given the groups' |z(t0)| in `zabs`.
     #[inline]
     pub(super) fn bound4(&self, sig: Sig, zabs: &[f64]) -> f64 {
         let p = self.p;
-        let m2 = p.m2();
         let row = match sig {
             Sig::Accel(i) => i,
             Sig::Base => p.n,
             Sig::Roof => p.n + 1,
             Sig::Drift(_) | Sig::DriftVel(_) => unreachable!("drift bounds come from drift_bounds"),
         };
-        let free: f64 = p.peak4[row * m2..(row + 1) * m2].iter().zip(zabs).map(|(a, b)| a * b).sum();
+        let g = p.bound_width;
+        let free: f64 = p.peak4[row * g..(row + 1) * g].iter().zip(zabs).map(|(a, b)| a * b).sum();
         let part = match self.ph.forcing {
             Accel::Ramp { .. } => 0.0,
             Accel::Sine { amp, lambda } => {
