@@ -253,6 +253,49 @@ fn elasto_plastic_energy_closes_and_the_sliders_dissipate_their_slip_times_force
 }
 
 #[test]
+fn runs_sharing_a_pattern_cache_equal_fresh_runs_bit_for_bit() {
+    // a slip-load search's runs (one building and brace set, several τ, in a scrambled order)
+    // take their patterns from one cache: every number as a fresh run's, fewer factorisations
+    let rec = common::rsn77(0.36);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let b = ten_storey();
+    let mut cache = exact::PatternCache::new();
+    let (mut fresh_patterns, mut cached_patterns) = (0, 0);
+    for tau in [0.05, 0.2, 0.02, 0.05, 0.1] {
+        let d = damped(&b, tau, SlipDistribution::WeightAbove);
+        let fresh = run(&b, &d, &load, 45.0, ExactOptions::default());
+        let cached =
+            exact::run_cached(&b, &d, &load, 45.0, &ExactOptions::default(), &mut NullFrameSink, &mut cache)
+                .unwrap_or_else(|e| panic!("{e}"));
+        fresh_patterns += fresh.work.pattern_factorisations;
+        cached_patterns += cached.work.pattern_factorisations;
+        let mut c = cached.clone();
+        c.work.pattern_factorisations = fresh.work.pattern_factorisations;
+        assert_eq!(c, fresh, "τ = {tau}");
+    }
+    eprintln!(
+        "pattern factorisations: {fresh_patterns} fresh, {cached_patterns} from one cache ({} kept)",
+        cache.len()
+    );
+    assert!(cached_patterns < fresh_patterns / 2 && cached_patterns as usize == cache.len());
+    // another brace set (and another building) empties the cache rather than reuse it
+    let stiffer = StoreyDampers::elasto_plastic(
+        StoreyDampers::braces_from_gamma2(&b, 2.0),
+        SlipDistribution::WeightAbove.slip_forces(&b, 0.05, common::G_MPS2),
+    );
+    for (bb, d) in
+        [(&b, stiffer), (&three_storey(), damped(&three_storey(), 0.05, SlipDistribution::Uniform))]
+    {
+        let fresh = run(bb, &d, &load, 45.0, ExactOptions::default());
+        let cached =
+            exact::run_cached(bb, &d, &load, 45.0, &ExactOptions::default(), &mut NullFrameSink, &mut cache)
+                .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(cached, fresh);
+        assert_eq!(cache.len() as u64, fresh.work.pattern_factorisations);
+    }
+}
+
+#[test]
 fn results_do_not_depend_on_the_search_grid() {
     let rec = common::rsn77(0.36);
     let b = ten_storey();

@@ -26,7 +26,8 @@
 //! ends); `events.rs` locates the yield
 //! and slip-end events and switches the pattern; `peaks.rs` searches the peak signals and keeps
 //! their waiting candidates; `signals.rs` evaluates a phase's closed form and bounds its
-//! derivatives; `work.rs` integrates a step's work. The cut is the SDOF driver's
+//! derivatives; `work.rs` integrates a piece's work; `cache.rs` keeps the patterns across runs
+//! ([`run_cached`]). The cut is the SDOF driver's
 //! (`solvers/src/exact/`): a new event kind touches `events.rs`, a new peak signal `peaks.rs` and
 //! `signals.rs`, and the driver only sequences a piece.
 
@@ -43,12 +44,14 @@ use peaks::{Deferred, Slot};
 use signals::{Ctx, Phase};
 use std::collections::HashMap;
 
+mod cache;
 mod events;
 mod peaks;
 mod signals;
 mod state;
 mod work;
 
+pub use cache::PatternCache;
 pub use study::PeakReading;
 
 /// Options of [`run`].
@@ -187,6 +190,21 @@ pub fn run<S: FrameSink>(
     opts: &ExactOptions,
     sink: &mut S,
 ) -> Result<FrameResult, FrameError> {
+    run_cached(building, dampers, load, t_end_s, opts, sink, &mut PatternCache::new())
+}
+
+/// [`run`], taking the stick/slip patterns from `cache` and leaving the new ones there: runs of
+/// one building and brace set that differ only in their slip forces (a slip-load search) share
+/// them. The results are those of [`run`]; `work.pattern_factorisations` counts the new ones.
+pub fn run_cached<S: FrameSink>(
+    building: &Building,
+    dampers: &StoreyDampers,
+    load: &GroundLoad<'_>,
+    t_end_s: f64,
+    opts: &ExactOptions,
+    sink: &mut S,
+    cache: &mut PatternCache,
+) -> Result<FrameResult, FrameError> {
     dampers.validate(building)?;
     load.validate()?;
     check_duration(t_end_s)?;
@@ -198,18 +216,16 @@ pub fn run<S: FrameSink>(
     )?;
     let max_step = grid_limit(building, dampers, load, opts)?;
     let (_, _, first) = load.segment(0);
+    cache.prepare(building, &kb, load.forcing_frequency());
     let mut r = Run::new(building, kb, fs, load.forcing_frequency(), first, opts.peak, sink);
-    r.cur = r.pattern()?;
-    r.start_phase(0.0, first);
-    // the state at rest: the ground acceleration at t = 0 is the floors' absolute acceleration
-    let a0 = first.value(0.0);
-    for i in 0..n {
-        r.res.peak_floor_accel_mps2[i] = a0.abs();
-    }
-    r.res.peak_base_shear_n = (r.mtot * a0).abs();
-    r.emit(0.0, false);
-    r.segments(load, t_end_s, max_step)?;
-    Ok(r.finish())
+    // the cache's patterns go into the run and come back whatever the outcome
+    r.patterns = std::mem::take(&mut cache.patterns);
+    r.index = std::mem::take(&mut cache.index);
+    let outcome = r.start_and_step(load, t_end_s, max_step);
+    let result = outcome.map(|()| r.finish());
+    cache.patterns = std::mem::take(&mut r.patterns);
+    cache.index = std::mem::take(&mut r.index);
+    result
 }
 
 /// The grid's longest step: the option's, else [`default_max_step`].
@@ -308,6 +324,26 @@ impl<S: FrameSink> Run<S> {
             pv: vec![0.0; n],
             sink,
         }
+    }
+
+    /// From rest at t = 0 through the load's segments to `t_end_s`.
+    fn start_and_step(
+        &mut self,
+        load: &GroundLoad<'_>,
+        t_end_s: f64,
+        max_step: f64,
+    ) -> Result<(), FrameError> {
+        let (_, _, first) = load.segment(0);
+        self.cur = self.pattern()?;
+        self.start_phase(0.0, first);
+        // the state at rest: the ground acceleration at t = 0 is the floors' absolute acceleration
+        let a0 = first.value(0.0);
+        for i in 0..self.n {
+            self.res.peak_floor_accel_mps2[i] = a0.abs();
+        }
+        self.res.peak_base_shear_n = (self.mtot * a0).abs();
+        self.emit(0.0, false);
+        self.segments(load, t_end_s, max_step)
     }
 
     /// Step the load's segments on the grid (sub-steps of each, at most `max_step`) to `t_end_s`.
@@ -475,7 +511,7 @@ impl<S: FrameSink> Run<S> {
         }
     }
 
-    fn finish(mut self) -> FrameResult {
+    fn finish(&mut self) -> FrameResult {
         self.resolve_deferred();
         let t = self.t;
         self.physical(t);
@@ -501,6 +537,6 @@ impl<S: FrameSink> Run<S> {
         self.res.work = self.work;
         self.res.final_disp_m = self.x_u.clone();
         self.res.final_vel_m_s = self.x_v.clone();
-        self.res
+        std::mem::take(&mut self.res)
     }
 }

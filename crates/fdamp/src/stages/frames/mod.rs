@@ -18,7 +18,7 @@ use super::Outcome;
 use super::spectra::{Records, read_records};
 use super::tables_out::{failure_notes, failures_table, write_failures};
 use anyhow::{Context, Result};
-use frames::exact::ExactOptions;
+use frames::exact::{ExactOptions, PatternCache};
 use frames::{Building, FrameError, FrameResult, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers};
 use models::DamperKind;
 use pipeline::Plan;
@@ -60,7 +60,19 @@ pub(super) fn exact(
     load: &GroundLoad<'_>,
     t_end_s: f64,
 ) -> Result<FrameResult, FrameError> {
-    frames::exact::run(building, dampers, load, t_end_s, &ExactOptions::default(), &mut NullFrameSink)
+    exact_cached(building, dampers, load, t_end_s, &mut PatternCache::new())
+}
+
+/// [`exact`] with the stick/slip patterns of earlier runs of the same building and braces.
+pub(super) fn exact_cached(
+    building: &Building,
+    dampers: &StoreyDampers,
+    load: &GroundLoad<'_>,
+    t_end_s: f64,
+    cache: &mut PatternCache,
+) -> Result<FrameResult, FrameError> {
+    let opts = ExactOptions::default();
+    frames::exact::run_cached(building, dampers, load, t_end_s, &opts, &mut NullFrameSink, cache)
 }
 
 /// The plan's buildings, their stiffnesses scaled to the fundamental periods.

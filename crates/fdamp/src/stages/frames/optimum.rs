@@ -8,8 +8,9 @@
 //! storey slips iff τ w_i ≥ max |f_b,i| for every i, so τ* = max_i max|f_b,i| / w_i; above it
 //! every τ gives the stiffened building's response, so the search stops there.
 
-use super::{exact, load};
+use super::{exact, exact_cached, load};
 use crate::stages::spectra::Records;
+use frames::exact::PatternCache;
 use frames::{Building, FrameError, FrameResult, SlipDistribution, StoreyDampers};
 use sweep::optimum::{Optimum, search_by};
 use sweep::{CaseError, SweepReport, par_map};
@@ -61,9 +62,11 @@ fn search(
     let kb = StoreyDampers::braces_from_gamma2(building, c.gamma2);
     let tau_star = no_slip_threshold(building, &kb, c.distribution, recs, c.record, g)?;
     let (l, t_end) = load(recs, c.record);
-    let run = |tau: f64| {
+    // the runs differ only in their slip forces: their stick/slip patterns are shared
+    let mut cache = PatternCache::new();
+    let mut run = |tau: f64| {
         let fs = c.distribution.slip_forces(building, tau, g);
-        exact(building, &StoreyDampers::elasto_plastic(kb.clone(), fs), &l, t_end)
+        exact_cached(building, &StoreyDampers::elasto_plastic(kb.clone(), fs), &l, t_end, &mut cache)
     };
     let optimum = search_by(tau_star, band, |tau| {
         run(tau).map(|r| super::rows::ratio(r.peak_roof_disp_m, bare.peak_roof_disp_m))
