@@ -30,9 +30,9 @@ pub trait FrameSink {
     /// The state just after a located event. Default: ignored.
     fn event(&mut self, _state: &FrameState<'_>) {}
     /// Whether the sink keeps the states after events ([`FrameSink::event`]); an integrator
-    /// need not assemble them otherwise. Default: no.
+    /// need not assemble them otherwise. Default: yes (a sink that keeps nothing says no).
     fn wants_events(&self) -> bool {
-        false
+        true
     }
 }
 
@@ -40,7 +40,11 @@ pub trait FrameSink {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NullFrameSink;
 
-impl FrameSink for NullFrameSink {}
+impl FrameSink for NullFrameSink {
+    fn wants_events(&self) -> bool {
+        false
+    }
+}
 
 /// One row of a [`FrameHistory`].
 #[derive(Clone, Debug, PartialEq)]
@@ -92,9 +96,6 @@ impl FrameSink for FrameHistory {
     }
     fn event(&mut self, s: &FrameState<'_>) {
         self.push(s);
-    }
-    fn wants_events(&self) -> bool {
-        true
     }
 }
 

@@ -156,8 +156,6 @@ struct Run<S> {
     yb: Vec<[f64; 5]>,
     ag_a: [f64; 4],
     ag_b: [f64; 4],
-    /// the current phase's constant force F0 = Bᵀe (the slips' and stuck braces' offsets)
-    f0: Vec<f64>,
     /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
     c_diag: Vec<f64>,
     c_off: Vec<f64>,
@@ -310,7 +308,6 @@ impl<S: FrameSink> Run<S> {
             yb: vec![[0.0; 5]; n],
             ag_a: [0.0; 4],
             ag_b: [0.0; 4],
-            f0: vec![0.0; n],
             zabs: vec![0.0; m2],
             q_start: None,
             q_end: c64::new(0.0, 0.0),
@@ -431,7 +428,6 @@ impl<S: FrameSink> Run<S> {
         // samples for the sink
         while self.sink.next_sample() <= t1 {
             let ts = self.sink.next_sample().max(t0);
-            probes += 1;
             self.emit(ts, false);
         }
         self.work.probes += probes;

@@ -2,9 +2,8 @@
 //! physical state (z = V⁻¹ (x − x_p)), a new load segment changes the particular solution but not
 //! the motion, and the physical state at an instant (for a sink, an event, the run's end) is the
 //! particular solution plus V z(t). At a piece's ends the searches need u's higher derivatives
-//! too: they come from the equation of motion, M u⁽ʲ⁺²⁾ = F0 [j = 0] − C u⁽ʲ⁺¹⁾ − K_S u⁽ʲ⁾ −
-//! M 1 a_g⁽ʲ⁾, whose matrices are tridiagonal, so each order costs O(N) where the modal sums cost
-//! O(N²).
+//! too: the free motion's come from its equation, M y⁽ʲ⁺²⁾ = −C y⁽ʲ⁺¹⁾ − K_S y⁽ʲ⁾, whose matrices
+//! are tridiagonal, so each order costs O(N) where the modal sums cost O(N²).
 
 use super::signals::{Ctx, Sig};
 use super::{Run, Which};
@@ -23,9 +22,6 @@ impl<S: FrameSink> Run<S> {
             self.rhs[(j, 0)] = e(j) - if j + 1 < n { e(j + 1) } else { 0.0 };
         }
         let p = &self.patterns[self.cur];
-        for j in 0..n {
-            self.f0[j] = self.rhs[(j, 0)];
-        }
         p.lu.solve_in_place(&mut self.rhs);
         for j in 0..n {
             self.ph.s0[j] = self.rhs[(j, 0)];
@@ -52,12 +48,17 @@ impl<S: FrameSink> Run<S> {
     }
 
     /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t; the end's
-    /// a_g with three derivatives goes with it.
+    /// a_g with three derivatives goes with it. The free motion y = V z (u, u̇) continues by the
+    /// homogeneous equation, M y⁽ʲ⁺²⁾ = −C y⁽ʲ⁺¹⁾ − K_S y⁽ʲ⁾, so its rounding stays relative to the
+    /// free amplitude (the whole equation would cancel F0 and M1a_g against the static offsets,
+    /// which a residual drift makes large); the particular solution's derivatives are known
+    /// (a ramp's is linear in t, a sine's a complex amplitude).
     pub(super) fn derivatives_at(&mut self, t: f64, z: &[c64], y: Which) {
         let n = self.n;
         let m2 = 2 * n;
         self.particular_state(t);
         let p = &self.patterns[self.cur];
+        let ag = self.ph.forcing.derivatives(t);
         let out = match y {
             Which::Start => &mut self.ya,
             Which::End => &mut self.yb,
@@ -69,21 +70,9 @@ impl<S: FrameSink> Run<S> {
                 u += vu[k].re * z[k].re - vu[k].im * z[k].im;
                 v += vv[k].re * z[k].re - vv[k].im * z[k].im;
             }
-            out[i][0] = self.pu[i] + u;
-            out[i][1] = self.pv[i] + v;
+            out[i][0] = u;
+            out[i][1] = v;
         }
-        self.higher_derivatives(t, y);
-    }
-
-    /// u⁽²⁾ … u⁽⁴⁾ of `y` from its u and u̇ at t, by the equation of motion of the current phase.
-    fn higher_derivatives(&mut self, t: f64, y: Which) {
-        let n = self.n;
-        let p = &self.patterns[self.cur];
-        let ag = self.ph.forcing.derivatives(t);
-        let out = match y {
-            Which::Start => &mut self.ya,
-            Which::End => &mut self.yb,
-        };
         // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}
         let band = |d: &[f64], o: &[f64], y: &[[f64; 5]], i: usize, j: usize| -> f64 {
             let mut s = d[i] * y[i][j];
@@ -97,11 +86,33 @@ impl<S: FrameSink> Run<S> {
         };
         for j in 0..3 {
             for i in 0..n {
-                let f = if j == 0 { self.f0[i] } else { 0.0 };
-                let r = f
-                    - band(&self.c_diag, &self.c_off, out, i, j + 1)
-                    - band(&p.ks_diag, &p.ks_off, out, i, j);
-                out[i][j + 2] = r / self.mass[i] - ag[j];
+                let r =
+                    -band(&self.c_diag, &self.c_off, out, i, j + 1) - band(&p.ks_diag, &p.ks_off, out, i, j);
+                out[i][j + 2] = r / self.mass[i];
+            }
+        }
+        // plus the particular solution
+        match self.ph.forcing {
+            Accel::Ramp { .. } => {
+                for i in 0..n {
+                    out[i][0] += self.pu[i];
+                    out[i][1] += self.pv[i];
+                }
+            }
+            Accel::Sine { amp, lambda } => {
+                // u_p = s0 + Im(−A U_g e^{iλt}): the j-th derivative is Im(−A U_g (iλ)ʲ e^{iλt})
+                let e = c64::new(0.0, lambda * t).exp();
+                let il = c64::new(0.0, lambda);
+                for i in 0..n {
+                    out[i][0] += self.pu[i];
+                    out[i][1] += self.pv[i];
+                    let Some(sp) = &p.sine else { continue };
+                    let mut w = -amp * sp.ug[i] * e * il;
+                    for o in &mut out[i][2..] {
+                        w *= il;
+                        *o += w.im;
+                    }
+                }
             }
         }
         match y {
