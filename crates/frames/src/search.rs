@@ -59,8 +59,14 @@ fn critical_points(a: Knot, b: Knot) -> [Option<f64>; 2] {
 /// value weights are non-negative and sum to one, each slope weight is at most 4/27 in modulus.
 #[inline]
 pub(crate) fn hermite_abs_bound(a: Knot, b: Knot, c: f64) -> f64 {
-    let w = b.0 - a.0;
-    (a.1 - c).abs().max((b.1 - c).abs()) + 4.0 / 27.0 * w * (a.2.abs() + b.2.abs())
+    (a.1 - c).abs().max((b.1 - c).abs()) + slope_allowance(a, b)
+}
+
+/// How far the slope terms can take H beyond its value weights' mix of the ends (each slope
+/// weight is at most 4/27 in modulus, at s = 1/3 and 2/3).
+#[inline]
+fn slope_allowance(a: Knot, b: Knot) -> f64 {
+    4.0 / 27.0 * (b.0 - a.0) * (a.2.abs() + b.2.abs())
 }
 
 /// max of H over [a, b] (signed) and where.
@@ -179,9 +185,9 @@ pub(crate) fn first_up<P: Probe>(
     let eb: Knot = (b.0, sigma * b.1 - theta, sigma * b.2);
     let w = b.0 - a.0;
     let err0 = value_error(b4, w);
-    // H ≤ its larger end plus 4/27 of w times the slopes ([`hermite_abs_bound`]): most steps
-    // are ruled out without H's critical points
-    if ea.1.max(eb.1) + 4.0 / 27.0 * w * (ea.2.abs() + eb.2.abs()) + err0 < 0.0 {
+    // H ≤ its larger end plus the slope terms' allowance: most steps are ruled out without H's
+    // critical points
+    if ea.1.max(eb.1) + slope_allowance(ea, eb) + err0 < 0.0 {
         return None;
     }
     let (tm, hmax) = hermite_max(ea, eb);

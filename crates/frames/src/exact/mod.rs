@@ -163,9 +163,8 @@ struct Run<S> {
     /// [`Pattern::bound_width`])
     zabs: Vec<f64>,
     /// the viscous work potential Q(z) of the current phase's z (`None`: not known, evaluate
-    /// it) and at the end of the last piece ([`Pattern::viscous_potential`])
+    /// it; [`Pattern::viscous_potential`])
     q_start: Option<c64>,
-    q_end: c64,
     rhs: Mat<f64>,
     x_u: Vec<f64>,
     x_v: Vec<f64>,
@@ -310,7 +309,6 @@ impl<S: FrameSink> Run<S> {
             ag_b: [0.0; 4],
             zabs: vec![0.0; m2],
             q_start: None,
-            q_end: c64::new(0.0, 0.0),
             rhs: Mat::zeros(n, 1),
             x_u: vec![0.0; n],
             x_v: vec![0.0; n],
@@ -424,7 +422,7 @@ impl<S: FrameSink> Run<S> {
         if self.peak == PeakReading::Continuous || t1 == tb {
             self.search_peaks(t0, t1, &mut probes);
         }
-        self.book_work(t0, t1);
+        let q1 = self.book_work(t0, t1);
         // samples for the sink
         while self.sink.next_sample() <= t1 {
             let ts = self.sink.next_sample().max(t0);
@@ -434,7 +432,7 @@ impl<S: FrameSink> Run<S> {
         self.work.steps += 1;
         // advance
         self.ph.z.copy_from_slice(&self.z1);
-        self.q_start = Some(self.q_end);
+        self.q_start = Some(q1);
         self.ph.t0 = t1;
         self.t = t1;
         if let Some((te, ev)) = event {

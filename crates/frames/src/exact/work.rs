@@ -12,9 +12,9 @@ use crate::sink::FrameSink;
 use faer::c64;
 
 impl<S: FrameSink> Run<S> {
-    /// Book the input and viscous work of the piece [t0, t1]; z1 holds z(t1). Leaves the viscous
-    /// potential at t1 in `q_end` (the next piece's start, unless the phase changes).
-    pub(super) fn book_work(&mut self, t0: f64, t1: f64) {
+    /// Book the input and viscous work of the piece [t0, t1]; z1 holds z(t1). Returns the viscous
+    /// potential at t1 (the next piece's start, unless the phase changes).
+    pub(super) fn book_work(&mut self, t0: f64, t1: f64) -> c64 {
         let p = &self.patterns[self.cur];
         let q1 = p.viscous_potential(&self.z1);
         let q0 = self.q_start.unwrap_or_else(|| p.viscous_potential(&self.ph.z));
@@ -24,7 +24,7 @@ impl<S: FrameSink> Run<S> {
             self.input += wi;
             self.viscous += wv;
         }
-        self.q_end = q1;
+        q1
     }
 }
 
