@@ -75,6 +75,13 @@ pub(super) fn exact_cached(
     frames::exact::run_cached(building, dampers, load, t_end_s, &opts, &mut NullFrameSink, cache)
 }
 
+/// The error of a case whose bare run (record, building) failed.
+pub(super) fn bare_failed(recs: &Records, names: &[String], record: usize, building: usize) -> CaseError {
+    CaseError::ReferenceFailed {
+        reference: format!("the bare frame of record {}, building {}", recs.names[record], names[building]),
+    }
+}
+
 /// The plan's buildings, their stiffnesses scaled to the fundamental periods.
 pub fn buildings(plan: &Plan) -> Result<Vec<Building>> {
     let f = &plan.frames;
@@ -110,9 +117,6 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         bare_of[*i] = Some(res);
     }
     let bare_at = |record: usize, building: usize| bare_of[record * blds.len() + building];
-    let reference_failed = |record: usize, building: usize| CaseError::ReferenceFailed {
-        reference: format!("the bare frame of record {}, building {}", recs.names[record], names[building]),
-    };
 
     let cases = damped_cases(plan, recs.names.len(), blds.len(), &distributions);
     let damped = par_map(
@@ -121,7 +125,7 @@ pub fn run(plan: &Plan, results: &Path, out: &Path) -> Result<Outcome> {
         &cases,
         |c| describe(&recs, &names, c),
         |c| {
-            bare_at(c.record, c.building).ok_or_else(|| reference_failed(c.record, c.building))?;
+            bare_at(c.record, c.building).ok_or_else(|| bare_failed(&recs, &names, c.record, c.building))?;
             damped_run(plan, &recs, &blds[c.building], c)
         },
     );

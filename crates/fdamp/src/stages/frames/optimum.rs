@@ -105,12 +105,8 @@ pub(super) fn search_all<'a>(
             )
         },
         |c| {
-            let bare = bare_of(c.record, c.building).ok_or_else(|| CaseError::ReferenceFailed {
-                reference: format!(
-                    "the bare frame of record {}, building {}",
-                    recs.names[c.record], names[c.building]
-                ),
-            })?;
+            let bare = bare_of(c.record, c.building)
+                .ok_or_else(|| super::bare_failed(recs, names, c.record, c.building))?;
             search(&buildings[c.building], c, bare, recs, g, band)
         },
     )
