@@ -2,7 +2,7 @@
 
 use anyhow::{Context, bail};
 use clap::Args;
-use frames::exact::{ExactOptions, PeakReading};
+use frames::exact::{ExactOptions, PatternEigensolver, PeakReading};
 use frames::{
     Building, FrameHistory, FrameResult, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers,
 };
@@ -89,6 +89,10 @@ pub struct FrameArgs {
     /// Read the peaks at the grid instants instead of the continuous maxima (exact only).
     #[arg(long)]
     sample_peaks: bool,
+    /// Find every stick/slip pattern's modes with faer's general eigensolver instead of the
+    /// structured tridiagonal one (exact only; a cross-check: results agree to round-off).
+    #[arg(long)]
+    general_eigensolver: bool,
     /// Write the history (t_s, then per floor/storey disp_m_i, abs_accel_mps2_i,
     /// damper_force_n_i, slip_m_i) to this .csv or .parquet file (exact only).
     #[arg(long)]
@@ -197,6 +201,11 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
             let opts = ExactOptions {
                 max_step_s: a.max_step,
                 peak: if a.sample_peaks { PeakReading::Samples } else { PeakReading::Continuous },
+                eigensolver: if a.general_eigensolver {
+                    PatternEigensolver::General
+                } else {
+                    PatternEigensolver::Structured
+                },
             };
             // the history is assembled only when it is written
             if a.history.is_some() {
@@ -245,6 +254,7 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
                 "steps": w.steps,
                 "events": w.events,
                 "pattern_factorisations": w.pattern_factorisations,
+                "general_eigensolves": w.general_eigensolves,
                 "probes": w.probes,
                 "iterations": w.iterations,
             },
@@ -272,8 +282,8 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
         )?;
         writeln!(
             out,
-            "  work                {} steps, {} events, {} pattern factorisations, {} probes",
-            w.steps, w.events, w.pattern_factorisations, w.probes
+            "  work                {} steps, {} events, {} pattern factorisations ({} by the general eigensolver), {} probes",
+            w.steps, w.events, w.pattern_factorisations, w.general_eigensolves, w.probes
         )?;
     }
     Ok(ExitCode::SUCCESS)

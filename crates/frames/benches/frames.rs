@@ -2,9 +2,10 @@
 //! (T₁ = 0.5, 0.5, 1.2, 3.0 s, ξ = 0.05 at modes 1 and 2), elasto-plastic dampers with
 //! γ² = 1 and τ = 0.05 distributed by the weight above, on RSN77 (4172 samples at 0.01 s, from
 //! `shared/ground_motions`; a synthetic stand-in of the same length when that is absent) at
-//! 0.36 g: the exact integrator (continuous peaks), and Newmark at dt = 0.001 s for scale. The
-//! work counters of each run (steps, events, pattern factorisations) are printed first, so the
-//! cost per step is the time over the steps.
+//! 0.36 g: the exact integrator (continuous peaks; with the patterns' modes from the tridiagonal
+//! structure, the default, and from faer's general eigensolver), and Newmark at dt = 0.001 s for
+//! scale. The work counters of each run (steps, events, pattern factorisations) are printed
+//! first, so the cost per step is the time over the steps.
 //!
 //! Run with `cargo bench --workspace --bench frames`.
 
@@ -56,6 +57,19 @@ fn exact_elasto_plastic(bencher: Bencher, n: usize) {
     bencher.bench(|| {
         exact::run(black_box(&b), &d, &load, 41.71, &ExactOptions::default(), &mut NullFrameSink)
             .map(|r| r.peak_drift_m[0])
+    });
+}
+
+/// The same runs with every pattern's modes from faer's general eigensolver instead of the
+/// structured one: what the tridiagonal structure saves.
+#[divan::bench(args = [1, 3, 10, 30])]
+fn exact_elasto_plastic_general_eigensolver(bencher: Bencher, n: usize) {
+    let rec = &*RECORD;
+    let (b, d) = building(n);
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let opts = ExactOptions { eigensolver: exact::PatternEigensolver::General, ..ExactOptions::default() };
+    bencher.bench(|| {
+        exact::run(black_box(&b), &d, &load, 41.71, &opts, &mut NullFrameSink).map(|r| r.peak_drift_m[0])
     });
 }
 

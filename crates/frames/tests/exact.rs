@@ -32,7 +32,7 @@ fn run(
 }
 
 fn samples_on(dt: f64) -> ExactOptions {
-    ExactOptions { max_step_s: Some(dt), peak: PeakReading::Samples }
+    ExactOptions { max_step_s: Some(dt), peak: PeakReading::Samples, ..ExactOptions::default() }
 }
 
 /// Peak drifts, floor accelerations and roof displacement at the samples by modal superposition:
@@ -304,9 +304,7 @@ fn results_do_not_depend_on_the_search_grid() {
     let h = exact::default_max_step(&b, &d, None);
     let runs: Vec<FrameResult> = [h, h / 2.0, h * 2.0, rec.dt_s]
         .iter()
-        .map(|&s| {
-            run(&b, &d, &load, 45.0, ExactOptions { max_step_s: Some(s), peak: PeakReading::Continuous })
-        })
+        .map(|&s| run(&b, &d, &load, 45.0, ExactOptions { max_step_s: Some(s), ..ExactOptions::default() }))
         .collect();
     let base = &runs[0];
     let mut worst = 0.0f64;
@@ -347,8 +345,7 @@ fn harmonic_ground_motion_closes_the_energy_account_on_any_grid() {
     let d = damped(&b, 0.1, SlipDistribution::Uniform);
     let load = GroundLoad::Harmonic { amp_mps2: 3.0, freq_rad_s: 2.0 * std::f64::consts::PI / 0.6 };
     let r1 = run(&b, &d, &load, 12.0, ExactOptions::default());
-    let r2 =
-        run(&b, &d, &load, 12.0, ExactOptions { max_step_s: Some(0.013), peak: PeakReading::Continuous });
+    let r2 = run(&b, &d, &load, 12.0, ExactOptions { max_step_s: Some(0.013), ..ExactOptions::default() });
     eprintln!("harmonic: residual {:.1e}, events {}", r1.energy.relative_residual(), r1.work.events);
     assert!(r1.work.events > 10);
     assert!(r1.energy.relative_residual().abs() < 1e-9);
@@ -373,4 +370,67 @@ fn a_thirty_storey_building_runs_through_grazing_slip_ends_and_closes_its_energy
     eprintln!("N = 30: residual {:.1e}, {:?}", r.energy.relative_residual(), r.work);
     assert!(r.work.events > 100);
     assert!(r.energy.relative_residual().abs() < 1e-9);
+}
+
+/// The largest relative difference between two runs' peaks, peak times, slips and energies
+/// (relative to each list's largest entry).
+fn largest_difference(a: &FrameResult, b: &FrameResult) -> f64 {
+    let lists = |r: &FrameResult| {
+        let e = r.energy;
+        vec![
+            r.peak_drift_m.clone(),
+            r.peak_drift_time_s.clone(),
+            r.peak_floor_accel_mps2.clone(),
+            r.peak_damper_force_n.clone(),
+            r.accumulated_slip_m.clone(),
+            vec![r.peak_base_shear_n, r.peak_roof_disp_m],
+            vec![e.input, e.kinetic, e.strain, e.viscous, e.damper],
+        ]
+    };
+    let mut worst = 0.0f64;
+    for (x, y) in lists(a).iter().zip(&lists(b)) {
+        let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+        for (p, q) in x.iter().zip(y) {
+            worst = worst.max((p - q).abs() / scale);
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_structured_eigensolver_gives_the_general_ones_results() {
+    // every pattern's modes from the tridiagonal structure or from faer's general 2N × 2N
+    // eigendecomposition: the same runs to round-off, under a record and a harmonic, and a
+    // building whose upper modes are overdamped takes those patterns to the general solver
+    let rec = common::rsn77(0.36);
+    let record = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let harmonic = GroundLoad::Harmonic { amp_mps2: 3.0, freq_rad_s: 2.0 * std::f64::consts::PI / 0.6 };
+    let heavily_damped =
+        Building::with_fundamental_period(&[1.0e5; 10], &[1.0; 10], 1.2, 0.5, (1, 2)).expect("building");
+    let general = ExactOptions { eigensolver: exact::PatternEigensolver::General, ..ExactOptions::default() };
+    for (name, b, load, t_end) in [
+        ("3 storeys, RSN77", three_storey(), &record, 45.0),
+        ("10 storeys, RSN77", ten_storey(), &record, 45.0),
+        ("10 storeys, harmonic", ten_storey(), &harmonic, 12.0),
+        ("10 storeys, ξ = 0.5, RSN77", heavily_damped, &record, 45.0),
+    ] {
+        let d = damped(&b, 0.05, SlipDistribution::WeightAbove);
+        let fast = run(&b, &d, load, t_end, ExactOptions::default());
+        let reference = run(&b, &d, load, t_end, general);
+        let diff = largest_difference(&fast, &reference);
+        eprintln!(
+            "{name}: largest difference {diff:.1e}; patterns {} ({} general) against {}",
+            fast.work.pattern_factorisations,
+            fast.work.general_eigensolves,
+            reference.work.pattern_factorisations
+        );
+        assert!(diff < 1e-9, "{name}: the two eigensolvers' runs differ by {diff:e}");
+        assert!(fast.work.events > 10, "{name}: the dampers slip");
+        assert_eq!(reference.work.general_eigensolves, reference.work.pattern_factorisations);
+        if name.contains("ξ = 0.5") {
+            assert!(fast.work.general_eigensolves > 0, "{name}: overdamped modes go to the general solver");
+        } else {
+            assert_eq!(fast.work.general_eigensolves, 0, "{name}");
+        }
+    }
 }

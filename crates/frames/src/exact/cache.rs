@@ -4,6 +4,7 @@
 //! cache knows what it was built for and starts afresh for anything else.
 
 use crate::building::Building;
+use crate::exact::PatternEigensolver;
 use crate::pattern::Pattern;
 use std::collections::HashMap;
 
@@ -15,6 +16,7 @@ struct Key {
     rayleigh: (f64, f64),
     kb: Vec<f64>,
     lambda: Option<f64>,
+    eigensolver: PatternEigensolver,
 }
 
 /// Patterns of one building, brace set and load frequency, for [`super::run_cached`].
@@ -42,14 +44,22 @@ impl PatternCache {
     }
 
     /// Make the cache serve `building` with braces `kb` under a load of frequency `lambda`
-    /// (`None`: a record): kept if it already does, emptied otherwise.
-    pub(super) fn prepare(&mut self, building: &Building, kb: &[f64], lambda: Option<f64>) {
+    /// (`None`: a record), its patterns' modes by `eigensolver`: kept if it already does,
+    /// emptied otherwise.
+    pub(super) fn prepare(
+        &mut self,
+        building: &Building,
+        kb: &[f64],
+        lambda: Option<f64>,
+        eigensolver: PatternEigensolver,
+    ) {
         let key = Key {
             mass: building.mass().to_vec(),
             stiffness: building.stiffness().to_vec(),
             rayleigh: building.rayleigh(),
             kb: kb.to_vec(),
             lambda,
+            eigensolver,
         };
         if self.key.as_ref() != Some(&key) {
             self.patterns.clear();

@@ -62,11 +62,26 @@ pub struct ExactOptions {
     pub max_step_s: Option<f64>,
     /// Peaks as the continuous maxima (default) or read at the grid instants.
     pub peak: PeakReading,
+    /// How each stick/slip pattern's modes are found. Results agree to round-off.
+    pub eigensolver: PatternEigensolver,
+}
+
+/// The eigensolver of the stick/slip patterns.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PatternEigensolver {
+    /// From the shear building's tridiagonal structure (the continuant's roots, O(N²) a
+    /// pattern), with faer's general eigensolver for any pattern it does not apply to
+    /// (overdamped modes); [`FrameWork::general_eigensolves`] counts those.
+    #[default]
+    Structured,
+    /// faer's general eigensolver of the 2N × 2N first-order matrix for every pattern: the
+    /// reference the structured one is checked against.
+    General,
 }
 
 impl Default for ExactOptions {
     fn default() -> Self {
-        Self { max_step_s: None, peak: PeakReading::Continuous }
+        Self { max_step_s: None, peak: PeakReading::Continuous, eigensolver: PatternEigensolver::Structured }
     }
 }
 
@@ -139,6 +154,7 @@ struct Run<S> {
     viscous: f64,
     res: FrameResult,
     peak: PeakReading,
+    eigensolver: PatternEigensolver,
     work: FrameWork,
     /// the waiting peak candidates, one per peak signal ([`Slot::of`]: base shear, drifts,
     /// floor accelerations, brace forces, roof displacement)
@@ -213,8 +229,8 @@ pub fn run_cached<S: FrameSink>(
     )?;
     let max_step = grid_limit(building, dampers, load, opts)?;
     let (_, _, first) = load.segment(0);
-    cache.prepare(building, &kb, load.forcing_frequency());
-    let mut r = Run::new(building, kb, fs, load.forcing_frequency(), first, opts.peak, sink);
+    cache.prepare(building, &kb, load.forcing_frequency(), opts.eigensolver);
+    let mut r = Run::new(building, kb, fs, load.forcing_frequency(), first, opts, sink);
     // the cache's patterns go into the run and come back whatever the outcome
     r.patterns = std::mem::take(&mut cache.patterns);
     r.index = std::mem::take(&mut cache.index);
@@ -247,14 +263,14 @@ fn grid_limit(
 
 impl<S: FrameSink> Run<S> {
     /// A run from rest of `building` with braces `kb` and slip forces `fs` (∞: never slips), the
-    /// load starting with `first` (`lambda`: a harmonic's frequency).
+    /// load starting with `first` (`lambda`: a harmonic's frequency), as `opts` say.
     fn new(
         building: &Building,
         kb: Vec<f64>,
         fs: Vec<f64>,
         lambda: Option<f64>,
         first: Accel,
-        peak: PeakReading,
+        opts: &ExactOptions,
         sink: S,
     ) -> Self {
         let n = building.storeys();
@@ -295,7 +311,8 @@ impl<S: FrameSink> Run<S> {
                 accumulated_slip_m: vec![0.0; n],
                 ..Default::default()
             },
-            peak,
+            peak: opts.peak,
+            eigensolver: opts.eigensolver,
             work: FrameWork::default(),
             deferred: (0..Slot::count(n)).map(|_| Deferred::idle(n, first)).collect(),
             da: vec![[0.0; 5]; n],
@@ -382,7 +399,8 @@ impl<S: FrameSink> Run<S> {
             return Ok(i);
         }
         let kb_stuck: Vec<f64> = (0..self.n).map(|i| if self.stuck[i] { self.kb[i] } else { 0.0 }).collect();
-        let p = Pattern::new(&self.mass, &self.k_frame, &self.c, &kb_stuck, self.lambda)?;
+        let p = Pattern::new(&self.mass, &self.k_frame, &self.c, &kb_stuck, self.lambda, self.eigensolver)?;
+        self.work.general_eigensolves += u64::from(p.general);
         self.patterns.push(p);
         self.work.pattern_factorisations += 1;
         let i = self.patterns.len() - 1;

@@ -1,0 +1,608 @@
+//! A stick/slip pattern's modes from its structure. A shear building's pattern is the quadratic
+//! eigenproblem (λ²M + λC + K_S) φ = 0 with M diagonal and C, K_S tridiagonal, so
+//! - its 2N eigenvalues are the roots of the continuant p(λ) = det(λ²M + λC + K_S), which a
+//!   three-term recurrence gives with p'(λ) in O(N); Aberth–Ehrlich iteration finds them all
+//!   together, from the undamped frequencies (the eigenvalues of the symmetric tridiagonal
+//!   M^{-½}K_S M^{-½} by implicit QL);
+//! - each eigenvector is the null vector of a complex tridiagonal matrix: inverse iteration
+//!   with a pivoted tridiagonal solve, O(N);
+//! - V⁻¹ needs no inverse: the symmetric pencil makes the state eigenvectors (φ, λφ)
+//!   orthogonal under [[C, M], [M, 0]], so V⁻¹'s row k is (φᵀ(C + λM), φᵀM) / φᵀ(C + 2λM)φ.
+//!
+//! O(N²) per pattern where faer's general 2N × 2N eigendecomposition is O((2N)³) with a large
+//! constant (`docs/performance.md` has the figures). Underdamped patterns only (N conjugate
+//! pairs): a real or repeated eigenvalue, an iteration that does not settle or a residual that
+//! is not round-off gives `None`, and [`crate::pattern`] uses faer's general solver instead.
+
+#[cfg(test)]
+use faer::Mat;
+use faer::c64;
+
+/// The pattern's matrices: M = diag(`mass`), C and K_S tridiagonal and symmetric (diagonals
+/// of N, off-diagonals of N − 1).
+pub(crate) struct TridiagonalQep<'a> {
+    pub mass: &'a [f64],
+    pub c_diag: &'a [f64],
+    pub c_off: &'a [f64],
+    pub k_diag: &'a [f64],
+    pub k_off: &'a [f64],
+}
+
+/// The modes as the pattern keeps them: eigenvalues in conjugate pairs (2j with Im λ > 0, 2j + 1
+/// its conjugate), V (the state eigenvectors (φ, λφ) as columns) and V⁻¹, both row-major
+/// 2N × 2N.
+pub(crate) struct StateModes {
+    pub lam: Vec<c64>,
+    pub v: Vec<c64>,
+    pub vinv: Vec<c64>,
+}
+
+/// Aberth passes before giving up (from the undamped start 4–8 settle every root).
+const MAX_PASSES: usize = 60;
+/// A root has settled when its last correction is below this, relative to the root.
+const SETTLED: f64 = 1e-13;
+/// The smallest |Im λ| / |λ| taken for an underdamped mode; nearer the real axis a root may be
+/// one of a real pair, which the conjugate-pair iteration cannot represent.
+const MIN_OSCILLATION: f64 = 1e-6;
+
+impl TridiagonalQep<'_> {
+    fn n(&self) -> usize {
+        self.mass.len()
+    }
+
+    /// p(λ)/p'(λ) by the continuant's recurrence (rescaled as it goes: p grows like λ^{2N}).
+    fn newton_ratio(&self, z: c64) -> c64 {
+        let zero = c64::new(0.0, 0.0);
+        let (mut p0, mut d0) = (c64::new(1.0, 0.0), zero);
+        let (mut p1, mut d1) = (zero, zero);
+        for i in 0..self.n() {
+            let a = z * z * self.mass[i] + z * self.c_diag[i] + self.k_diag[i];
+            let da = z * (2.0 * self.mass[i]) + self.c_diag[i];
+            let (p, d) = if i == 0 {
+                (a, da)
+            } else {
+                let b = z * self.c_off[i - 1] + self.k_off[i - 1];
+                let b2 = b * b;
+                let db2 = b * (2.0 * self.c_off[i - 1]);
+                // p_i = a p_{i−1} − b² p_{i−2}, and its derivative
+                (a * p0 - b2 * p1, da * p0 + a * d0 - db2 * p1 - b2 * d1)
+            };
+            (p1, d1) = (p0, d0);
+            (p0, d0) = (p, d);
+            let size = p0.re.abs() + p0.im.abs() + d0.re.abs() + d0.im.abs();
+            if !(1e-100..=1e100).contains(&size) && size > 0.0 && size.is_finite() {
+                let s = 1.0 / size;
+                p0 *= s;
+                d0 *= s;
+                p1 *= s;
+                d1 *= s;
+            }
+        }
+        p0 / d0
+    }
+
+    /// Q(λ)'s diagonal, and its off-diagonal (symmetric).
+    fn q_at(&self, z: c64, diag: &mut [c64], off: &mut [c64]) {
+        for i in 0..self.n() {
+            diag[i] = z * z * self.mass[i] + z * self.c_diag[i] + self.k_diag[i];
+        }
+        for i in 0..self.n().saturating_sub(1) {
+            off[i] = z * self.c_off[i] + self.k_off[i];
+        }
+    }
+
+    /// The undamped circular frequencies, ascending: the eigenvalues ω² of the symmetric
+    /// tridiagonal M^{-½}K_S M^{-½}.
+    fn undamped(&self) -> Option<Vec<f64>> {
+        let n = self.n();
+        let s: Vec<f64> = self.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+        let mut d: Vec<f64> = (0..n).map(|i| self.k_diag[i] * s[i] * s[i]).collect();
+        let mut e: Vec<f64> =
+            (0..n).map(|i| if i + 1 < n { self.k_off[i] * s[i] * s[i + 1] } else { 0.0 }).collect();
+        tridiagonal_eigenvalues(&mut d, &mut e)?;
+        d.sort_by(f64::total_cmp);
+        d.iter().map(|&x| (x > 0.0).then(|| x.sqrt())).collect()
+    }
+
+    /// The N eigenvalues with Im λ > 0 (ascending in |λ| as started), or `None`.
+    fn upper_eigenvalues(&self) -> Option<Vec<c64>> {
+        let n = self.n();
+        let omega = self.undamped()?;
+        // start each root at its undamped frequency, damped by the diagonal's share of C
+        // (the classical estimate ζ ≈ φᵀCφ / 2ω without the mode shape: the mean of c_ii/m_i)
+        let c_rate = (0..n).map(|i| self.c_diag[i] / self.mass[i]).sum::<f64>() / n as f64;
+        let mut z: Vec<c64> = omega
+            .iter()
+            .map(|&w| {
+                let zeta = (c_rate / (2.0 * w)).min(0.5);
+                c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
+            })
+            .collect();
+        let mut settled_passes = 0;
+        for _ in 0..MAX_PASSES {
+            let mut worst = 0.0f64;
+            for k in 0..n {
+                let zk = z[k];
+                let ratio = self.newton_ratio(zk);
+                // the other roots: every z_j and every conjugate but z_k itself
+                let mut repel = (zk - zk.conj()).inv();
+                for (j, &zj) in z.iter().enumerate() {
+                    if j != k {
+                        repel += (zk - zj).inv() + (zk - zj.conj()).inv();
+                    }
+                }
+                let w = ratio / (c64::new(1.0, 0.0) - ratio * repel);
+                if !(w.re.is_finite() && w.im.is_finite()) {
+                    return None;
+                }
+                z[k] = zk - w;
+                worst = worst.max(w.norm_sqr() / z[k].norm_sqr());
+            }
+            // one more pass after all have settled brings the last bits in
+            if worst < SETTLED * SETTLED {
+                settled_passes += 1;
+                if settled_passes == 2 {
+                    break;
+                }
+            }
+        }
+        if settled_passes < 2 || z.iter().any(|zk| !(zk.re < 0.0) || !(zk.im > MIN_OSCILLATION * zk.norm())) {
+            return None;
+        }
+        // distinct roots: a pair closer than this has no well-conditioned eigenvectors
+        for k in 0..n {
+            for j in k + 1..n {
+                if (z[k] - z[j]).norm_sqr() < 1e-16 * z[k].norm_sqr().max(z[j].norm_sqr()) {
+                    return None;
+                }
+            }
+        }
+        Some(z)
+    }
+
+    /// The eigenvector of the eigenvalue `z`: inverse iteration from a vector no mode singles
+    /// out, until the residual is round-off (`None` if two steps do not get there).
+    fn eigenvector(&self, z: c64, scratch: &mut Scratch) -> Option<Vec<c64>> {
+        let n = self.n();
+        // the size of Q(λ)'s terms (its entries cancel to nothing at a root)
+        let zn = z.norm_sqr().sqrt();
+        let scale = (0..n)
+            .map(|i| {
+                let off = |j: usize| self.c_off[j].abs() * zn + self.k_off[j].abs();
+                self.mass[i] * zn * zn
+                    + self.c_diag[i].abs() * zn
+                    + self.k_diag[i].abs()
+                    + if i > 0 { off(i - 1) } else { 0.0 }
+                    + if i + 1 < n { off(i) } else { 0.0 }
+            })
+            .fold(0.0f64, f64::max);
+        let mut x: Vec<c64> = (0..n).map(|i| c64::new(1.0 + 0.31 * i as f64, 0.0)).collect();
+        // one solve at an eigenvalue found to round-off already has a residual of round-off, but
+        // V⁻¹ from the pencil's orthogonality is only as good as the vectors: the second solve
+        // takes |V V⁻¹ r − r| from ~1e-11 to ~1e-14
+        for _ in 0..2 {
+            self.q_at(z, &mut scratch.d, &mut scratch.e);
+            solve_tridiagonal(&mut scratch.d, &scratch.e, &mut scratch.f, &mut scratch.g, &mut x, scale)?;
+            let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None;
+            }
+            x.iter_mut().for_each(|v| *v /= norm);
+        }
+        (self.residual(z, &x, scratch) <= 1e-12 * scale).then_some(x)
+    }
+
+    /// |Q(λ) x| (largest component) for the eigenvalue `z`.
+    fn residual(&self, z: c64, x: &[c64], scratch: &mut Scratch) -> f64 {
+        let n = self.n();
+        self.q_at(z, &mut scratch.d, &mut scratch.e);
+        let mut res = 0.0f64;
+        for i in 0..n {
+            let mut r = scratch.d[i] * x[i];
+            if i > 0 {
+                r += scratch.e[i - 1] * x[i - 1];
+            }
+            if i + 1 < n {
+                r += scratch.e[i] * x[i + 1];
+            }
+            res = res.max(r.norm_sqr());
+        }
+        res.sqrt()
+    }
+
+    /// The modes, or `None` where this method does not apply (see the module's docs).
+    pub(crate) fn state_modes(&self) -> Option<StateModes> {
+        let n = self.n();
+        let m2 = 2 * n;
+        let upper = self.upper_eigenvalues()?;
+        let mut scratch = Scratch::new(n);
+        let mut lam = vec![c64::new(0.0, 0.0); m2];
+        let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
+        let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];
+        for (j, &z) in upper.iter().enumerate() {
+            let mut phi = self.eigenvector(z, &mut scratch)?;
+            // a unit state vector (φ, λφ), as a general solver returns it
+            let s = 1.0 / (1.0 + z.norm_sqr()).sqrt();
+            phi.iter_mut().for_each(|x| *x *= s);
+            // C φ and M φ
+            let cphi: Vec<c64> = (0..n)
+                .map(|i| {
+                    let mut y = phi[i] * self.c_diag[i];
+                    if i > 0 {
+                        y += phi[i - 1] * self.c_off[i - 1];
+                    }
+                    if i + 1 < n {
+                        y += phi[i + 1] * self.c_off[i];
+                    }
+                    y
+                })
+                .collect();
+            let mphi: Vec<c64> = (0..n).map(|i| phi[i] * self.mass[i]).collect();
+            // φᵀ(C + 2λM)φ, unconjugated
+            let norm: c64 = (0..n).map(|i| phi[i] * (cphi[i] + mphi[i] * z * 2.0)).sum();
+            if !(norm.norm_sqr() > 0.0) {
+                return None;
+            }
+            let inv = norm.inv();
+            let (a, b) = (2 * j, 2 * j + 1);
+            lam[a] = z;
+            lam[b] = z.conj();
+            for i in 0..n {
+                v[i * m2 + a] = phi[i];
+                v[i * m2 + b] = phi[i].conj();
+                v[(n + i) * m2 + a] = z * phi[i];
+                v[(n + i) * m2 + b] = (z * phi[i]).conj();
+                let top = (cphi[i] + mphi[i] * z) * inv;
+                let bottom = mphi[i] * inv;
+                vinv[a * m2 + i] = top;
+                vinv[b * m2 + i] = top.conj();
+                vinv[a * m2 + n + i] = bottom;
+                vinv[b * m2 + n + i] = bottom.conj();
+            }
+        }
+        Some(StateModes { lam, v, vinv })
+    }
+}
+
+/// √(a² + b²) without hypot's care for overflow (these are matrix entries of ordinary size).
+#[inline]
+fn pythag(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
+/// The eigenvalues of the symmetric tridiagonal matrix with diagonal `d` and off-diagonal `e`
+/// (`e[i]` joins i and i + 1; `e[n − 1]` is work space), into `d`, unordered: the implicit QL
+/// method with Wilkinson's shift (EISPACK's tql1), O(N²) where a dense solver would first
+/// reduce the already tridiagonal matrix. `None` if an eigenvalue takes over 40 sweeps.
+fn tridiagonal_eigenvalues(d: &mut [f64], e: &mut [f64]) -> Option<()> {
+    let n = d.len();
+    if n == 0 {
+        return Some(());
+    }
+    e[n - 1] = 0.0;
+    for l in 0..n {
+        let mut sweeps = 0;
+        loop {
+            // the first negligible off-diagonal from l on splits the matrix
+            let mut m = l;
+            while m + 1 < n && e[m].abs() > f64::EPSILON * (d[m].abs() + d[m + 1].abs()) {
+                m += 1;
+            }
+            if m == l {
+                break;
+            }
+            sweeps += 1;
+            if sweeps > 40 {
+                return None;
+            }
+            let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+            let mut r = pythag(g, 1.0);
+            g = d[m] - d[l] + e[l] / (g + r.copysign(g));
+            let (mut s, mut c, mut p) = (1.0, 1.0, 0.0);
+            let mut deflated = false;
+            for i in (l..m).rev() {
+                let f = s * e[i];
+                let b = c * e[i];
+                r = pythag(f, g);
+                e[i + 1] = r;
+                if r == 0.0 {
+                    d[i + 1] -= p;
+                    e[m] = 0.0;
+                    deflated = true;
+                    break;
+                }
+                s = f / r;
+                c = g / r;
+                g = d[i + 1] - p;
+                r = (d[i] - g) * s + 2.0 * c * b;
+                p = s * r;
+                d[i + 1] = g + p;
+                g = c * r - b;
+            }
+            if !deflated {
+                d[l] -= p;
+                e[l] = g;
+                e[m] = 0.0;
+            }
+        }
+    }
+    d.iter().all(|x| x.is_finite()).then_some(())
+}
+
+/// Work space of the tridiagonal solves.
+struct Scratch {
+    d: Vec<c64>,
+    e: Vec<c64>,
+    f: Vec<c64>,
+    g: Vec<c64>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        let z = c64::new(0.0, 0.0);
+        Self { d: vec![z; n], e: vec![z; n], f: vec![z; n], g: vec![z; n] }
+    }
+}
+
+/// Solve T x = b in place for the symmetric complex tridiagonal T (diagonal `d`, overwritten;
+/// off-diagonal `e`; `du`, `du2` work space) by Gaussian elimination with partial pivoting
+/// (LAPACK's gtsv). An exactly zero pivot — T is singular at an eigenvalue found to the last bit
+/// — is replaced by ε × `scale` (the size of T's terms), as inverse iteration wants; `None` only
+/// for a result that is not finite.
+fn solve_tridiagonal(
+    d: &mut [c64],
+    e: &[c64],
+    du: &mut [c64],
+    du2: &mut [c64],
+    b: &mut [c64],
+    scale: f64,
+) -> Option<()> {
+    let n = d.len();
+    let zero = c64::new(0.0, 0.0);
+    let tiny = f64::EPSILON * scale;
+    // sub-diagonal dl = e (symmetric), super-diagonal du = e, second super-diagonal du2 (fill)
+    let mut dl: Vec<c64> = e[..n.saturating_sub(1)].to_vec();
+    du[..n.saturating_sub(1)].copy_from_slice(&e[..n.saturating_sub(1)]);
+    du2.iter_mut().for_each(|x| *x = zero);
+    for i in 0..n.saturating_sub(1) {
+        if d[i].norm_sqr() >= dl[i].norm_sqr() {
+            if d[i] == zero {
+                d[i] = c64::new(tiny, 0.0);
+            }
+            let fact = dl[i] / d[i];
+            d[i + 1] -= fact * du[i];
+            b[i + 1] -= fact * b[i];
+        } else {
+            // swap rows i and i + 1
+            let fact = d[i] / dl[i];
+            d[i] = dl[i];
+            let temp = d[i + 1];
+            d[i + 1] = du[i] - fact * temp;
+            if i + 2 < n {
+                du2[i] = du[i + 1];
+                du[i + 1] = -fact * du2[i];
+            }
+            du[i] = temp;
+            let tb = b[i];
+            b[i] = b[i + 1];
+            b[i + 1] = tb - fact * b[i + 1];
+        }
+        dl[i] = zero;
+    }
+    if n > 0 && d[n - 1] == zero {
+        d[n - 1] = c64::new(tiny, 0.0);
+    }
+    for i in (0..n).rev() {
+        let mut x = b[i];
+        if i + 1 < n {
+            x -= du[i] * b[i + 1];
+        }
+        if i + 2 < n {
+            x -= du2[i] * b[i + 2];
+        }
+        b[i] = x / d[i];
+    }
+    b.iter().all(|x| x.re.is_finite() && x.im.is_finite()).then_some(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A building's pattern: masses, storey springs, braces stuck where `kb > 0`, Rayleigh C.
+    struct Case {
+        mass: Vec<f64>,
+        c_diag: Vec<f64>,
+        c_off: Vec<f64>,
+        k_diag: Vec<f64>,
+        k_off: Vec<f64>,
+    }
+
+    fn chain(k: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let n = k.len();
+        let diag = (0..n).map(|i| k[i] + if i + 1 < n { k[i + 1] } else { 0.0 }).collect();
+        let off = (1..n).map(|i| -k[i]).collect();
+        (diag, off)
+    }
+
+    fn case(mass: &[f64], k: &[f64], kb: &[f64], a0: f64, a1: f64) -> Case {
+        let (kd, ko) = chain(k);
+        let ks: Vec<f64> = k.iter().zip(kb).map(|(a, b)| a + b).collect();
+        let (k_diag, k_off) = chain(&ks);
+        Case {
+            mass: mass.to_vec(),
+            c_diag: (0..mass.len()).map(|i| a0 * mass[i] + a1 * kd[i]).collect(),
+            c_off: ko.iter().map(|x| a1 * x).collect(),
+            k_diag,
+            k_off,
+        }
+    }
+
+    impl Case {
+        fn qep(&self) -> TridiagonalQep<'_> {
+            TridiagonalQep {
+                mass: &self.mass,
+                c_diag: &self.c_diag,
+                c_off: &self.c_off,
+                k_diag: &self.k_diag,
+                k_off: &self.k_off,
+            }
+        }
+
+        /// The first-order matrix A = [[0, I], [−M⁻¹K_S, −M⁻¹C]], dense.
+        fn state_matrix(&self) -> Mat<f64> {
+            let n = self.mass.len();
+            let tri = |d: &[f64], o: &[f64], i: usize, j: usize| {
+                if i == j {
+                    d[i]
+                } else if i == j + 1 {
+                    o[j]
+                } else if j == i + 1 {
+                    o[i]
+                } else {
+                    0.0
+                }
+            };
+            Mat::from_fn(2 * n, 2 * n, |i, j| {
+                if i < n {
+                    if j == i + n { 1.0 } else { 0.0 }
+                } else {
+                    let r = i - n;
+                    if j < n {
+                        -tri(&self.k_diag, &self.k_off, r, j) / self.mass[r]
+                    } else {
+                        -tri(&self.c_diag, &self.c_off, r, j - n) / self.mass[r]
+                    }
+                }
+            })
+        }
+    }
+
+    /// A small deterministic generator (no dependency for a handful of numbers).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn random_case(rng: &mut Lcg, n: usize) -> Case {
+        let mass: Vec<f64> = (0..n).map(|_| 1.0e4 * (0.5 + rng.next())).collect();
+        let k: Vec<f64> = (0..n).map(|_| 1.0e7 * (0.3 + rng.next())).collect();
+        let kb: Vec<f64> =
+            (0..n).map(|i| if rng.next() < 0.5 { k[i] * 3.0 * rng.next() } else { 0.0 }).collect();
+        // ξ ≈ 0.02–0.07 around the fundamental
+        let w1 = (k.iter().fold(f64::MAX, |a, &b| a.min(b)) / mass.iter().sum::<f64>()).sqrt();
+        let xi = 0.02 + 0.05 * rng.next();
+        case(&mass, &k, &kb, xi * w1, xi / (4.0 * w1))
+    }
+
+    /// faer's general eigenvalues of A, the reference.
+    fn general_eigenvalues(c: &Case) -> Vec<c64> {
+        c.state_matrix().eigenvalues().unwrap_or_else(|e| panic!("{e:?}"))
+    }
+
+    #[test]
+    fn eigenvalues_equal_the_general_solvers_to_round_off() {
+        let mut rng = Lcg(7);
+        for n in [1, 2, 3, 5, 10, 17, 30] {
+            for _ in 0..6 {
+                let c = random_case(&mut rng, n);
+                let modes = c.qep().state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
+                let reference = general_eigenvalues(&c);
+                let scale = reference.iter().fold(0.0f64, |a, z| a.max(z.norm()));
+                // every reference eigenvalue has a structured one within round-off (the first-order
+                // matrix's eigenvalues carry ε‖A‖ times their condition: at N = 30 up to 7e-13 of
+                // the largest), and the two sets have the same size
+                assert_eq!(modes.lam.len(), reference.len());
+                for r in &reference {
+                    let nearest = modes.lam.iter().map(|z| (z - r).norm()).fold(f64::MAX, f64::min);
+                    assert!(nearest < 1e-11 * scale, "N = {n}: {r} has no match ({nearest:e})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn state_modes_satisfy_a_v_equals_v_lambda_and_v_inverse_inverts() {
+        let mut rng = Lcg(11);
+        for n in [1, 4, 10, 30] {
+            let c = random_case(&mut rng, n);
+            let m2 = 2 * n;
+            let a = c.state_matrix();
+            let modes = c.qep().state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
+            let v = Mat::from_fn(m2, m2, |i, j| modes.v[i * m2 + j]);
+            let vinv = Mat::from_fn(m2, m2, |i, j| modes.vinv[i * m2 + j]);
+            let ac = Mat::from_fn(m2, m2, |i, j| c64::new(a[(i, j)], 0.0));
+            let av = &ac * &v;
+            let anorm = (0..m2).map(|i| (0..m2).map(|j| a[(i, j)].abs()).sum::<f64>()).fold(0.0, f64::max);
+            for k in 0..m2 {
+                for i in 0..m2 {
+                    let r = av[(i, k)] - v[(i, k)] * modes.lam[k];
+                    assert!(r.norm() < 1e-12 * anorm, "N = {n}: residual {r} at ({i}, {k})");
+                }
+            }
+            let prod = &vinv * &v;
+            for i in 0..m2 {
+                for j in 0..m2 {
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    let err = (prod[(i, j)] - want).norm();
+                    assert!(err < 1e-12, "N = {n}: (V⁻¹V)[{i},{j}] off by {err:e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_storey_is_the_sdof_roots() {
+        // m λ² + c λ + k = 0: λ = −ξω ± iω√(1 − ξ²)
+        let (m, k, xi): (f64, f64, f64) = (2.0e4, 3.0e6, 0.05);
+        let w = (k / m).sqrt();
+        let c = case(&[m], &[k], &[0.0], 2.0 * xi * w, 0.0);
+        let modes = c.qep().state_modes().unwrap_or_else(|| panic!("no structured modes"));
+        let want = c64::new(-xi * w, w * (1.0 - xi * xi).sqrt());
+        assert!((modes.lam[0] - want).norm() < 1e-14 * w, "{} vs {want}", modes.lam[0]);
+        assert_eq!(modes.lam[1], modes.lam[0].conj());
+    }
+
+    #[test]
+    fn overdamped_modes_are_left_to_the_general_solver() {
+        // ξ = 1.5 at the only mode: two real roots, which conjugate pairs cannot hold
+        let (m, k) = (1.0, 100.0);
+        let c = case(&[m], &[k], &[0.0], 2.0 * 1.5 * 10.0, 0.0);
+        assert!(c.qep().state_modes().is_none());
+        // a tall building whose stiffness-proportional damping overdamps its top modes
+        let n = 30;
+        let c = case(&vec![1.0; n], &vec![1.0e4; n], &vec![0.0; n], 0.1, 0.05);
+        assert!(c.qep().state_modes().is_none());
+    }
+
+    #[test]
+    fn the_pivoted_tridiagonal_solve_inverts() {
+        // T x = b for a T whose diagonal needs row swaps (small diagonal, large off-diagonal)
+        let n = 6;
+        let mut rng = Lcg(3);
+        let d0: Vec<c64> = (0..n).map(|_| c64::new(1e-3 * rng.next(), rng.next())).collect();
+        let e0: Vec<c64> = (0..n - 1).map(|_| c64::new(1.0 + rng.next(), -rng.next())).collect();
+        let x0: Vec<c64> = (0..n).map(|i| c64::new(i as f64 - 2.0, 0.5)).collect();
+        let mut b: Vec<c64> = (0..n)
+            .map(|i| {
+                let mut y = d0[i] * x0[i];
+                if i > 0 {
+                    y += e0[i - 1] * x0[i - 1];
+                }
+                if i + 1 < n {
+                    y += e0[i] * x0[i + 1];
+                }
+                y
+            })
+            .collect();
+        let mut d = d0.clone();
+        let (mut f, mut g) = (vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n]);
+        solve_tridiagonal(&mut d, &e0, &mut f, &mut g, &mut b, 1.0).unwrap_or_else(|| panic!("not finite"));
+        for i in 0..n {
+            assert!((b[i] - x0[i]).norm() < 1e-12, "x[{i}] = {} vs {}", b[i], x0[i]);
+        }
+    }
+}
