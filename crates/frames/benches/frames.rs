@@ -41,9 +41,15 @@ fn main() {
     let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
     for n in [1, 3, 10, 30] {
         let (b, d) = building(n);
-        match exact::run(&b, &d, &load, 41.71, &ExactOptions::default(), &mut NullFrameSink) {
-            Ok(r) => eprintln!("N = {n}: exact {:?}", r.work),
-            Err(e) => eprintln!("N = {n}: exact failed: {e}"),
+        for (name, eigensolver) in [
+            ("structured", exact::PatternEigensolver::Structured),
+            ("general", exact::PatternEigensolver::General),
+        ] {
+            let opts = ExactOptions { eigensolver, ..ExactOptions::default() };
+            match exact::run(&b, &d, &load, 41.71, &opts, &mut NullFrameSink) {
+                Ok(r) => eprintln!("N = {n}: exact ({name} eigensolver) {:?}", r.work),
+                Err(e) => eprintln!("N = {n}: exact ({name} eigensolver) failed: {e}"),
+            }
         }
     }
     divan::main();

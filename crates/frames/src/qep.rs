@@ -39,8 +39,9 @@ pub(crate) struct StateModes {
 
 /// Aberth passes before giving up (from the undamped start 4–8 settle every root).
 const MAX_PASSES: usize = 60;
-/// A root has settled when its last correction is below this, relative to the root.
-const SETTLED: f64 = 1e-13;
+/// A root has settled when its last correction is below this, relative to the root (the
+/// eigenpair's refinement takes it to round-off).
+const SETTLED: f64 = 1e-11;
 /// The smallest |Im λ| / |λ| taken for an underdamped mode; nearer the real axis a root may be
 /// one of a real pair, which the conjugate-pair iteration cannot represent.
 const MIN_OSCILLATION: f64 = 1e-6;
@@ -118,7 +119,7 @@ impl TridiagonalQep<'_> {
                 c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
             })
             .collect();
-        let mut settled_passes = 0;
+        let mut settled = false;
         for _ in 0..MAX_PASSES {
             let mut worst = 0.0f64;
             for k in 0..n {
@@ -138,15 +139,18 @@ impl TridiagonalQep<'_> {
                 z[k] = zk - w;
                 worst = worst.max(w.norm_sqr() / z[k].norm_sqr());
             }
-            // one more pass after all have settled brings the last bits in
             if worst < SETTLED * SETTLED {
-                settled_passes += 1;
-                if settled_passes == 2 {
-                    break;
-                }
+                settled = true;
+                break;
             }
         }
-        if settled_passes < 2 || z.iter().any(|zk| !(zk.re < 0.0) || !(zk.im > MIN_OSCILLATION * zk.norm())) {
+        // a root may settle on the conjugate of the one it started near: the same pair
+        for zk in &mut z {
+            if zk.im < 0.0 {
+                *zk = zk.conj();
+            }
+        }
+        if !settled || z.iter().any(|zk| !(zk.re < 0.0) || !(zk.im > MIN_OSCILLATION * zk.norm())) {
             return None;
         }
         // distinct roots: a pair closer than this has no well-conditioned eigenvectors
@@ -160,9 +164,10 @@ impl TridiagonalQep<'_> {
         Some(z)
     }
 
-    /// The eigenvector of the eigenvalue `z`: inverse iteration from a vector no mode singles
-    /// out, until the residual is round-off (`None` if two steps do not get there).
-    fn eigenvector(&self, z: c64, scratch: &mut Scratch) -> Option<Vec<c64>> {
+    /// The eigenpair near the root `z`: inverse iteration from a vector no mode singles out (two
+    /// solves), then the eigenvalue refined by the Rayleigh functional and one more solve there;
+    /// `None` if the residual is not round-off.
+    fn eigenpair(&self, z: c64, scratch: &mut Scratch) -> Option<(c64, Vec<c64>)> {
         let n = self.n();
         // the size of Q(λ)'s terms (its entries cancel to nothing at a root)
         let zn = z.norm_sqr().sqrt();
@@ -177,10 +182,15 @@ impl TridiagonalQep<'_> {
             })
             .fold(0.0f64, f64::max);
         let mut x: Vec<c64> = (0..n).map(|i| c64::new(1.0 + 0.31 * i as f64, 0.0)).collect();
-        // one solve at an eigenvalue found to round-off already has a residual of round-off, but
-        // V⁻¹ from the pencil's orthogonality is only as good as the vectors: the second solve
-        // takes |V V⁻¹ r − r| from ~1e-11 to ~1e-14
-        for _ in 0..2 {
+        let mut z = z;
+        // the root from the continuant carries its recurrence's rounding (~1e-13 at N = 30); the
+        // Rayleigh functional of a good vector, φᵀQ(λ)φ / φᵀQ'(λ)φ (Q complex symmetric: φ is
+        // its own left vector), is a Newton step on the matrix itself, and V⁻¹ from the pencil's
+        // orthogonality is only as good as the pairs
+        for step in 0..3 {
+            if step == 2 {
+                z -= self.rayleigh_step(z, &x, scratch);
+            }
             self.q_at(z, &mut scratch.d, &mut scratch.e);
             solve_tridiagonal(&mut scratch.d, &scratch.e, &mut scratch.f, &mut scratch.g, &mut x, scale)?;
             let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
@@ -189,7 +199,29 @@ impl TridiagonalQep<'_> {
             }
             x.iter_mut().for_each(|v| *v /= norm);
         }
-        (self.residual(z, &x, scratch) <= 1e-12 * scale).then_some(x)
+        (self.residual(z, &x, scratch) <= 1e-13 * scale).then_some((z, x))
+    }
+
+    /// φᵀQ(λ)φ / φᵀ(2λM + C)φ: the Newton correction of λ for the vector φ.
+    fn rayleigh_step(&self, z: c64, x: &[c64], scratch: &mut Scratch) -> c64 {
+        let n = self.n();
+        self.q_at(z, &mut scratch.d, &mut scratch.e);
+        let (mut num, mut den) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
+        for i in 0..n {
+            let mut qx = scratch.d[i] * x[i];
+            let mut dx = x[i] * (z * (2.0 * self.mass[i]) + self.c_diag[i]);
+            if i > 0 {
+                qx += scratch.e[i - 1] * x[i - 1];
+                dx += x[i - 1] * self.c_off[i - 1];
+            }
+            if i + 1 < n {
+                qx += scratch.e[i] * x[i + 1];
+                dx += x[i + 1] * self.c_off[i];
+            }
+            num += x[i] * qx;
+            den += x[i] * dx;
+        }
+        if den.norm_sqr() > 0.0 { num / den } else { c64::new(0.0, 0.0) }
     }
 
     /// |Q(λ) x| (largest component) for the eigenvalue `z`.
@@ -219,8 +251,8 @@ impl TridiagonalQep<'_> {
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
         let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];
-        for (j, &z) in upper.iter().enumerate() {
-            let mut phi = self.eigenvector(z, &mut scratch)?;
+        for (j, &root) in upper.iter().enumerate() {
+            let (z, mut phi) = self.eigenpair(root, &mut scratch)?;
             // a unit state vector (φ, λφ), as a general solver returns it
             let s = 1.0 / (1.0 + z.norm_sqr()).sqrt();
             phi.iter_mut().for_each(|x| *x *= s);
@@ -507,20 +539,23 @@ mod tests {
     fn eigenvalues_equal_the_general_solvers_to_round_off() {
         let mut rng = Lcg(7);
         for n in [1, 2, 3, 5, 10, 17, 30] {
+            let mut worst_seen = 0.0f64;
             for _ in 0..6 {
                 let c = random_case(&mut rng, n);
                 let modes = c.qep().state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
                 let reference = general_eigenvalues(&c);
                 let scale = reference.iter().fold(0.0f64, |a, z| a.max(z.norm()));
                 // every reference eigenvalue has a structured one within round-off (the first-order
-                // matrix's eigenvalues carry ε‖A‖ times their condition: at N = 30 up to 7e-13 of
+                // matrix's eigenvalues carry ε‖A‖ times their condition: at N = 30 up to 1.3e-12 of
                 // the largest), and the two sets have the same size
                 assert_eq!(modes.lam.len(), reference.len());
                 for r in &reference {
                     let nearest = modes.lam.iter().map(|z| (z - r).norm()).fold(f64::MAX, f64::min);
                     assert!(nearest < 1e-11 * scale, "N = {n}: {r} has no match ({nearest:e})");
+                    worst_seen = worst_seen.max(nearest / scale);
                 }
             }
+            eprintln!("N = {n}: eigenvalues within {worst_seen:.1e} of the largest");
         }
     }
 
@@ -551,6 +586,38 @@ mod tests {
                     assert!(err < 1e-12, "N = {n}: (V⁻¹V)[{i},{j}] off by {err:e}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn structured_eigenvalues_have_the_smaller_backward_error() {
+        // min |Q(λ)x| / |x| (by the same inverse iteration) at each structured eigenvalue and at
+        // the general solver's, against |λ|² max m: ours are round-off of the quadratic problem;
+        // the first-order matrix's carry its scaling (seen: 1.6e-15 against 9.9e-13 at N = 2,
+        // 1.0e-13 against 5.3e-13 at N = 30)
+        let mut rng = Lcg(7);
+        for n in [2, 10, 30] {
+            let (mut ours, mut general) = (0.0f64, 0.0f64);
+            for _ in 0..6 {
+                let c = random_case(&mut rng, n);
+                let q = c.qep();
+                let modes = q.state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
+                let mut s = Scratch::new(n);
+                let mut backward = |z: c64| {
+                    let (_, x) =
+                        q.eigenpair(z, &mut s).unwrap_or_else(|| panic!("N = {n}: no vector at {z}"));
+                    q.residual(z, &x, &mut s) / (z.norm_sqr() * c.mass.iter().fold(0.0f64, |a, &b| a.max(b)))
+                };
+                for r in general_eigenvalues(&c).iter().filter(|r| r.im > 0.0) {
+                    let near = |z: &&c64| (*z - r).norm();
+                    let mine = modes.lam.iter().min_by(|a, b| near(a).total_cmp(&near(b))).copied();
+                    let mine = mine.unwrap_or_else(|| panic!("no eigenvalues"));
+                    ours = ours.max(backward(mine));
+                    general = general.max(backward(*r));
+                }
+            }
+            eprintln!("N = {n}: backward error {ours:.1e} (structured), {general:.1e} (general)");
+            assert!(ours < 2e-13 && ours <= general, "N = {n}: {ours:e} against {general:e}");
         }
     }
 
