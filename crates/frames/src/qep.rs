@@ -41,7 +41,7 @@ pub(crate) struct StateModes {
 const MAX_PASSES: usize = 60;
 /// A root has settled when its last correction is below this, relative to the root (the
 /// eigenpair's refinement takes it to round-off).
-const SETTLED: f64 = 1e-11;
+const SETTLED: f64 = 1e-8;
 /// The smallest |Im λ| / |λ| taken for an underdamped mode; nearer the real axis a root may be
 /// one of a real pair, which the conjugate-pair iteration cannot represent.
 const MIN_OSCILLATION: f64 = 1e-6;
@@ -164,9 +164,9 @@ impl TridiagonalQep<'_> {
         Some(z)
     }
 
-    /// The eigenpair near the root `z`: inverse iteration from a vector no mode singles out (two
-    /// solves), then the eigenvalue refined by the Rayleigh functional and one more solve there;
-    /// `None` if the residual is not round-off.
+    /// The eigenpair near the root `z`: one solve of inverse iteration from a vector no mode
+    /// singles out, the eigenvalue refined by the Rayleigh functional of that vector, and one
+    /// more solve there; `None` if the residual is not round-off.
     fn eigenpair(&self, z: c64, scratch: &mut Scratch) -> Option<(c64, Vec<c64>)> {
         let n = self.n();
         // the size of Q(λ)'s terms (its entries cancel to nothing at a root)
@@ -187,8 +187,8 @@ impl TridiagonalQep<'_> {
         // Rayleigh functional of a good vector, φᵀQ(λ)φ / φᵀQ'(λ)φ (Q complex symmetric: φ is
         // its own left vector), is a Newton step on the matrix itself, and V⁻¹ from the pencil's
         // orthogonality is only as good as the pairs
-        for step in 0..3 {
-            if step == 2 {
+        for step in 0..2 {
+            if step == 1 {
                 z -= self.rayleigh_step(z, &x, scratch);
             }
             self.q_at(z, &mut scratch.d, &mut scratch.e);
@@ -593,8 +593,8 @@ mod tests {
     fn structured_eigenvalues_have_the_smaller_backward_error() {
         // min |Q(λ)x| / |x| (by the same inverse iteration) at each structured eigenvalue and at
         // the general solver's, against |λ|² max m: ours are round-off of the quadratic problem;
-        // the first-order matrix's carry its scaling (seen: 1.6e-15 against 9.9e-13 at N = 2,
-        // 1.0e-13 against 5.3e-13 at N = 30)
+        // the first-order matrix's carry its scaling (seen: 2.5e-15 against 9.9e-13 at N = 2,
+        // 1.3e-13 against 5.3e-13 at N = 30)
         let mut rng = Lcg(7);
         for n in [2, 10, 30] {
             let (mut ours, mut general) = (0.0f64, 0.0f64);
