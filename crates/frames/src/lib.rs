@@ -31,6 +31,7 @@ mod result;
 pub mod rosenbrock;
 mod search;
 mod sink;
+mod tridiagonal;
 
 pub use building::Building;
 pub use dampers::{SlipDistribution, StoreyDampers};

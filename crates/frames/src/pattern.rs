@@ -8,9 +8,8 @@
 //! apply. Everything here is computed once per pattern and kept in the run's cache.
 
 use crate::error::FrameError;
-use crate::exact::PatternEigensolver;
-use crate::qep::{StateModes, TridiagonalQep};
-use faer::linalg::solvers::{DenseSolveCore, PartialPivLu, Solve};
+use crate::qep::{self, PatternEigensolver, StateModes};
+use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
 
 /// The sine parts of a pattern for a harmonic load of frequency λ: U_g solves
@@ -92,7 +91,7 @@ pub(crate) struct Pattern {
     /// eigenvalues λ_k of A (2N)
     pub lam: Vec<c64>,
     /// whether faer's general eigensolver gave the modes (asked for, or the structured one did
-    /// not apply: overdamped modes)
+    /// not apply or failed its checks: overdamped modes, chiefly)
     pub general: bool,
     /// whether the modes come in exact conjugate pairs (2j, 2j + 1), λ and V's columns both (as
     /// faer returns an underdamped building's): e^{λ̄τ} is then conj(e^{λτ}) bit for bit, and
@@ -167,65 +166,6 @@ fn la_err(what: &str) -> FrameError {
     FrameError::LinearAlgebra { what: what.to_string() }
 }
 
-/// The largest |V V⁻¹ r − r| / |r| over two vectors no pattern singles out: a defective or
-/// nearly defective A (a critically damped mode) has no usable V⁻¹, and V (V⁻¹ r) then misses
-/// r by about ε cond(V) (the whole product V V⁻¹ would cost as much as the inverse).
-fn inverse_error(v: &[c64], vinv: &[c64]) -> f64 {
-    let m2 = (v.len() as f64).sqrt().round() as usize;
-    let mut worst = 0.0f64;
-    let mut y = vec![c64::new(0.0, 0.0); m2];
-    for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j.is_multiple_of(2) { 1.0 } else { -0.61 }] {
-        for (k, yk) in y.iter_mut().enumerate() {
-            *yk = vinv[k * m2..(k + 1) * m2].iter().enumerate().map(|(j, v)| v * r(j)).sum();
-        }
-        let scale = (0..m2).map(r).fold(0.0f64, |a, b| a.max(b.abs()));
-        for i in 0..m2 {
-            let back: c64 = v[i * m2..(i + 1) * m2].iter().zip(&y).map(|(v, yk)| v * yk).sum();
-            worst = worst.max((back - r(i)).norm() / scale);
-        }
-    }
-    worst
-}
-
-/// The structured modes are taken only if V⁻¹ inverts V to round-off (faer's are then used).
-const STRUCTURED_INVERSE_ERROR: f64 = 1e-12;
-
-/// The modes of A = [[0, I], [−M⁻¹K_S, −M⁻¹C]] by faer's general real eigensolver, with V⁻¹ by
-/// its LU.
-fn general_modes(mass: &[f64], ks: &Mat<f64>, c: &Mat<f64>) -> Result<StateModes, FrameError> {
-    let n = mass.len();
-    let m2 = 2 * n;
-    let a = Mat::from_fn(m2, m2, |i, j| {
-        if i < n {
-            if j == i + n { 1.0 } else { 0.0 }
-        } else {
-            let r = i - n;
-            let minv = 1.0 / mass[r];
-            if j < n { -minv * ks[(r, j)] } else { -minv * c[(r, j - n)] }
-        }
-    });
-    let evd = faer::linalg::solvers::Eigen::new_from_real(a.as_ref())
-        .map_err(|e| FrameError::LinearAlgebra { what: format!("pattern eigenproblem: {e:?}") })?;
-    let (u, s) = (evd.U(), evd.S().column_vector());
-    let lam: Vec<c64> = (0..m2).map(|k| s[k]).collect();
-    if lam.iter().any(|l| !(l.re < 0.0) || !l.im.is_finite()) {
-        return Err(la_err("a pattern has an eigenvalue with Re λ >= 0 (no damping?)"));
-    }
-    let vmat = Mat::from_fn(m2, m2, |i, j| u[(i, j)]);
-    let vinv_m = vmat.partial_piv_lu().inverse();
-    let vrows: Vec<c64> = (0..m2 * m2).map(|x| vmat[(x / m2, x % m2)]).collect();
-    let vinv: Vec<c64> = (0..m2 * m2).map(|x| vinv_m[(x / m2, x % m2)]).collect();
-    let worst = inverse_error(&vrows, &vinv);
-    if !(worst < 1e-8) {
-        return Err(FrameError::LinearAlgebra {
-            what: format!(
-                "a pattern's eigenvectors are nearly dependent (|V V⁻¹ r − r| = {worst:e} |r|): a mode is critically damped"
-            ),
-        });
-    }
-    Ok(StateModes { lam, v: vrows, vinv })
-}
-
 impl Pattern {
     /// The pattern of `mass`, bare-frame `k_frame` and `c` with the braces `kb_stuck` (k_b,i for
     /// stuck storeys, 0 for slipping ones or none), for a harmonic of frequency `lambda` if given,
@@ -256,21 +196,7 @@ impl Pattern {
         });
         let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
         let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
-        let c_diag: Vec<f64> = (0..n).map(|i| c[(i, i)]).collect();
-        let c_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| c[(i, i + 1)]).collect();
-        let structured = match eigensolver {
-            PatternEigensolver::Structured => {
-                TridiagonalQep { mass, c_diag: &c_diag, c_off: &c_off, k_diag: &ks_diag, k_off: &ks_off }
-                    .state_modes()
-                    .filter(|m| inverse_error(&m.v, &m.vinv) < STRUCTURED_INVERSE_ERROR)
-            }
-            PatternEigensolver::General => None,
-        };
-        let general = structured.is_none();
-        let StateModes { lam, v: vrows, vinv } = match structured {
-            Some(m) => m,
-            None => general_modes(mass, &ks, c)?,
-        };
+        let (StateModes { lam, v: vrows, vinv }, general) = qep::pattern_modes(mass, &ks, c, eigensolver)?;
         let conj_pairs = (0..n).all(|j| {
             let (a, b) = (2 * j, 2 * j + 1);
             lam[b] == lam[a].conj()

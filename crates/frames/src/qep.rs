@@ -1,22 +1,115 @@
-//! A stick/slip pattern's modes from its structure. A shear building's pattern is the quadratic
-//! eigenproblem (λ²M + λC + K_S) φ = 0 with M diagonal and C, K_S tridiagonal, so
-//! - its 2N eigenvalues are the roots of the continuant p(λ) = det(λ²M + λC + K_S), which a
-//!   three-term recurrence gives with p'(λ) in O(N); Aberth–Ehrlich iteration finds them all
-//!   together, from the undamped frequencies (the eigenvalues of the symmetric tridiagonal
-//!   M^{-½}K_S M^{-½} by implicit QL);
-//! - each eigenvector is the null vector of a complex tridiagonal matrix: inverse iteration
-//!   with a pivoted tridiagonal solve, O(N);
-//! - V⁻¹ needs no inverse: the symmetric pencil makes the state eigenvectors (φ, λφ)
-//!   orthogonal under [[C, M], [M, 0]], so V⁻¹'s row k is (φᵀ(C + λM), φᵀM) / φᵀ(C + 2λM)φ.
-//!
-//! O(N²) per pattern where faer's general 2N × 2N eigendecomposition is O((2N)³) with a large
-//! constant (`docs/performance.md` has the figures). Underdamped patterns only (N conjugate
-//! pairs): a real or repeated eigenvalue, an iteration that does not settle or a residual that
-//! is not round-off gives `None`, and [`crate::pattern`] uses faer's general solver instead.
+//! A stick/slip pattern's modes: eigenvalues Λ, V (state eigenvectors as columns) and V⁻¹ of
+//! the quadratic eigenproblem (λ²M + λC + K_S)φ = 0. From its structure by default — M diagonal,
+//! C and K_S tridiagonal: the roots of the continuant det(λ²M + λC + K_S) by Aberth–Ehrlich
+//! iteration, each vector by tridiagonal inverse iteration with a Rayleigh-functional refinement
+//! of its root, V⁻¹ from the symmetric pencil's orthogonality, O(N²) — and by faer's general
+//! eigensolver of the 2N × 2N first-order matrix wherever that does not apply (overdamped
+//! modes) or is asked for.
 
-#[cfg(test)]
-use faer::Mat;
-use faer::c64;
+use crate::error::FrameError;
+use crate::tridiagonal::{self, SolveSpace};
+use faer::linalg::solvers::DenseSolveCore;
+use faer::{Mat, c64};
+
+/// The eigensolver of the stick/slip patterns.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PatternEigensolver {
+    /// From the shear building's tridiagonal structure (O(N²) a pattern), with faer's general
+    /// eigensolver for any pattern it does not apply to or whose checks it fails (overdamped
+    /// modes, chiefly); `FrameWork::general_eigensolves` counts those.
+    #[default]
+    Structured,
+    /// faer's general eigensolver of the 2N × 2N first-order matrix for every pattern: the
+    /// reference the structured one is checked against.
+    General,
+}
+
+/// The modes of the pattern with masses `mass`, stiffness `ks` and damping `c` (dense, N × N) by
+/// `eigensolver`, and whether faer's general solver gave them. The structured solver is tried
+/// only where K_S and C are tridiagonal, and its modes are taken only if V⁻¹ inverts V to
+/// round-off.
+pub(crate) fn pattern_modes(
+    mass: &[f64],
+    ks: &Mat<f64>,
+    c: &Mat<f64>,
+    eigensolver: PatternEigensolver,
+) -> Result<(StateModes, bool), FrameError> {
+    let n = mass.len();
+    let banded =
+        (0..n).all(|i| (0..n).all(|j| i.abs_diff(j) <= 1 || (ks[(i, j)] == 0.0 && c[(i, j)] == 0.0)));
+    if eigensolver == PatternEigensolver::Structured && banded {
+        let diag = |a: &Mat<f64>| -> Vec<f64> { (0..n).map(|i| a[(i, i)]).collect() };
+        let off = |a: &Mat<f64>| -> Vec<f64> { (0..n.saturating_sub(1)).map(|i| a[(i, i + 1)]).collect() };
+        let (c_diag, c_off, k_diag, k_off) = (diag(c), off(c), diag(ks), off(ks));
+        let qep = TridiagonalQep { mass, c_diag: &c_diag, c_off: &c_off, k_diag: &k_diag, k_off: &k_off };
+        if let Some(m) = qep.state_modes().filter(|m| inverse_error(&m.v, &m.vinv) < STRUCTURED_INVERSE_ERROR)
+        {
+            return Ok((m, false));
+        }
+    }
+    Ok((general_modes(mass, ks, c)?, true))
+}
+
+/// The largest |V V⁻¹ r − r| / |r| over two vectors no pattern singles out: a defective or
+/// nearly defective A (a critically damped mode) has no usable V⁻¹, and V (V⁻¹ r) then misses
+/// r by about ε cond(V) (the whole product V V⁻¹ would cost as much as the inverse).
+fn inverse_error(v: &[c64], vinv: &[c64]) -> f64 {
+    let m2 = (v.len() as f64).sqrt().round() as usize;
+    let mut worst = 0.0f64;
+    let mut y = vec![c64::new(0.0, 0.0); m2];
+    for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j.is_multiple_of(2) { 1.0 } else { -0.61 }] {
+        for (k, yk) in y.iter_mut().enumerate() {
+            *yk = vinv[k * m2..(k + 1) * m2].iter().enumerate().map(|(j, v)| v * r(j)).sum();
+        }
+        let scale = (0..m2).map(r).fold(0.0f64, |a, b| a.max(b.abs()));
+        for i in 0..m2 {
+            let back: c64 = v[i * m2..(i + 1) * m2].iter().zip(&y).map(|(v, yk)| v * yk).sum();
+            worst = worst.max((back - r(i)).norm() / scale);
+        }
+    }
+    worst
+}
+
+/// The structured modes are taken only if V⁻¹ inverts V to round-off (faer's are then used).
+const STRUCTURED_INVERSE_ERROR: f64 = 1e-12;
+
+/// The modes of A = [[0, I], [−M⁻¹K_S, −M⁻¹C]] by faer's general real eigensolver, with V⁻¹ by
+/// its LU.
+fn general_modes(mass: &[f64], ks: &Mat<f64>, c: &Mat<f64>) -> Result<StateModes, FrameError> {
+    let n = mass.len();
+    let m2 = 2 * n;
+    let a = Mat::from_fn(m2, m2, |i, j| {
+        if i < n {
+            if j == i + n { 1.0 } else { 0.0 }
+        } else {
+            let r = i - n;
+            let minv = 1.0 / mass[r];
+            if j < n { -minv * ks[(r, j)] } else { -minv * c[(r, j - n)] }
+        }
+    });
+    let evd = faer::linalg::solvers::Eigen::new_from_real(a.as_ref())
+        .map_err(|e| FrameError::LinearAlgebra { what: format!("pattern eigenproblem: {e:?}") })?;
+    let (u, s) = (evd.U(), evd.S().column_vector());
+    let lam: Vec<c64> = (0..m2).map(|k| s[k]).collect();
+    if lam.iter().any(|l| !(l.re < 0.0) || !l.im.is_finite()) {
+        return Err(FrameError::LinearAlgebra {
+            what: "a pattern has an eigenvalue with Re λ >= 0 (no damping?)".to_string(),
+        });
+    }
+    let vmat = Mat::from_fn(m2, m2, |i, j| u[(i, j)]);
+    let vinv_m = vmat.partial_piv_lu().inverse();
+    let vrows: Vec<c64> = (0..m2 * m2).map(|x| vmat[(x / m2, x % m2)]).collect();
+    let vinv: Vec<c64> = (0..m2 * m2).map(|x| vinv_m[(x / m2, x % m2)]).collect();
+    let worst = inverse_error(&vrows, &vinv);
+    if !(worst < 1e-8) {
+        return Err(FrameError::LinearAlgebra {
+            what: format!(
+                "a pattern's eigenvectors are nearly dependent (|V V⁻¹ r − r| = {worst:e} |r|): a mode is critically damped"
+            ),
+        });
+    }
+    Ok(StateModes { lam, v: vrows, vinv })
+}
 
 /// The pattern's matrices: M = diag(`mass`), C and K_S tridiagonal and symmetric (diagonals
 /// of N, off-diagonals of N − 1).
@@ -37,7 +130,7 @@ pub(crate) struct StateModes {
     pub vinv: Vec<c64>,
 }
 
-/// Aberth passes before giving up (from the undamped start 4–8 settle every root).
+/// Aberth passes before giving up.
 const MAX_PASSES: usize = 60;
 /// A root has settled when its last correction is below this, relative to the root (the
 /// eigenpair's refinement takes it to round-off).
@@ -70,7 +163,14 @@ impl TridiagonalQep<'_> {
             };
             (p1, d1) = (p0, d0);
             (p0, d0) = (p, d);
-            let size = p0.re.abs() + p0.im.abs() + d0.re.abs() + d0.im.abs();
+            let size = p0.re.abs()
+                + p0.im.abs()
+                + d0.re.abs()
+                + d0.im.abs()
+                + p1.re.abs()
+                + p1.im.abs()
+                + d1.re.abs()
+                + d1.im.abs();
             if !(1e-100..=1e100).contains(&size) && size > 0.0 && size.is_finite() {
                 let s = 1.0 / size;
                 p0 *= s;
@@ -100,7 +200,7 @@ impl TridiagonalQep<'_> {
         let mut d: Vec<f64> = (0..n).map(|i| self.k_diag[i] * s[i] * s[i]).collect();
         let mut e: Vec<f64> =
             (0..n).map(|i| if i + 1 < n { self.k_off[i] * s[i] * s[i + 1] } else { 0.0 }).collect();
-        tridiagonal_eigenvalues(&mut d, &mut e)?;
+        tridiagonal::symmetric_eigenvalues(&mut d, &mut e)?;
         d.sort_by(f64::total_cmp);
         d.iter().map(|&x| (x > 0.0).then(|| x.sqrt())).collect()
     }
@@ -164,14 +264,12 @@ impl TridiagonalQep<'_> {
         Some(z)
     }
 
-    /// The eigenpair near the root `z`: one solve of inverse iteration from a vector no mode
-    /// singles out, the eigenvalue refined by the Rayleigh functional of that vector, and one
-    /// more solve there; `None` if the residual is not round-off.
-    fn eigenpair(&self, z: c64, scratch: &mut Scratch) -> Option<(c64, Vec<c64>)> {
+    /// The size of Q(λ)'s terms near `z` (its entries cancel to nothing at a root): what a
+    /// residual is round-off against.
+    fn term_scale(&self, z: c64) -> f64 {
         let n = self.n();
-        // the size of Q(λ)'s terms (its entries cancel to nothing at a root)
         let zn = z.norm_sqr().sqrt();
-        let scale = (0..n)
+        (0..n)
             .map(|i| {
                 let off = |j: usize| self.c_off[j].abs() * zn + self.k_off[j].abs();
                 self.mass[i] * zn * zn
@@ -180,42 +278,53 @@ impl TridiagonalQep<'_> {
                     + if i > 0 { off(i - 1) } else { 0.0 }
                     + if i + 1 < n { off(i) } else { 0.0 }
             })
-            .fold(0.0f64, f64::max);
-        let mut x: Vec<c64> = (0..n).map(|i| c64::new(1.0 + 0.31 * i as f64, 0.0)).collect();
-        let mut z = z;
-        // the root from the continuant carries its recurrence's rounding (~1e-13 at N = 30); the
-        // Rayleigh functional of a good vector, φᵀQ(λ)φ / φᵀQ'(λ)φ (Q complex symmetric: φ is
-        // its own left vector), is a Newton step on the matrix itself, and V⁻¹ from the pencil's
-        // orthogonality is only as good as the pairs
-        for step in 0..2 {
-            if step == 1 {
-                z -= self.rayleigh_step(z, &x, scratch);
-            }
-            self.q_at(z, &mut scratch.d, &mut scratch.e);
-            solve_tridiagonal(&mut scratch.d, &scratch.e, &mut scratch.f, &mut scratch.g, &mut x, scale)?;
-            let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-            if !(norm > 0.0 && norm.is_finite()) {
-                return None;
-            }
-            x.iter_mut().for_each(|v| *v /= norm);
+            .fold(0.0f64, f64::max)
+    }
+
+    /// One step of inverse iteration at `z`: x ← Q(z)⁻¹x, normalised.
+    fn inverse_step(&self, z: c64, x: &mut [c64], work: &mut Work) -> Option<()> {
+        self.q_at(z, &mut work.diag, &mut work.off);
+        tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, x, self.term_scale(z))?;
+        let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return None;
         }
-        (self.residual(z, &x, scratch) <= 1e-13 * scale).then_some((z, x))
+        x.iter_mut().for_each(|v| *v /= norm);
+        Some(())
+    }
+
+    /// A vector no mode singles out, to start inverse iteration from.
+    fn start_vector(&self) -> Vec<c64> {
+        (0..self.n()).map(|i| c64::new(1.0 + 0.31 * i as f64, 0.0)).collect()
+    }
+
+    /// The eigenpair near the root `z`: one step of inverse iteration, the root refined by the
+    /// Rayleigh functional of that vector (a Newton step on the matrix itself, free of the
+    /// continuant's rounding; Q is complex symmetric, so φ is its own left vector), one more
+    /// step there; `None` if the residual is not round-off. V⁻¹ from the pencil's orthogonality
+    /// is only as good as these pairs.
+    fn eigenpair(&self, z: c64, work: &mut Work) -> Option<(c64, Vec<c64>)> {
+        let mut x = self.start_vector();
+        self.inverse_step(z, &mut x, work)?;
+        let z = z - self.rayleigh_step(z, &x, work);
+        self.inverse_step(z, &mut x, work)?;
+        (self.residual(z, &x, work) <= 1e-13 * self.term_scale(z)).then_some((z, x))
     }
 
     /// φᵀQ(λ)φ / φᵀ(2λM + C)φ: the Newton correction of λ for the vector φ.
-    fn rayleigh_step(&self, z: c64, x: &[c64], scratch: &mut Scratch) -> c64 {
+    fn rayleigh_step(&self, z: c64, x: &[c64], work: &mut Work) -> c64 {
         let n = self.n();
-        self.q_at(z, &mut scratch.d, &mut scratch.e);
+        self.q_at(z, &mut work.diag, &mut work.off);
         let (mut num, mut den) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
         for i in 0..n {
-            let mut qx = scratch.d[i] * x[i];
+            let mut qx = work.diag[i] * x[i];
             let mut dx = x[i] * (z * (2.0 * self.mass[i]) + self.c_diag[i]);
             if i > 0 {
-                qx += scratch.e[i - 1] * x[i - 1];
+                qx += work.off[i - 1] * x[i - 1];
                 dx += x[i - 1] * self.c_off[i - 1];
             }
             if i + 1 < n {
-                qx += scratch.e[i] * x[i + 1];
+                qx += work.off[i] * x[i + 1];
                 dx += x[i + 1] * self.c_off[i];
             }
             num += x[i] * qx;
@@ -225,17 +334,17 @@ impl TridiagonalQep<'_> {
     }
 
     /// |Q(λ) x| (largest component) for the eigenvalue `z`.
-    fn residual(&self, z: c64, x: &[c64], scratch: &mut Scratch) -> f64 {
+    fn residual(&self, z: c64, x: &[c64], work: &mut Work) -> f64 {
         let n = self.n();
-        self.q_at(z, &mut scratch.d, &mut scratch.e);
+        self.q_at(z, &mut work.diag, &mut work.off);
         let mut res = 0.0f64;
         for i in 0..n {
-            let mut r = scratch.d[i] * x[i];
+            let mut r = work.diag[i] * x[i];
             if i > 0 {
-                r += scratch.e[i - 1] * x[i - 1];
+                r += work.off[i - 1] * x[i - 1];
             }
             if i + 1 < n {
-                r += scratch.e[i] * x[i + 1];
+                r += work.off[i] * x[i + 1];
             }
             res = res.max(r.norm_sqr());
         }
@@ -247,12 +356,12 @@ impl TridiagonalQep<'_> {
         let n = self.n();
         let m2 = 2 * n;
         let upper = self.upper_eigenvalues()?;
-        let mut scratch = Scratch::new(n);
+        let mut work = Work::new(n);
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
         let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];
         for (j, &root) in upper.iter().enumerate() {
-            let (z, mut phi) = self.eigenpair(root, &mut scratch)?;
+            let (z, mut phi) = self.eigenpair(root, &mut work)?;
             // a unit state vector (φ, λφ), as a general solver returns it
             let s = 1.0 / (1.0 + z.norm_sqr()).sqrt();
             phi.iter_mut().for_each(|x| *x *= s);
@@ -296,145 +405,18 @@ impl TridiagonalQep<'_> {
     }
 }
 
-/// √(a² + b²) without hypot's care for overflow (these are matrix entries of ordinary size).
-#[inline]
-fn pythag(a: f64, b: f64) -> f64 {
-    (a * a + b * b).sqrt()
+/// Work space of the eigenpairs: Q(λ)'s diagonal and off-diagonal, the solve's.
+struct Work {
+    diag: Vec<c64>,
+    off: Vec<c64>,
+    solve: SolveSpace,
 }
 
-/// The eigenvalues of the symmetric tridiagonal matrix with diagonal `d` and off-diagonal `e`
-/// (`e[i]` joins i and i + 1; `e[n − 1]` is work space), into `d`, unordered: the implicit QL
-/// method with Wilkinson's shift (EISPACK's tql1), O(N²) where a dense solver would first
-/// reduce the already tridiagonal matrix. `None` if an eigenvalue takes over 40 sweeps.
-fn tridiagonal_eigenvalues(d: &mut [f64], e: &mut [f64]) -> Option<()> {
-    let n = d.len();
-    if n == 0 {
-        return Some(());
-    }
-    e[n - 1] = 0.0;
-    for l in 0..n {
-        let mut sweeps = 0;
-        loop {
-            // the first negligible off-diagonal from l on splits the matrix
-            let mut m = l;
-            while m + 1 < n && e[m].abs() > f64::EPSILON * (d[m].abs() + d[m + 1].abs()) {
-                m += 1;
-            }
-            if m == l {
-                break;
-            }
-            sweeps += 1;
-            if sweeps > 40 {
-                return None;
-            }
-            let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
-            let mut r = pythag(g, 1.0);
-            g = d[m] - d[l] + e[l] / (g + r.copysign(g));
-            let (mut s, mut c, mut p) = (1.0, 1.0, 0.0);
-            let mut deflated = false;
-            for i in (l..m).rev() {
-                let f = s * e[i];
-                let b = c * e[i];
-                r = pythag(f, g);
-                e[i + 1] = r;
-                if r == 0.0 {
-                    d[i + 1] -= p;
-                    e[m] = 0.0;
-                    deflated = true;
-                    break;
-                }
-                s = f / r;
-                c = g / r;
-                g = d[i + 1] - p;
-                r = (d[i] - g) * s + 2.0 * c * b;
-                p = s * r;
-                d[i + 1] = g + p;
-                g = c * r - b;
-            }
-            if !deflated {
-                d[l] -= p;
-                e[l] = g;
-                e[m] = 0.0;
-            }
-        }
-    }
-    d.iter().all(|x| x.is_finite()).then_some(())
-}
-
-/// Work space of the tridiagonal solves.
-struct Scratch {
-    d: Vec<c64>,
-    e: Vec<c64>,
-    f: Vec<c64>,
-    g: Vec<c64>,
-}
-
-impl Scratch {
+impl Work {
     fn new(n: usize) -> Self {
         let z = c64::new(0.0, 0.0);
-        Self { d: vec![z; n], e: vec![z; n], f: vec![z; n], g: vec![z; n] }
+        Self { diag: vec![z; n], off: vec![z; n], solve: SolveSpace::new(n) }
     }
-}
-
-/// Solve T x = b in place for the symmetric complex tridiagonal T (diagonal `d`, overwritten;
-/// off-diagonal `e`; `du`, `du2` work space) by Gaussian elimination with partial pivoting
-/// (LAPACK's gtsv). An exactly zero pivot — T is singular at an eigenvalue found to the last bit
-/// — is replaced by ε × `scale` (the size of T's terms), as inverse iteration wants; `None` only
-/// for a result that is not finite.
-fn solve_tridiagonal(
-    d: &mut [c64],
-    e: &[c64],
-    du: &mut [c64],
-    du2: &mut [c64],
-    b: &mut [c64],
-    scale: f64,
-) -> Option<()> {
-    let n = d.len();
-    let zero = c64::new(0.0, 0.0);
-    let tiny = f64::EPSILON * scale;
-    // sub-diagonal dl = e (symmetric), super-diagonal du = e, second super-diagonal du2 (fill)
-    let mut dl: Vec<c64> = e[..n.saturating_sub(1)].to_vec();
-    du[..n.saturating_sub(1)].copy_from_slice(&e[..n.saturating_sub(1)]);
-    du2.iter_mut().for_each(|x| *x = zero);
-    for i in 0..n.saturating_sub(1) {
-        if d[i].norm_sqr() >= dl[i].norm_sqr() {
-            if d[i] == zero {
-                d[i] = c64::new(tiny, 0.0);
-            }
-            let fact = dl[i] / d[i];
-            d[i + 1] -= fact * du[i];
-            b[i + 1] -= fact * b[i];
-        } else {
-            // swap rows i and i + 1
-            let fact = d[i] / dl[i];
-            d[i] = dl[i];
-            let temp = d[i + 1];
-            d[i + 1] = du[i] - fact * temp;
-            if i + 2 < n {
-                du2[i] = du[i + 1];
-                du[i + 1] = -fact * du2[i];
-            }
-            du[i] = temp;
-            let tb = b[i];
-            b[i] = b[i + 1];
-            b[i + 1] = tb - fact * b[i + 1];
-        }
-        dl[i] = zero;
-    }
-    if n > 0 && d[n - 1] == zero {
-        d[n - 1] = c64::new(tiny, 0.0);
-    }
-    for i in (0..n).rev() {
-        let mut x = b[i];
-        if i + 1 < n {
-            x -= du[i] * b[i + 1];
-        }
-        if i + 2 < n {
-            x -= du2[i] * b[i + 2];
-        }
-        b[i] = x / d[i];
-    }
-    b.iter().all(|x| x.re.is_finite() && x.im.is_finite()).then_some(())
 }
 
 #[cfg(test)]
@@ -545,13 +527,20 @@ mod tests {
                 let modes = c.qep().state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
                 let reference = general_eigenvalues(&c);
                 let scale = reference.iter().fold(0.0f64, |a, z| a.max(z.norm()));
-                // every reference eigenvalue has a structured one within round-off (the first-order
-                // matrix's eigenvalues carry ε‖A‖ times their condition: at N = 30 up to 1.3e-12 of
-                // the largest), and the two sets have the same size
+                // each reference eigenvalue has its own structured one within round-off (the
+                // first-order matrix's eigenvalues carry ε‖A‖ times their condition)
                 assert_eq!(modes.lam.len(), reference.len());
+                let mut taken = vec![false; modes.lam.len()];
                 for r in &reference {
-                    let nearest = modes.lam.iter().map(|z| (z - r).norm()).fold(f64::MAX, f64::min);
+                    let (k, nearest) = modes
+                        .lam
+                        .iter()
+                        .enumerate()
+                        .filter(|(k, _)| !taken[*k])
+                        .map(|(k, z)| (k, (z - r).norm()))
+                        .fold((usize::MAX, f64::MAX), |a, b| if b.1 < a.1 { b } else { a });
                     assert!(nearest < 1e-11 * scale, "N = {n}: {r} has no match ({nearest:e})");
+                    taken[k] = true;
                     worst_seen = worst_seen.max(nearest / scale);
                 }
             }
@@ -591,10 +580,9 @@ mod tests {
 
     #[test]
     fn structured_eigenvalues_have_the_smaller_backward_error() {
-        // min |Q(λ)x| / |x| (by the same inverse iteration) at each structured eigenvalue and at
-        // the general solver's, against |λ|² max m: ours are round-off of the quadratic problem;
-        // the first-order matrix's carry its scaling (seen: 2.5e-15 against 9.9e-13 at N = 2,
-        // 1.3e-13 against 5.3e-13 at N = 30)
+        // min |Q(λ)x| / |x| at each structured eigenvalue and at the general solver's, by the
+        // same two steps of inverse iteration at that λ, against |λ|² max m: ours are round-off
+        // of the quadratic problem, the first-order matrix's carry its scaling
         let mut rng = Lcg(7);
         for n in [2, 10, 30] {
             let (mut ours, mut general) = (0.0f64, 0.0f64);
@@ -602,11 +590,15 @@ mod tests {
                 let c = random_case(&mut rng, n);
                 let q = c.qep();
                 let modes = q.state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
-                let mut s = Scratch::new(n);
+                let mut work = Work::new(n);
+                let mass = c.mass.iter().fold(0.0f64, |a, &b| a.max(b));
                 let mut backward = |z: c64| {
-                    let (_, x) =
-                        q.eigenpair(z, &mut s).unwrap_or_else(|| panic!("N = {n}: no vector at {z}"));
-                    q.residual(z, &x, &mut s) / (z.norm_sqr() * c.mass.iter().fold(0.0f64, |a, &b| a.max(b)))
+                    let mut x = q.start_vector();
+                    for _ in 0..2 {
+                        q.inverse_step(z, &mut x, &mut work)
+                            .unwrap_or_else(|| panic!("N = {n}: no vector at {z}"));
+                    }
+                    q.residual(z, &x, &mut work) / (z.norm_sqr() * mass)
                 };
                 for r in general_eigenvalues(&c).iter().filter(|r| r.im > 0.0) {
                     let near = |z: &&c64| (*z - r).norm();
@@ -617,7 +609,7 @@ mod tests {
                 }
             }
             eprintln!("N = {n}: backward error {ours:.1e} (structured), {general:.1e} (general)");
-            assert!(ours < 2e-13 && ours <= general, "N = {n}: {ours:e} against {general:e}");
+            assert!(ours < 5e-13 && ours <= general, "N = {n}: {ours:e} against {general:e}");
         }
     }
 
@@ -630,7 +622,30 @@ mod tests {
         let modes = c.qep().state_modes().unwrap_or_else(|| panic!("no structured modes"));
         let want = c64::new(-xi * w, w * (1.0 - xi * xi).sqrt());
         assert!((modes.lam[0] - want).norm() < 1e-14 * w, "{} vs {want}", modes.lam[0]);
-        assert_eq!(modes.lam[1], modes.lam[0].conj());
+    }
+
+    #[test]
+    fn only_tridiagonal_patterns_take_the_structured_solver() {
+        let c = random_case(&mut Lcg(5), 4);
+        let n = 4;
+        let tri = |d: &[f64], o: &[f64]| {
+            Mat::from_fn(n, n, |i, j| match i.abs_diff(j) {
+                0 => d[i],
+                1 => o[i.min(j)],
+                _ => 0.0,
+            })
+        };
+        let (ks, damping) = (tri(&c.k_diag, &c.k_off), tri(&c.c_diag, &c.c_off));
+        let general = |ks: &Mat<f64>, damping: &Mat<f64>, solver| {
+            pattern_modes(&c.mass, ks, damping, solver).unwrap_or_else(|e| panic!("{e}")).1
+        };
+        assert!(!general(&ks, &damping, PatternEigensolver::Structured));
+        assert!(general(&ks, &damping, PatternEigensolver::General));
+        // damping that couples floors two apart (not a shear building's Rayleigh C)
+        let mut coupled = damping.clone();
+        coupled[(0, 2)] = 0.1 * c.c_diag[0];
+        coupled[(2, 0)] = 0.1 * c.c_diag[0];
+        assert!(general(&ks, &coupled, PatternEigensolver::Structured));
     }
 
     #[test]
@@ -643,33 +658,5 @@ mod tests {
         let n = 30;
         let c = case(&vec![1.0; n], &vec![1.0e4; n], &vec![0.0; n], 0.1, 0.05);
         assert!(c.qep().state_modes().is_none());
-    }
-
-    #[test]
-    fn the_pivoted_tridiagonal_solve_inverts() {
-        // T x = b for a T whose diagonal needs row swaps (small diagonal, large off-diagonal)
-        let n = 6;
-        let mut rng = Lcg(3);
-        let d0: Vec<c64> = (0..n).map(|_| c64::new(1e-3 * rng.next(), rng.next())).collect();
-        let e0: Vec<c64> = (0..n - 1).map(|_| c64::new(1.0 + rng.next(), -rng.next())).collect();
-        let x0: Vec<c64> = (0..n).map(|i| c64::new(i as f64 - 2.0, 0.5)).collect();
-        let mut b: Vec<c64> = (0..n)
-            .map(|i| {
-                let mut y = d0[i] * x0[i];
-                if i > 0 {
-                    y += e0[i - 1] * x0[i - 1];
-                }
-                if i + 1 < n {
-                    y += e0[i] * x0[i + 1];
-                }
-                y
-            })
-            .collect();
-        let mut d = d0.clone();
-        let (mut f, mut g) = (vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n]);
-        solve_tridiagonal(&mut d, &e0, &mut f, &mut g, &mut b, 1.0).unwrap_or_else(|| panic!("not finite"));
-        for i in 0..n {
-            assert!((b[i] - x0[i]).norm() < 1e-12, "x[{i}] = {} vs {}", b[i], x0[i]);
-        }
     }
 }

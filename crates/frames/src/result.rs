@@ -42,7 +42,8 @@ pub struct FrameWork {
     /// matrix (one per attempted step).
     pub pattern_factorisations: u64,
     /// Exact: the patterns among those whose modes came from faer's general eigensolver (asked
-    /// for, or the structured one did not apply: overdamped modes). Zero for the others.
+    /// for, or the structured one did not apply or failed its checks: overdamped modes,
+    /// chiefly). Zero for the others.
     pub general_eigensolves: u64,
     /// Exact: closed-form evaluations at instants other than a piece's ends (event location,
     /// interior extrema, samples). Zero for the others.

@@ -4,8 +4,8 @@
 //! cache knows what it was built for and starts afresh for anything else.
 
 use crate::building::Building;
-use crate::exact::PatternEigensolver;
 use crate::pattern::Pattern;
+use crate::qep::PatternEigensolver;
 use std::collections::HashMap;
 
 /// What a cache's patterns were computed for.

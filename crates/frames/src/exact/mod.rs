@@ -51,6 +51,7 @@ mod signals;
 mod state;
 mod work;
 
+pub use crate::qep::PatternEigensolver;
 pub use cache::PatternCache;
 pub use study::PeakReading;
 
@@ -64,19 +65,6 @@ pub struct ExactOptions {
     pub peak: PeakReading,
     /// How each stick/slip pattern's modes are found. Results agree to round-off.
     pub eigensolver: PatternEigensolver,
-}
-
-/// The eigensolver of the stick/slip patterns.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum PatternEigensolver {
-    /// From the shear building's tridiagonal structure (the continuant's roots, O(N²) a
-    /// pattern), with faer's general eigensolver for any pattern it does not apply to
-    /// (overdamped modes); [`FrameWork::general_eigensolves`] counts those.
-    #[default]
-    Structured,
-    /// faer's general eigensolver of the 2N × 2N first-order matrix for every pattern: the
-    /// reference the structured one is checked against.
-    General,
 }
 
 impl Default for ExactOptions {

@@ -1,0 +1,233 @@
+//! Two kernels on tridiagonal matrices for the patterns' modes ([`crate::qep`]): the eigenvalues
+//! of a real symmetric one (implicit QL) and a solve with a complex symmetric one (Gaussian
+//! elimination with partial pivoting). Hand-written because faer's dense routines would first
+//! reduce or factorise what is already banded (ARCHITECTURE.md says why it matters here).
+
+use faer::c64;
+
+/// √(a² + b²) without hypot's care for overflow (matrix entries of ordinary size).
+#[inline]
+fn pythag(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
+/// The eigenvalues of the symmetric tridiagonal matrix with diagonal `d` and off-diagonal `e`
+/// (`e[i]` joins i and i + 1; `e[n − 1]` is work space), into `d`, unordered: the implicit QL
+/// method with Wilkinson's shift (EISPACK's tql1). `None` if an eigenvalue takes over 40
+/// sweeps.
+pub(crate) fn symmetric_eigenvalues(d: &mut [f64], e: &mut [f64]) -> Option<()> {
+    let n = d.len();
+    if n == 0 {
+        return Some(());
+    }
+    e[n - 1] = 0.0;
+    for l in 0..n {
+        let mut sweeps = 0;
+        loop {
+            // the first negligible off-diagonal from l on splits the matrix
+            let mut m = l;
+            while m + 1 < n && e[m].abs() > f64::EPSILON * (d[m].abs() + d[m + 1].abs()) {
+                m += 1;
+            }
+            if m == l {
+                break;
+            }
+            sweeps += 1;
+            if sweeps > 40 {
+                return None;
+            }
+            let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+            let mut r = pythag(g, 1.0);
+            g = d[m] - d[l] + e[l] / (g + r.copysign(g));
+            let (mut s, mut c, mut p) = (1.0, 1.0, 0.0);
+            let mut deflated = false;
+            for i in (l..m).rev() {
+                let f = s * e[i];
+                let b = c * e[i];
+                r = pythag(f, g);
+                e[i + 1] = r;
+                if r == 0.0 {
+                    d[i + 1] -= p;
+                    e[m] = 0.0;
+                    deflated = true;
+                    break;
+                }
+                s = f / r;
+                c = g / r;
+                g = d[i + 1] - p;
+                r = (d[i] - g) * s + 2.0 * c * b;
+                p = s * r;
+                d[i + 1] = g + p;
+                g = c * r - b;
+            }
+            if !deflated {
+                d[l] -= p;
+                e[l] = g;
+                e[m] = 0.0;
+            }
+        }
+    }
+    d.iter().all(|x| x.is_finite()).then_some(())
+}
+
+/// Work space of [`solve`] for matrices of up to its length.
+pub(crate) struct SolveSpace {
+    lower: Vec<c64>,
+    upper: Vec<c64>,
+    upper2: Vec<c64>,
+}
+
+impl SolveSpace {
+    pub(crate) fn new(n: usize) -> Self {
+        let z = c64::new(0.0, 0.0);
+        Self { lower: vec![z; n], upper: vec![z; n], upper2: vec![z; n] }
+    }
+}
+
+/// Solve T x = b in place for the complex symmetric tridiagonal T (diagonal `d`, overwritten;
+/// off-diagonal `e`, `e[i]` joining i and i + 1) by Gaussian elimination with partial pivoting
+/// (LAPACK's gtsv). A pivot below ε × `scale` (the size of T's terms) is replaced by that: T is
+/// singular at an eigenvalue found to the last bit, and inverse iteration wants the solve
+/// anyway. `None` only for a result that is not finite.
+pub(crate) fn solve(
+    d: &mut [c64],
+    e: &[c64],
+    work: &mut SolveSpace,
+    b: &mut [c64],
+    scale: f64,
+) -> Option<()> {
+    let n = d.len();
+    let zero = c64::new(0.0, 0.0);
+    let tiny = f64::EPSILON * scale;
+    let (dl, du, du2) = (&mut work.lower[..n], &mut work.upper[..n], &mut work.upper2[..n]);
+    let off = n.saturating_sub(1);
+    dl[..off].copy_from_slice(&e[..off]);
+    du[..off].copy_from_slice(&e[..off]);
+    du2.iter_mut().for_each(|x| *x = zero);
+    let floor = |x: &mut c64| {
+        if x.norm_sqr() < tiny * tiny {
+            *x = c64::new(tiny, 0.0);
+        }
+    };
+    for i in 0..off {
+        if d[i].norm_sqr() >= dl[i].norm_sqr() {
+            floor(&mut d[i]);
+            let fact = dl[i] / d[i];
+            d[i + 1] -= fact * du[i];
+            b[i + 1] -= fact * b[i];
+        } else {
+            // swap rows i and i + 1; the second super-diagonal fills in
+            let fact = d[i] / dl[i];
+            d[i] = dl[i];
+            let temp = d[i + 1];
+            d[i + 1] = du[i] - fact * temp;
+            if i + 2 < n {
+                du2[i] = du[i + 1];
+                du[i + 1] = -fact * du2[i];
+            }
+            du[i] = temp;
+            let tb = b[i];
+            b[i] = b[i + 1];
+            b[i + 1] = tb - fact * b[i + 1];
+        }
+    }
+    if n > 0 {
+        floor(&mut d[n - 1]);
+    }
+    for i in (0..n).rev() {
+        let mut x = b[i];
+        if i + 1 < n {
+            x -= du[i] * b[i + 1];
+        }
+        if i + 2 < n {
+            x -= du2[i] * b[i + 2];
+        }
+        b[i] = x / d[i];
+    }
+    b.iter().all(|x| x.re.is_finite() && x.im.is_finite()).then_some(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// T x for the symmetric tridiagonal (d, e).
+    fn apply(d: &[c64], e: &[c64], x: &[c64]) -> Vec<c64> {
+        let n = d.len();
+        (0..n)
+            .map(|i| {
+                let mut y = d[i] * x[i];
+                if i > 0 {
+                    y += e[i - 1] * x[i - 1];
+                }
+                if i + 1 < n {
+                    y += e[i] * x[i + 1];
+                }
+                y
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_pivoted_solve_inverts_where_every_row_must_swap() {
+        // a diagonal far below the off-diagonal: each elimination step swaps rows (and the
+        // second super-diagonal fills in), then one with a zero diagonal entry in the middle
+        let n = 7;
+        let e: Vec<c64> = (0..n - 1).map(|i| c64::new(1.0 + 0.1 * i as f64, -0.3)).collect();
+        let x0: Vec<c64> = (0..n).map(|i| c64::new(i as f64 - 2.0, 0.5)).collect();
+        for d0 in [
+            (0..n).map(|i| c64::new(1e-4 * (i + 1) as f64, -1e-4)).collect::<Vec<_>>(),
+            (0..n).map(|i| if i == 3 { c64::new(0.0, 0.0) } else { c64::new(2.5, 0.1) }).collect(),
+        ] {
+            let mut b = apply(&d0, &e, &x0);
+            let mut d = d0.clone();
+            solve(&mut d, &e, &mut SolveSpace::new(n), &mut b, 1.0).unwrap_or_else(|| panic!("not finite"));
+            for i in 0..n {
+                assert!((b[i] - x0[i]).norm() < 1e-12, "x[{i}] = {} vs {}", b[i], x0[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_singular_matrix_gives_its_null_vector() {
+        // T = tridiag(−1, 2, −1) − μ I at its smallest eigenvalue μ = 2 − 2cos(π/(n+1)): the
+        // solve of T x = 1 is dominated by sin(iπ/(n+1))
+        let n = 6;
+        let mu = 2.0 - 2.0 * (std::f64::consts::PI / (n + 1) as f64).cos();
+        let mut d = vec![c64::new(2.0 - mu, 0.0); n];
+        let e = vec![c64::new(-1.0, 0.0); n - 1];
+        let mut x = vec![c64::new(1.0, 0.0); n];
+        solve(&mut d, &e, &mut SolveSpace::new(n), &mut x, 4.0).unwrap_or_else(|| panic!("not finite"));
+        let shape: Vec<f64> =
+            (1..=n).map(|i| (i as f64 * std::f64::consts::PI / (n + 1) as f64).sin()).collect();
+        let ratio = x[0].re / shape[0];
+        for i in 0..n {
+            assert!((x[i].re / ratio - shape[i]).abs() < 1e-9 && x[i].im.abs() < 1e-9 * ratio.abs(), "{i}");
+        }
+    }
+
+    #[test]
+    fn symmetric_eigenvalues_are_the_chains_closed_form() {
+        // tridiag(−1, 2, −1): 2 − 2cos(jπ/(n+1)), and a graded one against its trace and its
+        // Frobenius norm
+        let n = 12;
+        let mut d = vec![2.0; n];
+        let mut e = vec![-1.0; n];
+        symmetric_eigenvalues(&mut d, &mut e).unwrap_or_else(|| panic!("no convergence"));
+        d.sort_by(f64::total_cmp);
+        for (j, x) in d.iter().enumerate() {
+            let want = 2.0 - 2.0 * ((j + 1) as f64 * std::f64::consts::PI / (n + 1) as f64).cos();
+            assert!((x - want).abs() < 1e-14, "{j}: {x} vs {want}");
+        }
+        let d0: Vec<f64> = (0..n).map(|i| 10f64.powi(i as i32 % 4) + i as f64).collect();
+        let e0: Vec<f64> = (0..n).map(|i| if i + 1 < n { 0.7 * (i + 1) as f64 } else { 0.0 }).collect();
+        let (mut d, mut e) = (d0.clone(), e0.clone());
+        symmetric_eigenvalues(&mut d, &mut e).unwrap_or_else(|| panic!("no convergence"));
+        let trace: f64 = d0.iter().sum();
+        assert!((d.iter().sum::<f64>() - trace).abs() < 1e-12 * trace);
+        // and Σλ² = ‖T‖_F²
+        let frobenius: f64 =
+            d0.iter().map(|x| x * x).sum::<f64>() + 2.0 * e0.iter().map(|x| x * x).sum::<f64>();
+        assert!((d.iter().map(|x| x * x).sum::<f64>() - frobenius).abs() < 1e-12 * frobenius);
+    }
+}
