@@ -26,6 +26,7 @@ mod load;
 mod modes;
 pub mod newmark;
 mod pattern;
+mod pattern_modes;
 mod qep;
 mod result;
 pub mod rosenbrock;

@@ -1,14 +1,13 @@
 //! The closed form of one stick/slip pattern: with a set S of stuck storeys, the building is the
 //! linear system `M ü + C u̇ + K_S u = −M 1 a_g(t) + F0` (K_S = K + Bᵀ diag(k_b,i, i ∈ S) B; F0 a
 //! constant set by the slips), i.e. ẋ = A x + b(t) for x = (u, u̇). A's eigendecomposition
-//! (faer, complex: the braces make the damping non-classical) gives the free motion at any
-//! instant, x_free(t) = V e^{Λ(t − t0)} V⁻¹ x_free(t0); the forced part is a particular solution
-//! (a ramp's is linear in t, a sine's a complex amplitude). The modes come from the tridiagonal
-//! structure ([`crate::qep`], O(N²)) or from faer's general eigensolver where that does not
-//! apply. Everything here is computed once per pattern and kept in the run's cache.
+//! (complex: the braces make the damping non-classical; [`crate::pattern_modes`]) gives the free
+//! motion at any instant, x_free(t) = V e^{Λ(t − t0)} V⁻¹ x_free(t0); the forced part is a
+//! particular solution (a ramp's is linear in t, a sine's a complex amplitude). Everything here
+//! is computed once per pattern and kept in the run's cache.
 
 use crate::error::FrameError;
-use crate::qep::{self, PatternEigensolver, StateModes};
+use crate::pattern_modes::{self, PatternEigensolver, StateModes};
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use faer::{Mat, c64};
 
@@ -196,7 +195,8 @@ impl Pattern {
         });
         let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
         let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
-        let (StateModes { lam, v: vrows, vinv }, general) = qep::pattern_modes(mass, &ks, c, eigensolver)?;
+        let (StateModes { lam, v: vrows, vinv }, general) =
+            pattern_modes::pattern_modes(mass, &ks, c, eigensolver)?;
         let conj_pairs = (0..n).all(|j| {
             let (a, b) = (2 * j, 2 * j + 1);
             lam[b] == lam[a].conj()

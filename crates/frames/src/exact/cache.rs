@@ -5,7 +5,7 @@
 
 use crate::building::Building;
 use crate::pattern::Pattern;
-use crate::qep::PatternEigensolver;
+use crate::pattern_modes::PatternEigensolver;
 use std::collections::HashMap;
 
 /// What a cache's patterns were computed for.

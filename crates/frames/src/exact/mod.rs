@@ -51,7 +51,7 @@ mod signals;
 mod state;
 mod work;
 
-pub use crate::qep::PatternEigensolver;
+pub use crate::pattern_modes::PatternEigensolver;
 pub use cache::PatternCache;
 pub use study::PeakReading;
 
