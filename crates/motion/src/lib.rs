@@ -61,6 +61,7 @@
 //! `parse_at2(write_at2(r))` gives back every value and DT bit for bit.
 
 mod error;
+mod header;
 mod lex;
 mod parse;
 mod record;
