@@ -193,8 +193,6 @@ impl Pattern {
             }
             v
         });
-        let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
-        let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
         let (StateModes { lam, v: vrows, vinv }, general) =
             pattern_modes::pattern_modes(mass, &ks, c, eigensolver)?;
         let conj_pairs = (0..n).all(|j| {
@@ -213,6 +211,8 @@ impl Pattern {
             }
         }
         let lu = ks.partial_piv_lu();
+        let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
+        let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
         let ones_m = Mat::from_fn(n, 1, |i, _| mass[i]);
         let g1m = lu.solve(&ones_m);
         let g1: Vec<f64> = (0..n).map(|i| g1m[(i, 0)]).collect();

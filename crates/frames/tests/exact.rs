@@ -408,11 +408,12 @@ fn the_structured_eigensolver_gives_the_general_ones_results() {
     let heavily_damped =
         Building::with_fundamental_period(&[1.0e5; 10], &[1.0; 10], 1.2, 0.5, (1, 2)).expect("building");
     let general = ExactOptions { eigensolver: exact::PatternEigensolver::General, ..ExactOptions::default() };
-    for (name, b, load, t_end) in [
-        ("3 storeys, RSN77", three_storey(), &record, 45.0),
-        ("10 storeys, RSN77", ten_storey(), &record, 45.0),
-        ("10 storeys, harmonic", ten_storey(), &harmonic, 12.0),
-        ("10 storeys, ξ = 0.5, RSN77", heavily_damped, &record, 45.0),
+    // the last field: whether its patterns have overdamped modes
+    for (name, b, load, t_end, overdamped) in [
+        ("3 storeys, RSN77", three_storey(), &record, 45.0, false),
+        ("10 storeys, RSN77", ten_storey(), &record, 45.0, false),
+        ("10 storeys, harmonic", ten_storey(), &harmonic, 12.0, false),
+        ("10 storeys, ξ = 0.5, RSN77", heavily_damped, &record, 45.0, true),
     ] {
         let d = damped(&b, 0.05, SlipDistribution::WeightAbove);
         let fast = run(&b, &d, load, t_end, ExactOptions::default());
@@ -427,7 +428,7 @@ fn the_structured_eigensolver_gives_the_general_ones_results() {
         assert!(diff < 1e-9, "{name}: the two eigensolvers' runs differ by {diff:e}");
         assert!(fast.work.events > 10, "{name}: the dampers slip");
         assert_eq!(reference.work.general_eigensolves, reference.work.pattern_factorisations);
-        if name.contains("ξ = 0.5") {
+        if overdamped {
             assert!(fast.work.general_eigensolves > 0, "{name}: overdamped modes go to the general solver");
         } else {
             assert_eq!(fast.work.general_eigensolves, 0, "{name}");
