@@ -7,6 +7,10 @@
 //! scale. The work counters of each run (steps, events, pattern factorisations) are printed
 //! first, so the cost per step is the time over the steps.
 //!
+//! `exact_peer_case` is the OpenSeesPy benchmark's case (`docs/peers/opensees_shear_building.py`:
+//! 10 storeys of 1 kg, T₁ = 1.0 s, the same dampers and record): the run alone, to set against
+//! the peer's `analyze` alone.
+//!
 //! Run with `cargo bench --workspace --bench frames`.
 
 #[path = "../tests/common/mod.rs"]
@@ -85,4 +89,23 @@ fn newmark_elasto_plastic_dt_1ms(bencher: Bencher, n: usize) {
     let (b, d) = building(n);
     let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
     bencher.bench(|| newmark::run(black_box(&b), &d, &load, 41.71, 0.001).map(|r| r.peak_drift_m[0]));
+}
+
+/// The OpenSeesPy peer's case: 10 uniform storeys of 1 kg, T₁ = 1.0 s, ξ = 0.05 at modes 1 and 2,
+/// γ² = 1, τ = 0.05 by the weight above, RSN77 at 0.36 g (`fdamp frame … --json` runs the same).
+#[divan::bench]
+fn exact_peer_case(bencher: Bencher) {
+    let rec = &*RECORD;
+    let b = Building::with_fundamental_period(&[1.0; 10], &[1.0; 10], 1.0, 0.05, (1, 2))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let d = StoreyDampers::elasto_plastic(
+        StoreyDampers::braces_from_gamma2(&b, 1.0),
+        SlipDistribution::WeightAbove.slip_forces(&b, 0.05, common::G_MPS2),
+    );
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    let t_end = rec.dt_s * (rec.accel_mps2.len() - 1) as f64;
+    bencher.bench(|| {
+        exact::run(black_box(&b), &d, &load, t_end, &ExactOptions::default(), &mut NullFrameSink)
+            .map(|r| r.peak_drift_m[0])
+    });
 }

@@ -108,13 +108,19 @@ pub(crate) struct Pattern {
     /// the number of mode groups the bound tables sum over ([`Pattern::group_moduli`]): N
     /// conjugate pairs, or the 2N modes one by one
     pub bound_width: usize,
-    /// |B V_u|_ik |λ_k|ʲ per group, laid out [i][j][g] for j < [`DRIFT_ORDERS`]: the drifts'
-    /// derivative bounds are then one contiguous dot product with the groups' |z| each
+    /// |B V_u|_ik |λ_k|ʲ, laid out [g][i][j] (group g, storey i, j < [`DRIFT_ORDERS`]): every
+    /// storey's derivative bounds accumulate group by group, 6N independent sums at once
+    /// ([`Pattern::drift_bounds`])
     pub dd_pow: Vec<f64>,
-    /// the fourth derivative's bound rows of the other peak signals, (N + 2) groups wide: the N
-    /// floor accelerations |V_u|_ik |λ_k|⁶, the base shear |1ᵀ M V_u|_k |λ_k|⁶, the roof
-    /// |V_u|_(N−1)k |λ_k|⁴
+    /// the fourth derivative's bound rows of the other peak signals, laid out [g][row] for the
+    /// N + 2 rows: the N floor accelerations |V_u|_ik |λ_k|⁶, the base shear |1ᵀ M V_u|_k
+    /// |λ_k|⁶, the roof |V_u|_(N−1)k |λ_k|⁴ ([`Pattern::peak_bounds`])
     pub peak4: Vec<f64>,
+    /// V_u's and V_v's entries mode by mode: for mode k, Re V_u, Im V_u, Re V_v, Im V_v (N
+    /// each), so the free motion's u and u̇ at every floor accumulate mode by mode, 2N
+    /// independent sums at once ([`Pattern::free_motion`]). With conjugate pairs only each
+    /// pair's first mode, doubled: z is conjugate-paired too, so Re(V_b z_b) = Re(V_a z_a)
+    pub uv_by_mode: Vec<f64>,
     /// V⁻¹, row-major 2N × 2N
     pub vinv: Vec<c64>,
     /// LU of K_S
@@ -309,23 +315,32 @@ impl Pattern {
         // its two terms are one with |z_a| + |z_b| (half the products); else each mode alone
         let width = if conj_pairs { n } else { m2 };
         let member = |g: usize| if conj_pairs { 2 * g } else { g };
-        let mut dd_pow = vec![0.0; n * DRIFT_ORDERS * width];
-        for i in 0..n {
-            for g in 0..width {
-                let k = member(g);
+        let mut dd_pow = vec![0.0; width * n * DRIFT_ORDERS];
+        for g in 0..width {
+            let k = member(g);
+            for i in 0..n {
                 let mut w = dd_abs[i * m2 + k];
                 for j in 0..DRIFT_ORDERS {
-                    dd_pow[(i * DRIFT_ORDERS + j) * width + g] = w;
+                    dd_pow[(g * n + i) * DRIFT_ORDERS + j] = w;
                     w *= lam_abs[k];
                 }
             }
         }
-        let mut peak4 = Vec::with_capacity((n + 2) * width);
-        for i in 0..n {
-            peak4.extend((0..width).map(|g| vu_abs[i * m2 + member(g)] * lam_abs[member(g)].powi(6)));
+        let mut peak4 = Vec::with_capacity(width * (n + 2));
+        for g in 0..width {
+            let (k, l) = (member(g), lam_abs[member(g)]);
+            peak4.extend((0..n).map(|i| vu_abs[i * m2 + k] * l.powi(6)));
+            peak4.push(r_abs[k] * l.powi(6));
+            peak4.push(vu_abs[(n - 1) * m2 + k] * l.powi(4));
         }
-        peak4.extend((0..width).map(|g| r_abs[member(g)] * lam_abs[member(g)].powi(6)));
-        peak4.extend((0..width).map(|g| vu_abs[(n - 1) * m2 + member(g)] * lam_abs[member(g)].powi(4)));
+        let (stride, weight) = if conj_pairs { (2, 2.0) } else { (1, 1.0) };
+        let mut uv_by_mode = Vec::with_capacity(4 * n * m2);
+        for k in (0..m2).step_by(stride) {
+            uv_by_mode.extend((0..n).map(|i| weight * vu[i * m2 + k].re));
+            uv_by_mode.extend((0..n).map(|i| weight * vu[i * m2 + k].im));
+            uv_by_mode.extend((0..n).map(|i| weight * vv[i * m2 + k].re));
+            uv_by_mode.extend((0..n).map(|i| weight * vv[i * m2 + k].im));
+        }
         Ok(Self {
             n,
             general,
@@ -338,6 +353,7 @@ impl Pattern {
             bound_width: width,
             dd_pow,
             peak4,
+            uv_by_mode,
             vu,
             vv,
             dd,
@@ -384,6 +400,49 @@ impl Pattern {
         } else {
             for (o, zk) in out.iter_mut().zip(z) {
                 *o = zk.norm_sqr().sqrt();
+            }
+        }
+    }
+
+    /// The free motion's u = Re V_u z and u̇ = Re V_v z at every floor into `u` and `v`.
+    #[inline]
+    pub(crate) fn free_motion(&self, z: &[c64], u: &mut [f64], v: &mut [f64]) {
+        let n = self.n;
+        u.fill(0.0);
+        v.fill(0.0);
+        let (u, v) = (&mut u[..n], &mut v[..n]);
+        let stride = if self.conj_pairs { 2 } else { 1 };
+        for (col, zk) in self.uv_by_mode.chunks_exact(4 * n).zip(z.iter().step_by(stride)) {
+            let (ur, ui, vr, vi) = (&col[..n], &col[n..2 * n], &col[2 * n..3 * n], &col[3 * n..]);
+            for i in 0..n {
+                u[i] += ur[i] * zk.re - ui[i] * zk.im;
+                v[i] += vr[i] * zk.re - vi[i] * zk.im;
+            }
+        }
+    }
+
+    /// Every storey's bounds on |d_i⁽ʲ⁾|, j < [`DRIFT_ORDERS`], of the free motion whose groups'
+    /// |z| are `zabs` ([`Pattern::group_moduli`]), into `out` (without the rounding margin).
+    #[inline]
+    pub(crate) fn drift_bounds(&self, zabs: &[f64], out: &mut [[f64; DRIFT_ORDERS]]) {
+        let n = self.n;
+        let out = out[..n].as_flattened_mut();
+        out.fill(0.0);
+        for (col, za) in self.dd_pow.chunks_exact(n * DRIFT_ORDERS).zip(zabs) {
+            for (o, c) in out.iter_mut().zip(col) {
+                *o += c * za;
+            }
+        }
+    }
+
+    /// The fourth derivative's bounds of the N + 2 other peak signals ([`Pattern::peak4`]) of
+    /// the free motion whose groups' |z| are `zabs`, into `out` (without the rounding margin).
+    #[inline]
+    pub(crate) fn peak_bounds(&self, zabs: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        for (col, za) in self.peak4.chunks_exact(self.n + 2).zip(zabs) {
+            for (o, c) in out.iter_mut().zip(col) {
+                *o += c * za;
             }
         }
     }

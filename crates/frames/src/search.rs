@@ -263,10 +263,16 @@ pub(crate) fn max_abs<P: Probe>(
     let m = 0.5 * (a.0 + b.0);
     let [qm, dqm, _] = p.at(m);
     let mid = (m, qm, dqm);
-    let left = max_abs(p, c, a, mid, b4, incumbent, depth - 1);
-    let inc = left.map_or(incumbent, |l| l.1.max(incumbent));
-    let right = max_abs(p, c, mid, b, b4, inc, depth - 1);
-    match (left, right) {
+    // the more promising half first: the peak it finds rules out more of the other
+    let (first, second) = if hermite_max_abs(mid, b, c).1 > hermite_max_abs(a, mid, c).1 {
+        ((mid, b), (a, mid))
+    } else {
+        ((a, mid), (mid, b))
+    };
+    let one = max_abs(p, c, first.0, first.1, b4, incumbent, depth - 1);
+    let inc = one.map_or(incumbent, |l| l.1.max(incumbent));
+    let two = max_abs(p, c, second.0, second.1, b4, inc, depth - 1);
+    match (one, two) {
         (_, Some(r)) => Some(r),
         (l, None) => l,
     }

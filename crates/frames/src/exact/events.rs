@@ -93,6 +93,7 @@ impl<S: FrameSink> Run<S> {
                 self.up[i] = d - self.dir[i] * self.fs[i] / self.kb[i];
             }
         }
+        self.close_free_viscous();
         self.cur = self.pattern()?;
         let forcing = self.ph.forcing;
         self.start_phase(te, forcing);

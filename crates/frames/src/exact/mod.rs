@@ -166,9 +166,16 @@ struct Run<S> {
     /// the bound tables' |z| per mode group at the piece's start (its first
     /// [`Pattern::bound_width`])
     zabs: Vec<f64>,
-    /// the viscous work potential Q(z) of the current phase's z (`None`: not known, evaluate
-    /// it; [`Pattern::viscous_potential`])
-    q_start: Option<c64>,
+    /// the free motion's part of the fourth derivatives' bounds of the floor accelerations, the
+    /// base shear and the roof at the piece's start ([`Pattern::peak_bounds`])
+    free4: Vec<f64>,
+    /// the free motion's u and u̇ per floor ([`Pattern::free_motion`])
+    free_u: Vec<f64>,
+    free_v: Vec<f64>,
+    /// the free motion's viscous work not yet booked is Q(z) now less this: Q(z) where the
+    /// booking began plus the ramps' jumps of Q since (`None`: nothing open;
+    /// [`Pattern::viscous_potential`], [`Run::close_free_viscous`])
+    q_base: Option<c64>,
     rhs: Mat<f64>,
     x_u: Vec<f64>,
     x_v: Vec<f64>,
@@ -313,7 +320,10 @@ impl<S: FrameSink> Run<S> {
             ag_a: [0.0; 4],
             ag_b: [0.0; 4],
             zabs: vec![0.0; m2],
-            q_start: None,
+            free4: vec![0.0; n + 2],
+            free_u: vec![0.0; n],
+            free_v: vec![0.0; n],
+            q_base: None,
             rhs: Mat::zeros(n, 1),
             x_u: vec![0.0; n],
             x_v: vec![0.0; n],
@@ -428,7 +438,7 @@ impl<S: FrameSink> Run<S> {
         if self.peak == PeakReading::Continuous || t1 == tb {
             self.search_peaks(t0, t1, &mut probes);
         }
-        let q1 = self.book_work(t0, t1);
+        self.book_work(t0, t1);
         // samples for the sink
         while self.sink.next_sample() <= t1 {
             let ts = self.sink.next_sample().max(t0);
@@ -438,7 +448,6 @@ impl<S: FrameSink> Run<S> {
         self.work.steps += 1;
         // advance
         self.ph.z.copy_from_slice(&self.z1);
-        self.q_start = Some(q1);
         self.ph.t0 = t1;
         self.t = t1;
         if let Some((te, ev)) = event {
@@ -481,8 +490,9 @@ impl<S: FrameSink> Run<S> {
         } else {
             ctx.z_at(tb, &mut self.z1);
         }
-        for i in 0..n {
-            self.dbound[i] = ctx.drift_bounds(i, &self.zabs);
+        ctx.drift_bounds(&self.zabs, &mut self.dbound);
+        if self.peak == PeakReading::Continuous {
+            ctx.p.peak_bounds(&self.zabs, &mut self.free4);
         }
         // from the phase's own z, not the last piece's end: the same state, but the knots then
         // agree with the closed form the searches probe to the last bit (reusing the end's u and
@@ -512,6 +522,7 @@ impl<S: FrameSink> Run<S> {
     }
 
     fn finish(&mut self) -> FrameResult {
+        self.close_free_viscous();
         self.resolve_deferred();
         let t = self.t;
         self.physical(t);

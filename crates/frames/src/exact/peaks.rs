@@ -157,7 +157,7 @@ impl<S: FrameSink> Run<S> {
                     ([0.0; 2], qb, 0.0)
                 } else {
                     let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
-                    (self.knot(sig, &self.ya, self.ag_a), qb, ctx.bound4(sig, &self.zabs))
+                    (self.knot(sig, &self.ya, self.ag_a), qb, ctx.bound4(sig, &self.free4))
                 }
             }
         }

@@ -179,22 +179,23 @@ impl Ctx<'_> {
         }
     }
 
-    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, from the phase's start on, given the groups' |z(t0)| in
-    /// `zabs` ([`Pattern::group_moduli`]; the free motion decays: |z_k(t)| ≤ |z_k(t0)|).
+    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, of every storey from the phase's start on into `out`, given
+    /// the groups' |z(t0)| in `zabs` ([`Pattern::group_moduli`]; the free motion decays:
+    /// |z_k(t)| ≤ |z_k(t0)|).
     #[inline]
-    pub(super) fn drift_bounds(&self, i: usize, zabs: &[f64]) -> [f64; DRIFT_ORDERS] {
-        let p = self.p;
-        let g = p.bound_width;
-        let rows = &p.dd_pow[i * DRIFT_ORDERS * g..(i + 1) * DRIFT_ORDERS * g];
-        let mut out: [f64; DRIFT_ORDERS] =
-            std::array::from_fn(|j| rows[j * g..(j + 1) * g].iter().zip(zabs).map(|(a, b)| a * b).sum());
+    pub(super) fn drift_bounds(&self, zabs: &[f64], out: &mut [[f64; DRIFT_ORDERS]]) {
+        self.p.drift_bounds(zabs, out);
         if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
-            let c = (amp * s.bug[i]).norm();
-            for (j, o) in out.iter_mut().enumerate() {
-                *o += c * lambda.powi(j as i32);
+            for (o, bug) in out.iter_mut().zip(&s.bug) {
+                let c = (amp * bug).norm();
+                for (j, o) in o.iter_mut().enumerate() {
+                    *o += c * lambda.powi(j as i32);
+                }
             }
         }
-        out.map(|b| b * (1.0 + 1e-12))
+        for o in out {
+            *o = o.map(|b| b * (1.0 + 1e-12));
+        }
     }
 
     /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the modal state `z` on (one-off: it computes the
@@ -206,9 +207,10 @@ impl Ctx<'_> {
     }
 
     /// A bound on |q⁗| of `sig` (not a drift: those are [`Ctx::drift_bounds`]) from the phase's
-    /// start on, given the groups' |z(t0)| in `zabs`.
+    /// start on, given the free motion's part of every such bound in `free4`
+    /// ([`Pattern::peak_bounds`] of the groups' |z(t0)|).
     #[inline]
-    pub(super) fn bound4(&self, sig: Sig, zabs: &[f64]) -> f64 {
+    pub(super) fn bound4(&self, sig: Sig, free4: &[f64]) -> f64 {
         let p = self.p;
         let row = match sig {
             Sig::Accel(i) => i,
@@ -216,8 +218,7 @@ impl Ctx<'_> {
             Sig::Roof => p.n + 1,
             Sig::Drift(_) | Sig::DriftVel(_) => unreachable!("drift bounds come from drift_bounds"),
         };
-        let g = p.bound_width;
-        let free: f64 = p.peak4[row * g..(row + 1) * g].iter().zip(zabs).map(|(a, b)| a * b).sum();
+        let free = free4[row];
         let part = match self.ph.forcing {
             Accel::Ramp { .. } => 0.0,
             Accel::Sine { amp, lambda } => {

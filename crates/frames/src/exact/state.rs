@@ -44,7 +44,7 @@ impl<S: FrameSink> Run<S> {
             }
             self.ph.z[k] = acc;
         }
-        self.q_start = None;
+        debug_assert!(self.q_base.is_none(), "the last phase's free viscous work is not booked");
     }
 
     /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t; the end's
@@ -55,7 +55,6 @@ impl<S: FrameSink> Run<S> {
     /// (a ramp's is linear in t, a sine's a complex amplitude).
     pub(super) fn derivatives_at(&mut self, t: f64, z: &[c64], y: Which) {
         let n = self.n;
-        let m2 = 2 * n;
         self.particular_state(t);
         let p = &self.patterns[self.cur];
         let ag = self.ph.forcing.derivatives(t);
@@ -63,15 +62,10 @@ impl<S: FrameSink> Run<S> {
             Which::Start => &mut self.ya,
             Which::End => &mut self.yb,
         };
-        for i in 0..n {
-            let (vu, vv) = (&p.vu[i * m2..(i + 1) * m2], &p.vv[i * m2..(i + 1) * m2]);
-            let (mut u, mut v) = (0.0, 0.0);
-            for k in 0..m2 {
-                u += vu[k].re * z[k].re - vu[k].im * z[k].im;
-                v += vv[k].re * z[k].re - vv[k].im * z[k].im;
-            }
-            out[i][0] = u;
-            out[i][1] = v;
+        p.free_motion(z, &mut self.free_u, &mut self.free_v);
+        for ((o, u), v) in out.iter_mut().zip(&self.free_u).zip(&self.free_v) {
+            o[0] = *u;
+            o[1] = *v;
         }
         // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}
         let band = |d: &[f64], o: &[f64], y: &[[f64; 5]], i: usize, j: usize| -> f64 {
@@ -161,16 +155,17 @@ impl<S: FrameSink> Run<S> {
                     g2 += self.ph.z[k] * p.gw2[k];
                     self.ph.z[k] += p.w1[k] * da + p.w2[k] * ds;
                 }
-                if let Some(q) = self.q_start {
+                if let Some(q) = self.q_base {
                     let jump = (g1 * da + g2 * ds) * 2.0
                         + p.q11 * (da * da)
                         + p.q12 * (2.0 * da * ds)
                         + p.q22 * (ds * ds);
-                    self.q_start = Some(q + jump);
+                    self.q_base = Some(q + jump);
                 }
                 self.ph.forcing = new;
             }
             _ => {
+                self.close_free_viscous();
                 self.physical(t);
                 self.start_phase(t, new);
             }
@@ -182,13 +177,14 @@ impl<S: FrameSink> Run<S> {
         if t == self.ph.t0 {
             return;
         }
+        // a move that no piece booked: its free viscous work is not the run's
+        self.close_free_viscous();
         let p = &self.patterns[self.cur];
         let tau = t - self.ph.t0;
         for k in 0..p.m2() {
             self.ph.z[k] *= (p.lam[k] * tau).exp();
         }
         self.ph.t0 = t;
-        self.q_start = None;
     }
 
     /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
@@ -208,7 +204,7 @@ impl<S: FrameSink> Run<S> {
             }
             self.x_u[i] = up[i] + u;
             self.x_v[i] = vp[i] + v;
-            self.x_a[i] = ctx.eval(Sig::Accel(i), t, &self.zt)[0];
+            self.x_a[i] = ctx.eval_n::<1>(Sig::Accel(i), t, &self.zt)[0];
         }
         for i in 0..n {
             let d = self.x_u[i] - if i > 0 { self.x_u[i - 1] } else { 0.0 };

@@ -3,6 +3,8 @@
 //! plus Σ_k V_v,k z_k e^{λ_k τ}, so p·u̇ and u̇ᵀCu̇ are sums of τʲ e^{wτ} terms. Each integral is a
 //! difference of potentials at the piece's ends (the pattern's [`Pattern::gq`], `rv_l`, …), so a
 //! piece of any length (an event cuts most) costs the same as a grid step and needs no factors.
+//! The free motion's own viscous work telescopes along a phase: its O(N²) potential is taken at
+//! the phase's ends only, the ramps' jumps in between in O(N) each.
 
 use super::Run;
 use super::signals::Phase;
@@ -12,25 +14,37 @@ use crate::sink::FrameSink;
 use faer::c64;
 
 impl<S: FrameSink> Run<S> {
-    /// Book the input and viscous work of the piece [t0, t1]; z1 holds z(t1). Returns the viscous
-    /// potential at t1 (the next piece's start, unless the phase changes).
-    pub(super) fn book_work(&mut self, t0: f64, t1: f64) -> c64 {
+    /// Book the input and viscous work of the piece [t0, t1] (z1 holds z(t1)), but for the free
+    /// motion's own viscous work: that is Q(z) at the phase's end less Q(z) at its start and the
+    /// ramps' jumps on the way ([`Run::close_free_viscous`]), so Q is evaluated once per phase,
+    /// not once per piece.
+    pub(super) fn book_work(&mut self, t0: f64, t1: f64) {
         let p = &self.patterns[self.cur];
-        let q1 = p.viscous_potential(&self.z1);
-        let q0 = self.q_start.unwrap_or_else(|| p.viscous_potential(&self.ph.z));
+        if self.q_base.is_none() {
+            self.q_base = Some(p.viscous_potential(&self.ph.z));
+        }
         let hh = t1 - t0;
         if hh > 0.0 {
-            let (wi, wv) = step_work(p, &self.ph, &self.z1, q1 - q0, t0, hh);
+            let (wi, wv) = step_work(p, &self.ph, &self.z1, t0, hh);
             self.input += wi;
             self.viscous += wv;
         }
-        q1
+    }
+
+    /// Book the free motion's viscous work since [`Run::q_base`] was set: Q(z) now less it
+    /// (before the phase's z or pattern changes other than along the motion).
+    pub(super) fn close_free_viscous(&mut self) {
+        if let Some(q0) = self.q_base.take() {
+            let q = self.patterns[self.cur].viscous_potential(&self.ph.z);
+            self.viscous += (q - q0).re;
+        }
     }
 }
 
-/// The input and viscous work of the piece of length `h` from `t0` along the phase (z at t0),
-/// given z1 = z(t0 + h) and the free motion's viscous work `ff` = Q(z1) − Q(z0).
-fn step_work(p: &Pattern, ph: &Phase, z1: &[c64], ff: c64, t0: f64, h: f64) -> (f64, f64) {
+/// The input work and the viscous work but for the free motion's own (which
+/// [`Run::close_free_viscous`] books) of the piece of length `h` from `t0` along the phase (z at
+/// t0), given z1 = z(t0 + h).
+fn step_work(p: &Pattern, ph: &Phase, z1: &[c64], t0: f64, h: f64) -> (f64, f64) {
     let m2 = p.m2();
     let z0 = &ph.z;
     match ph.forcing {
@@ -46,11 +60,11 @@ fn step_work(p: &Pattern, ph: &Phase, z1: &[c64], ff: c64, t0: f64, h: f64) -> (
             }
             let free_in = i0 * ag0 + i1 * slope;
             let input = slope * p.mg1 * (ag0 * h + 0.5 * slope * h * h) - free_in.re;
-            let viscous = h * slope * slope * p.g1cg1 - 2.0 * slope * cross.re + ff.re;
+            let viscous = h * slope * slope * p.g1cg1 - 2.0 * slope * cross.re;
             (input, viscous)
         }
         Accel::Sine { amp, lambda } => {
-            let Some(s) = &p.sine else { return (0.0, ff.re) };
+            let Some(s) = &p.sine else { return (0.0, 0.0) };
             let e = c64::new(0.0, lambda * t0).exp();
             let i2 = c64::new(0.0, 2.0);
             let pi = -amp * e / i2;
@@ -71,8 +85,7 @@ fn step_work(p: &Pattern, ph: &Phase, z1: &[c64], ff: c64, t0: f64, h: f64) -> (
             }
             let input = 2.0 * (pq * e02).re + 2.0 * pqb.re * h + free_in.re;
             let q2 = amp * amp * lambda * lambda / 4.0;
-            let viscous =
-                2.0 * (q2 * e * e * s.ucu * e02).re + 2.0 * q2 * s.ucub * h + 2.0 * cross.re + ff.re;
+            let viscous = 2.0 * (q2 * e * e * s.ucu * e02).re + 2.0 * q2 * s.ucub * h + 2.0 * cross.re;
             (input, viscous)
         }
     }
