@@ -240,17 +240,12 @@ impl Pattern {
         };
         let r = row_m(&vu);
         let rv = row_m(&vv);
-        // C V_v
-        let mut cvv = vec![c64::new(0.0, 0.0); n * m2];
-        for i in 0..n {
-            for k in 0..m2 {
-                cvv[i * m2 + k] = (0..n).map(|j| vv[j * m2 + k] * c[(i, j)]).sum();
-            }
-        }
-        let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
-        // G = V_vᵀ (C V_v), by faer's matrix product
+        // C V_v and G = V_vᵀ (C V_v), by faer's matrix products
         let vv_m = Mat::from_fn(n, m2, |i, k| vv[i * m2 + k]);
-        let cvv_m = Mat::from_fn(n, m2, |i, k| cvv[i * m2 + k]);
+        let c_complex = Mat::from_fn(n, n, |i, j| c64::new(c[(i, j)], 0.0));
+        let cvv_m = &c_complex * &vv_m;
+        let cvv: Vec<c64> = (0..n * m2).map(|ik| cvv_m[(ik / m2, ik % m2)]).collect();
+        let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
         let g_m = vv_m.transpose() * &cvv_m;
         // symmetric: the upper triangle divided, mirrored below
         let mut gq = vec![c64::new(0.0, 0.0); m2 * m2];

@@ -34,6 +34,9 @@ impl<S: FrameSink> Run<S> {
                 let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1], db[2], db[3]]);
                 let bounds = (bd[1], bd[2], bd[4]);
                 let r = self.fs[i] / self.kb[i];
+                if stays_inside(qa, qb, self.up[i], r, tb - t0, bd[4]) {
+                    continue;
+                }
                 let mut best: Option<(f64, Event)> = None;
                 for sigma in [1.0, -1.0] {
                     let theta = sigma * self.up[i] + r;
@@ -102,6 +105,19 @@ impl<S: FrameSink> Run<S> {
         }
         Ok(())
     }
+}
+
+/// Whether a stuck storey's |d − u_p| stays below r = f_s/k_b on the piece for certain: its
+/// Hermite bound from the ends (`qa`, `qb`: d and ḋ first) and the fourth derivative's bound `b4`
+/// over the width `w`, with a margin that also keeps it clear of [`first_crossing`]'s "starts on
+/// the threshold" test. Both directions' searches would rule the piece out by the same bound,
+/// each alone; most pieces of a stuck storey end here.
+#[inline]
+fn stays_inside(qa: [f64; 4], qb: [f64; 4], up: f64, r: f64, w: f64, b4: f64) -> bool {
+    let reach = (qa[0] - up).abs().max((qb[0] - up).abs())
+        + 4.0 / 27.0 * w * (qa[1].abs() + qb[1].abs())
+        + search::value_error(b4, w);
+    reach + 1e-9 * (up.abs() + r + qa[0].abs() + qb[0].abs()) < r
 }
 
 /// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event,

@@ -107,8 +107,11 @@ impl Ctx<'_> {
         let m2 = p.m2();
         let (row, scale) = self.row(sig);
         let pw = sig.power();
+        // a conjugate pair's second term is the first's conjugate (row, z and λ all are): its
+        // real part counts twice
+        let (stride, weight) = if p.conj_pairs { (2, 2.0) } else { (1, 1.0) };
         let mut out = [0.0; NV];
-        for k in 0..m2 {
+        for k in (0..m2).step_by(stride) {
             let l = p.lam[k];
             let mut w = row[k] * z[k];
             for _ in 0..pw {
@@ -121,7 +124,7 @@ impl Ctx<'_> {
             }
         }
         let part = self.particular(sig, t);
-        std::array::from_fn(|j| out[j] * scale + part[j])
+        std::array::from_fn(|j| out[j] * (weight * scale) + part[j])
     }
 
     /// The particular solution's part of `sig` and its first four derivatives at t.

@@ -68,21 +68,22 @@ impl<S: FrameSink> Run<S> {
             o[1] = *v;
         }
         // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}
-        let band = |d: &[f64], o: &[f64], y: &[[f64; 5]], i: usize, j: usize| -> f64 {
-            let mut s = d[i] * y[i][j];
-            if i > 0 {
-                s += o[i - 1] * y[i - 1][j];
-            }
-            if i + 1 < n {
-                s += o[i] * y[i + 1][j];
-            }
-            s
-        };
+        let (cd, co, kd, ko) = (&self.c_diag[..n], &self.c_off[..n - 1], &p.ks_diag[..n], &p.ks_off[..n - 1]);
+        let mass = &self.mass[..n];
+        let out = &mut out[..n];
         for j in 0..3 {
             for i in 0..n {
-                let r =
-                    -band(&self.c_diag, &self.c_off, out, i, j + 1) - band(&p.ks_diag, &p.ks_off, out, i, j);
-                out[i][j + 2] = r / self.mass[i];
+                let mut sc = cd[i] * out[i][j + 1];
+                let mut sk = kd[i] * out[i][j];
+                if i > 0 {
+                    sc += co[i - 1] * out[i - 1][j + 1];
+                    sk += ko[i - 1] * out[i - 1][j];
+                }
+                if i + 1 < n {
+                    sc += co[i] * out[i + 1][j + 1];
+                    sk += ko[i] * out[i + 1][j];
+                }
+                out[i][j + 2] = (-sc - sk) / mass[i];
             }
         }
         // plus the particular solution
