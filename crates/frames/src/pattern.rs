@@ -97,9 +97,8 @@ pub(crate) struct Pattern {
     /// [`Pattern::exp_into`] computes half the exponentials
     pub conj_pairs: bool,
     pub lam_abs: Vec<f64>,
-    /// V's displacement and velocity halves, row-major N × 2N
+    /// V's displacement half, row-major N × 2N (the velocity half is in [`Pattern::uv_by_mode`])
     pub vu: Vec<c64>,
-    pub vv: Vec<c64>,
     /// B V_u: the drifts' rows
     pub dd: Vec<c64>,
     /// |B V_u| and |V_u| elementwise, for derivative bounds
@@ -350,7 +349,6 @@ impl Pattern {
             peak4,
             uv_by_mode,
             vu,
-            vv,
             dd,
             vinv,
             lu,

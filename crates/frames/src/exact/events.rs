@@ -182,3 +182,68 @@ fn first_crossing<P: Probe>(
     }
     search::first_up(p, sigma, theta, a, (tb, qb[0], qb[1]), b4, DEPTH)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// q(t) = b + a sin(ω t + φ) with its derivatives, and |q⁗| ≤ a ω⁴.
+    struct Sine {
+        a: f64,
+        w: f64,
+        phi: f64,
+        b: f64,
+    }
+
+    impl Sine {
+        fn d(&self, t: f64) -> [f64; 4] {
+            let (s, c) = (self.w * t + self.phi).sin_cos();
+            let (a, w) = (self.a, self.w);
+            [self.b + a * s, a * w * c, -a * w * w * s, -a * w * w * w * c]
+        }
+    }
+
+    impl Probe for Sine {
+        fn at(&mut self, t: f64) -> [f64; 3] {
+            let d = self.d(t);
+            [d[0], d[1], d[2]]
+        }
+    }
+
+    #[test]
+    fn a_storey_ruled_out_in_both_directions_has_no_yield_in_either() {
+        // a deterministic spread of pieces: amplitudes, frequencies, phases, offsets and widths
+        let mut x = 0.377_f64;
+        let mut next = || {
+            x = (x * 9301.0 + 0.4927).fract();
+            x
+        };
+        let (mut ruled_out, mut crossed) = (0, 0);
+        for _ in 0..20_000 {
+            let mut q = Sine { a: next(), w: 1.0 + 30.0 * next(), phi: 6.3 * next(), b: next() - 0.5 };
+            let (up, r) = (0.4 * (next() - 0.5), 0.2 + 1.5 * next());
+            let (t0, w) = (next(), 0.002 + 0.1 * next());
+            let (qa, qb) = (q.d(t0), q.d(t0 + w));
+            let b4 = q.a * q.w.powi(4);
+            let bounds = (q.a * q.w, q.a * q.w * q.w, b4);
+            let found: Vec<f64> = [1.0, -1.0]
+                .into_iter()
+                .filter_map(|sigma| {
+                    first_crossing(&mut q, sigma, sigma * up + r, (t0, qa), (t0 + w, qb), bounds)
+                })
+                .collect();
+            crossed += usize::from(!found.is_empty());
+            if stays_inside(qa, qb, up, r, w, b4) {
+                ruled_out += 1;
+                assert!(found.is_empty(), "ruled out, yet a yield at {found:?}");
+                // and the signal really stays inside on a fine grid
+                for j in 0..=100 {
+                    let d = q.d(t0 + w * j as f64 / 100.0)[0];
+                    assert!((d - up).abs() < r, "|d − u_p| = {} ≥ r = {r}", (d - up).abs());
+                }
+            }
+        }
+        // neither outcome is rare: the test looks at both
+        assert!(ruled_out > 2_000 && crossed > 2_000, "{ruled_out} ruled out, {crossed} crossed");
+    }
+}

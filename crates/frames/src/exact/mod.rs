@@ -481,11 +481,16 @@ impl<S: FrameSink> Run<S> {
         let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
         if use_grid {
             let delta = h - ctx.p.grid.h;
-            for k in 0..m2 {
+            // a conjugate pair's second factor and amplitude are the first's conjugates
+            let stride = if ctx.p.conj_pairs { 2 } else { 1 };
+            for k in (0..m2).step_by(stride) {
                 let x = ctx.p.lam[k] * delta;
                 let corr =
                     if delta == 0.0 { c64::new(1.0, 0.0) } else { 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) };
                 self.z1[k] = ctx.p.grid.e[k] * corr * self.ph.z[k];
+                if ctx.p.conj_pairs {
+                    self.z1[k + 1] = self.z1[k].conj();
+                }
             }
         } else {
             ctx.z_at(tb, &mut self.z1);

@@ -36,13 +36,19 @@ impl<S: FrameSink> Run<S> {
         let (up, vp) = (&self.pu, &self.pv);
         let m2 = 2 * n;
         let p = &self.patterns[self.cur];
-        for k in 0..m2 {
+        // y is real: a conjugate pair's second amplitude is the first's conjugate (exactly so,
+        // whatever the rounding of V⁻¹'s second row)
+        let stride = if p.conj_pairs { 2 } else { 1 };
+        for k in (0..m2).step_by(stride) {
             let mut acc = c64::new(0.0, 0.0);
             for j in 0..n {
                 acc += p.vinv[k * m2 + j] * (self.x_u[j] - up[j])
                     + p.vinv[k * m2 + n + j] * (self.x_v[j] - vp[j]);
             }
             self.ph.z[k] = acc;
+            if p.conj_pairs {
+                self.ph.z[k + 1] = acc.conj();
+            }
         }
         debug_assert!(self.q_base.is_none(), "the last phase's free viscous work is not booked");
     }
@@ -191,20 +197,14 @@ impl<S: FrameSink> Run<S> {
     /// The physical state at t (z taken at t = ph.t0 + …) into x_u, x_v, x_a (absolute), x_f.
     pub(super) fn physical(&mut self, t: f64) {
         let n = self.n;
-        let m2 = 2 * n;
         self.particular_state(t);
         let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
         ctx.z_at(t, &mut self.zt);
-        let (up, vp) = (&self.pu, &self.pv);
         let p = &self.patterns[self.cur];
+        p.free_motion(&self.zt, &mut self.free_u, &mut self.free_v);
         for i in 0..n {
-            let (mut u, mut v) = (0.0, 0.0);
-            for k in 0..m2 {
-                u += (p.vu[i * m2 + k] * self.zt[k]).re;
-                v += (p.vv[i * m2 + k] * self.zt[k]).re;
-            }
-            self.x_u[i] = up[i] + u;
-            self.x_v[i] = vp[i] + v;
+            self.x_u[i] = self.pu[i] + self.free_u[i];
+            self.x_v[i] = self.pv[i] + self.free_v[i];
             self.x_a[i] = ctx.eval_n::<1>(Sig::Accel(i), t, &self.zt)[0];
         }
         for i in 0..n {
