@@ -107,9 +107,9 @@ pub(crate) struct Pattern {
     /// the number of mode groups the bound tables sum over ([`Pattern::group_moduli`]): N
     /// conjugate pairs, or the 2N modes one by one
     pub bound_width: usize,
-    /// |B V_u|_ik |λ_k|ʲ, laid out [g][i][j] (group g, storey i, j < [`DRIFT_ORDERS`]): every
-    /// storey's derivative bounds accumulate group by group, 6N independent sums at once
-    /// ([`Pattern::drift_bounds`])
+    /// |B V_u|_ik |λ_k|ʲ, laid out [g][i][j] (group g, storey i, j < [`DRIFT_ORDERS`]): the
+    /// derivative bounds accumulate group by group, every storey's at once
+    /// ([`Pattern::drift_bound_order`], [`Pattern::storey_drift_bounds`])
     pub dd_pow: Vec<f64>,
     /// the fourth derivative's bound rows of the other peak signals, laid out [g][row] for the
     /// N + 2 rows: the N floor accelerations |V_u|_ik |λ_k|⁶, the base shear |1ᵀ M V_u|_k
@@ -414,18 +414,33 @@ impl Pattern {
         }
     }
 
-    /// Every storey's bounds on |d_i⁽ʲ⁾|, j < [`DRIFT_ORDERS`], of the free motion whose groups'
-    /// |z| are `zabs` ([`Pattern::group_moduli`]), into `out` (without the rounding margin).
+    /// Every storey's bound on |d_i⁽ʲ⁾| of order `j` (< [`DRIFT_ORDERS`]) of the free motion whose
+    /// groups' |z| are `zabs` ([`Pattern::group_moduli`]), into `out` (without the rounding
+    /// margin).
     #[inline]
-    pub(crate) fn drift_bounds(&self, zabs: &[f64], out: &mut [[f64; DRIFT_ORDERS]]) {
+    pub(crate) fn drift_bound_order(&self, zabs: &[f64], j: usize, out: &mut [f64]) {
         let n = self.n;
-        let out = out[..n].as_flattened_mut();
+        let out = &mut out[..n];
         out.fill(0.0);
         for (col, za) in self.dd_pow.chunks_exact(n * DRIFT_ORDERS).zip(zabs) {
-            for (o, c) in out.iter_mut().zip(col) {
+            for (o, c) in out.iter_mut().zip(col.chunks_exact(DRIFT_ORDERS)) {
+                *o += c[j] * za;
+            }
+        }
+    }
+
+    /// Storey i's bounds on |d_i⁽ʲ⁾|, every j < [`DRIFT_ORDERS`], as [`Pattern::drift_bound_order`]
+    /// gives each.
+    #[inline]
+    pub(crate) fn storey_drift_bounds(&self, zabs: &[f64], i: usize) -> [f64; DRIFT_ORDERS] {
+        let n = self.n;
+        let mut out = [0.0; DRIFT_ORDERS];
+        for (col, za) in self.dd_pow.chunks_exact(n * DRIFT_ORDERS).zip(zabs) {
+            for (o, c) in out.iter_mut().zip(&col[i * DRIFT_ORDERS..(i + 1) * DRIFT_ORDERS]) {
                 *o += c * za;
             }
         }
+        out
     }
 
     /// The fourth derivative's bounds of the N + 2 other peak signals ([`Pattern::peak4`]) of

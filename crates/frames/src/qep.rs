@@ -109,9 +109,15 @@ impl TridiagonalQep<'_> {
             })
             .collect();
         let mut settled = false;
+        // a root whose last correction was below SETTLED is not corrected again: the next would
+        // be of the order of its cube (the iteration converges cubically), below round-off
+        let mut done = vec![false; n];
         for _ in 0..MAX_PASSES {
             let mut worst = 0.0f64;
             for k in 0..n {
+                if done[k] {
+                    continue;
+                }
                 let zk = z[k];
                 let ratio = self.newton_ratio(zk);
                 // the other roots: every z_j and every conjugate but z_k itself
@@ -126,7 +132,9 @@ impl TridiagonalQep<'_> {
                     return None;
                 }
                 z[k] = zk - w;
-                worst = worst.max(w.norm_sqr() / z[k].norm_sqr());
+                let step = w.norm_sqr() / z[k].norm_sqr();
+                done[k] = step < SETTLED * SETTLED;
+                worst = worst.max(step);
             }
             if worst < SETTLED * SETTLED {
                 settled = true;

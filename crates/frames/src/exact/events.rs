@@ -28,15 +28,16 @@ impl<S: FrameSink> Run<S> {
             if !self.active[i] {
                 continue;
             }
-            let (da, db, bd) = (self.da[i], self.db[i], self.dbound[i]);
+            let (da, db) = (self.da[i], self.db[i]);
             let found = if self.stuck[i] {
                 let sig = Sig::Drift(i);
                 let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1], db[2], db[3]]);
-                let bounds = (bd[1], bd[2], bd[4]);
                 let r = self.fs[i] / self.kb[i];
-                if stays_inside(qa, qb, self.up[i], r, tb - t0, bd[4]) {
+                if stays_inside(qa, qb, self.up[i], r, tb - t0, self.dbound4[i]) {
                     continue;
                 }
+                let bd = ctx.storey_drift_bounds(i, &self.zabs);
+                let bounds = (bd[1], bd[2], bd[4]);
                 let mut best: Option<(f64, Event)> = None;
                 for sigma in [1.0, -1.0] {
                     let theta = sigma * self.up[i] + r;
@@ -51,6 +52,7 @@ impl<S: FrameSink> Run<S> {
             } else {
                 let sig = Sig::DriftVel(i);
                 let (qa, qb) = ([da[1], da[2], da[3], da[4]], [db[1], db[2], db[3], db[4]]);
+                let bd = ctx.storey_drift_bounds(i, &self.zabs);
                 let bounds = (bd[2], bd[3], bd[5]);
                 let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut *probes };
                 first_crossing(&mut pr, -self.dir[i], 0.0, (t0, qa), (tb, qb), bounds)

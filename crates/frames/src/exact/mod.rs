@@ -151,7 +151,7 @@ struct Run<S> {
     /// drifts and four derivatives at a piece's ends, and their bounds
     da: Vec<[f64; 5]>,
     db: Vec<[f64; 5]>,
-    dbound: Vec<[f64; 6]>,
+    dbound4: Vec<f64>,
     zt: Vec<c64>,
     z1: Vec<c64>,
     /// u and four derivatives per floor at the piece's start and end, and a_g with three
@@ -312,7 +312,7 @@ impl<S: FrameSink> Run<S> {
             deferred: (0..Slot::count(n)).map(|_| Deferred::idle(n, first)).collect(),
             da: vec![[0.0; 5]; n],
             db: vec![[0.0; 5]; n],
-            dbound: vec![[0.0; 6]; n],
+            dbound4: vec![0.0; n],
             zt: vec![c64::new(0.0, 0.0); m2],
             z1: vec![c64::new(0.0, 0.0); m2],
             ya: vec![[0.0; 5]; n],
@@ -495,7 +495,7 @@ impl<S: FrameSink> Run<S> {
         } else {
             ctx.z_at(tb, &mut self.z1);
         }
-        ctx.drift_bounds(&self.zabs, &mut self.dbound);
+        ctx.drift_fourth_bounds(&self.zabs, &mut self.dbound4);
         if self.peak == PeakReading::Continuous {
             ctx.p.peak_bounds(&self.zabs, &mut self.free4);
         }

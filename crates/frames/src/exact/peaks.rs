@@ -149,7 +149,7 @@ impl<S: FrameSink> Run<S> {
         match sig {
             Sig::Drift(i) => {
                 let (da, db) = (self.da[i], self.db[i]);
-                ([da[0], da[1]], [db[0], db[1]], self.dbound[i][4])
+                ([da[0], da[1]], [db[0], db[1]], self.dbound4[i])
             }
             _ => {
                 let qb = self.knot(sig, &self.yb, self.ag_b);

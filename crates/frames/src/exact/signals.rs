@@ -182,23 +182,35 @@ impl Ctx<'_> {
         }
     }
 
-    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, of every storey from the phase's start on into `out`, given
-    /// the groups' |z(t0)| in `zabs` ([`Pattern::group_moduli`]; the free motion decays:
-    /// |z_k(t)| ≤ |z_k(t0)|).
+    /// Every storey's bound on |d_i⁗| from the phase's start on into `out`, given the groups'
+    /// |z(t0)| in `zabs` ([`Pattern::group_moduli`]; the free motion decays: |z_k(t)| ≤
+    /// |z_k(t0)|). Each piece needs it for the peaks and the stuck storeys' yields; the other
+    /// orders only where a search looks closer ([`Ctx::storey_drift_bounds`]).
     #[inline]
-    pub(super) fn drift_bounds(&self, zabs: &[f64], out: &mut [[f64; DRIFT_ORDERS]]) {
-        self.p.drift_bounds(zabs, out);
+    pub(super) fn drift_fourth_bounds(&self, zabs: &[f64], out: &mut [f64]) {
+        self.p.drift_bound_order(zabs, 4, out);
         if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
             for (o, bug) in out.iter_mut().zip(&s.bug) {
-                let c = (amp * bug).norm();
-                for (j, o) in o.iter_mut().enumerate() {
-                    *o += c * lambda.powi(j as i32);
-                }
+                *o += (amp * bug).norm() * lambda.powi(4);
             }
         }
         for o in out {
-            *o = o.map(|b| b * (1.0 + 1e-12));
+            *o *= 1.0 + 1e-12;
         }
+    }
+
+    /// Bounds on |d_i⁽ʲ⁾|, j = 0..5, of storey i from the phase's start on, as
+    /// [`Ctx::drift_fourth_bounds`] gives the fourth.
+    #[inline]
+    pub(super) fn storey_drift_bounds(&self, i: usize, zabs: &[f64]) -> [f64; DRIFT_ORDERS] {
+        let mut out = self.p.storey_drift_bounds(zabs, i);
+        if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
+            let c = (amp * s.bug[i]).norm();
+            for (j, o) in out.iter_mut().enumerate() {
+                *o += c * lambda.powi(j as i32);
+            }
+        }
+        out.map(|b| b * (1.0 + 1e-12))
     }
 
     /// A bound on |q⁽ᵒʳᵈᵉʳ⁾| of `sig` from the modal state `z` on (one-off: it computes the
@@ -209,7 +221,7 @@ impl Ctx<'_> {
         row.iter().zip(z).zip(&self.p.lam_abs).map(|((a, zk), l)| a * zk.norm() * l.powi(j as i32)).sum()
     }
 
-    /// A bound on |q⁗| of `sig` (not a drift: those are [`Ctx::drift_bounds`]) from the phase's
+    /// A bound on |q⁗| of `sig` (not a drift: those are [`Ctx::drift_fourth_bounds`] and [`Ctx::storey_drift_bounds`]) from the phase's
     /// start on, given the free motion's part of every such bound in `free4`
     /// ([`Pattern::peak_bounds`] of the groups' |z(t0)|).
     #[inline]
@@ -219,7 +231,7 @@ impl Ctx<'_> {
             Sig::Accel(i) => i,
             Sig::Base => p.n,
             Sig::Roof => p.n + 1,
-            Sig::Drift(_) | Sig::DriftVel(_) => unreachable!("drift bounds come from drift_bounds"),
+            Sig::Drift(_) | Sig::DriftVel(_) => unreachable!("drift bounds come from drift_fourth_bounds"),
         };
         let free = free4[row];
         let part = match self.ph.forcing {
