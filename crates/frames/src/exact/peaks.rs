@@ -108,6 +108,9 @@ impl<S: FrameSink> Run<S> {
     pub(super) fn search_peaks(&mut self, t0: f64, t1: f64, probes: &mut u64) {
         let continuous = self.peak == PeakReading::Continuous;
         for slot_index in 0..Slot::count(self.n) {
+            if continuous && self.ruled_out(slot_index, t0, t1) {
+                continue;
+            }
             let slot = Slot::of(slot_index, self.n);
             let Some((sig, c)) = self.signal_of(slot) else { continue };
             let (inc, scale) = self.peak_so_far(slot);
@@ -121,6 +124,42 @@ impl<S: FrameSink> Run<S> {
             if let Some((t, v)) = found {
                 slot.set(&mut self.res, &self.fs, t, v * scale);
             }
+        }
+    }
+
+    /// Whether the peak signal of index `j` ([`Slot::of`]) cannot beat its peak so far on the
+    /// piece [t0, t1]: the Hermite bound of its ends says so, the first test of
+    /// [`Run::candidate`], made here straight from the knots (most signals, most pieces, end
+    /// here), or there is nothing to look for.
+    #[inline]
+    fn ruled_out(&self, j: usize, t0: f64, t1: f64) -> bool {
+        let n = self.n;
+        let w = t1 - t0;
+        let below = |qa: [f64; 2], qb: [f64; 2], c: f64, b4: f64, inc: f64| {
+            search::hermite_abs_bound((t0, qa[0], qa[1]), (t1, qb[0], qb[1]), c) + search::value_error(b4, w)
+                <= inc
+        };
+        let (ya, yb, aa, ab) = (&self.ya, &self.yb, self.ag_a, self.ag_b);
+        let ctx = || Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        if j == 0 {
+            let (qa, qb) = (self.knot(Sig::Base, ya, aa), self.knot(Sig::Base, yb, ab));
+            below(qa, qb, 0.0, ctx().bound4(Sig::Base, &self.free4), self.res.peak_base_shear_n)
+        } else if j <= n {
+            let (i, da, db) = (j - 1, &self.da[j - 1], &self.db[j - 1]);
+            below([da[0], da[1]], [db[0], db[1]], 0.0, self.dbound4[i], self.res.peak_drift_m[i])
+        } else if j <= 2 * n {
+            let i = j - n - 1;
+            let (qa, qb) = ([ya[i][2] + aa[0], ya[i][3] + aa[1]], [yb[i][2] + ab[0], yb[i][3] + ab[1]]);
+            below(qa, qb, 0.0, ctx().bound4(Sig::Accel(i), &self.free4), self.res.peak_floor_accel_mps2[i])
+        } else if j <= 3 * n {
+            let i = j - 2 * n - 1;
+            let Some((_, c)) = self.signal_of(Slot::Force(i)) else { return true };
+            let (da, db) = (&self.da[i], &self.db[i]);
+            let inc = self.res.peak_damper_force_n[i] / self.kb[i];
+            below([da[0], da[1]], [db[0], db[1]], c, self.dbound4[i], inc)
+        } else {
+            let (qa, qb) = ([ya[n - 1][0], ya[n - 1][1]], [yb[n - 1][0], yb[n - 1][1]]);
+            below(qa, qb, 0.0, ctx().bound4(Sig::Roof, &self.free4), self.res.peak_roof_disp_m)
         }
     }
 
