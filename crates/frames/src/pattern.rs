@@ -198,7 +198,7 @@ impl Pattern {
             }
             v
         });
-        let (StateModes { lam, v: vrows, vinv }, general) =
+        let (StateModes { lam, v: vrows, mut vinv }, general) =
             pattern_modes::pattern_modes(mass, &ks, c, eigensolver)?;
         let conj_pairs = (0..n).all(|j| {
             let (a, b) = (2 * j, 2 * j + 1);
@@ -206,6 +206,18 @@ impl Pattern {
                 && lam[a].im != 0.0
                 && (0..m2).all(|i| vrows[i * m2 + b] == vrows[i * m2 + a].conj())
         });
+        if conj_pairs {
+            // V⁻¹'s second row of a pair is the first's conjugate (exactly so from the structured
+            // solver, to ε·cond(V) from faer's inverse): made exact, every amplitude z = V⁻¹ y of a
+            // real y, and every jump of a ramp (w1, w2), comes in exact conjugate pairs, which the
+            // modal sums fold on
+            for j in 0..n {
+                let (a, b) = (2 * j, 2 * j + 1);
+                for i in 0..m2 {
+                    vinv[b * m2 + i] = vinv[a * m2 + i].conj();
+                }
+            }
+        }
         let vu: Vec<c64> = vrows[..n * m2].to_vec();
         let vv: Vec<c64> = vrows[n * m2..].to_vec();
         let mut dd = vec![c64::new(0.0, 0.0); n * m2];
@@ -487,5 +499,83 @@ impl Pattern {
             q += z[k] * (acc * 2.0 + row[k] * z[k]);
         }
         q
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::building::Building;
+
+    /// A 3-storey pattern, damping ξ at modes 1 and 2, modes by `solver`: with `braced`, the
+    /// lowest and the top storey stuck (braces of 0.7 k), else the bare frame.
+    fn pattern(xi: f64, braced: bool, solver: PatternEigensolver) -> Pattern {
+        let b = Building::with_fundamental_period(&[2.0e5, 1.5e5, 1.0e5], &[1.0, 0.8, 0.6], 0.5, xi, (1, 2))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let kb: Vec<f64> =
+            (0..3).map(|i| if braced && i != 1 { 0.7 * b.stiffness()[i] } else { 0.0 }).collect();
+        Pattern::new(b.mass(), &b.stiffness_matrix(), &b.damping_matrix(), &kb, None, solver)
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn the_folded_tables_give_the_direct_sums() {
+        let cases = [
+            (0.05, true, PatternEigensolver::Structured, true),
+            (0.05, true, PatternEigensolver::General, true),
+            // the bare frame's third mode is overdamped at ξ = 0.9 (ξ₃ ≈ 1.2): no conjugate pairs,
+            // every mode on its own
+            (0.9, false, PatternEigensolver::General, false),
+        ];
+        for (xi, braced, solver, paired) in cases {
+            let p = pattern(xi, braced, solver);
+            let (n, m2) = (p.n, p.m2());
+            assert_eq!(p.conj_pairs, paired, "ξ = {xi}, {solver:?}");
+            // the amplitudes of a real state
+            let y: Vec<f64> = (0..m2).map(|j| 0.3 - 0.17 * j as f64 + 0.05 * (j * j) as f64).collect();
+            let z: Vec<c64> = (0..m2).map(|k| (0..m2).map(|j| p.vinv[k * m2 + j] * y[j]).sum()).collect();
+            if paired {
+                assert!(
+                    (0..n).all(|j| z[2 * j + 1] == z[2 * j].conj()),
+                    "z not paired, ξ = {xi}, {solver:?}"
+                );
+            }
+            // u = Re V_u z over every mode, and V V⁻¹ y = y
+            let (mut u, mut v) = (vec![0.0; n], vec![0.0; n]);
+            p.free_motion(&z, &mut u, &mut v);
+            let scale = y.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+            for i in 0..n {
+                let direct: f64 = (0..m2).map(|k| (p.vu[i * m2 + k] * z[k]).re).sum();
+                assert!((u[i] - direct).abs() <= 1e-13 * scale, "u_{i}: {} vs {direct}", u[i]);
+                assert!((u[i] - y[i]).abs() <= 1e-10 * scale, "u_{i}: {} vs y {}", u[i], y[i]);
+                assert!((v[i] - y[n + i]).abs() <= 1e-10 * scale, "v_{i}: {} vs y {}", v[i], y[n + i]);
+            }
+            // the bounds: Σ_k |row_k| |λ_k|ʲ |z_k| over every mode, whichever way the tables sum
+            let mut zabs = vec![0.0; p.bound_width];
+            p.group_moduli(&z, &mut zabs);
+            let direct = |row: &[f64], power: i32| -> f64 {
+                (0..m2).map(|k| row[k] * p.lam_abs[k].powi(power) * z[k].norm()).sum()
+            };
+            let mut order = vec![0.0; n];
+            for j in 0..DRIFT_ORDERS {
+                p.drift_bound_order(&zabs, j, &mut order);
+                for i in 0..n {
+                    let by_storey = p.storey_drift_bounds(&zabs, i)[j];
+                    assert_eq!(order[i], by_storey, "storey {i}, order {j}: the two sums differ");
+                    let d = direct(&p.dd_abs[i * m2..(i + 1) * m2], j as i32);
+                    assert!((order[i] - d).abs() <= 1e-13 * d, "storey {i}, order {j}: {} vs {d}", order[i]);
+                }
+            }
+            let mut peak = vec![0.0; n + 2];
+            p.peak_bounds(&zabs, &mut peak);
+            for i in 0..n {
+                let d = direct(&p.vu_abs[i * m2..(i + 1) * m2], 6);
+                assert!((peak[i] - d).abs() <= 1e-13 * d, "floor {i}: {} vs {d}", peak[i]);
+            }
+            let base = direct(&p.r_abs, 6);
+            let roof = direct(&p.vu_abs[(n - 1) * m2..], 4);
+            assert!((peak[n] - base).abs() <= 1e-13 * base, "base shear: {} vs {base}", peak[n]);
+            assert!((peak[n + 1] - roof).abs() <= 1e-13 * roof, "roof: {} vs {roof}", peak[n + 1]);
+        }
     }
 }

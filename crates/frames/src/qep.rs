@@ -110,7 +110,8 @@ impl TridiagonalQep<'_> {
             .collect();
         let mut settled = false;
         // a root whose last correction was below SETTLED is not corrected again: the next would
-        // be of the order of its cube (the iteration converges cubically), below round-off
+        // be at most of the order of its square, and the eigenpair's Rayleigh step takes the root
+        // to round-off anyway
         let mut done = vec![false; n];
         for _ in 0..MAX_PASSES {
             let mut worst = 0.0f64;

@@ -212,9 +212,32 @@ mod tests {
         }
     }
 
+    /// Both directions' searches and `stays_inside` on one piece: whether it is ruled out, and
+    /// whether either search found a yield.
+    fn both_ways(q: &mut Sine, up: f64, r: f64, t0: f64, w: f64) -> (bool, bool) {
+        let (qa, qb) = (q.d(t0), q.d(t0 + w));
+        let b4 = q.a * q.w.powi(4);
+        let bounds = (q.a * q.w, q.a * q.w * q.w, b4);
+        let found: Vec<f64> = [1.0, -1.0]
+            .into_iter()
+            .filter_map(|sigma| first_crossing(q, sigma, sigma * up + r, (t0, qa), (t0 + w, qb), bounds))
+            .collect();
+        let inside = stays_inside(qa, qb, up, r, w, b4);
+        if inside {
+            assert!(found.is_empty(), "ruled out, yet a yield at {found:?}");
+            // and the signal really stays inside on a fine grid
+            for j in 0..=100 {
+                let d = q.d(t0 + w * j as f64 / 100.0)[0];
+                assert!((d - up).abs() < r, "|d − u_p| = {} ≥ r = {r}", (d - up).abs());
+            }
+        }
+        (inside, !found.is_empty())
+    }
+
     #[test]
     fn a_storey_ruled_out_in_both_directions_has_no_yield_in_either() {
-        // a deterministic spread of pieces: amplitudes, frequencies, phases, offsets and widths
+        // a deterministic spread of pieces of a stuck storey (|d − u_p| < r at the start):
+        // amplitudes, frequencies, phases, offsets and widths
         let mut x = 0.377_f64;
         let mut next = || {
             x = (x * 9301.0 + 0.4927).fract();
@@ -225,27 +248,31 @@ mod tests {
             let mut q = Sine { a: next(), w: 1.0 + 30.0 * next(), phi: 6.3 * next(), b: next() - 0.5 };
             let (up, r) = (0.4 * (next() - 0.5), 0.2 + 1.5 * next());
             let (t0, w) = (next(), 0.002 + 0.1 * next());
-            let (qa, qb) = (q.d(t0), q.d(t0 + w));
-            let b4 = q.a * q.w.powi(4);
-            let bounds = (q.a * q.w, q.a * q.w * q.w, b4);
-            let found: Vec<f64> = [1.0, -1.0]
-                .into_iter()
-                .filter_map(|sigma| {
-                    first_crossing(&mut q, sigma, sigma * up + r, (t0, qa), (t0 + w, qb), bounds)
-                })
-                .collect();
-            crossed += usize::from(!found.is_empty());
-            if stays_inside(qa, qb, up, r, w, b4) {
-                ruled_out += 1;
-                assert!(found.is_empty(), "ruled out, yet a yield at {found:?}");
-                // and the signal really stays inside on a fine grid
-                for j in 0..=100 {
-                    let d = q.d(t0 + w * j as f64 / 100.0)[0];
-                    assert!((d - up).abs() < r, "|d − u_p| = {} ≥ r = {r}", (d - up).abs());
-                }
+            if (q.d(t0)[0] - up).abs() >= r {
+                continue;
             }
+            let (inside, found) = both_ways(&mut q, up, r, t0, w);
+            ruled_out += usize::from(inside);
+            crossed += usize::from(found);
         }
         // neither outcome is rare: the test looks at both
-        assert!(ruled_out > 2_000 && crossed > 2_000, "{ruled_out} ruled out, {crossed} crossed");
+        assert!(ruled_out > 2_000 && crossed > 500, "{ruled_out} ruled out, {crossed} crossed");
+        // starts a hair inside the threshold (δ r with δ = 1e-11 … 1e-9), on pieces short enough
+        // that the ends and the bound stay inside too: the searches take a start within 1e-9 of
+        // the threshold for one on it (a yield at once if it moves toward it), so the rule-out
+        // must keep clear of those (without its margin it does not, and this fails)
+        let mut edge = 0;
+        for k in 0..2_000 {
+            let delta = 10f64.powf(-11.0 + 2.0 * next());
+            let mut q = Sine { a: 1e-3 * (0.5 + next()), w: 1.0 + 5.0 * next(), phi: 6.3 * next(), b: 0.0 };
+            let (r, t0, w) = (0.5 + next(), next(), 1e-9 * (0.1 + next()));
+            // d(t0) = u_p ± r (1 − δ), u_p = 0
+            let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+            q.b = side * r * (1.0 - delta) - q.d(t0)[0];
+            let up = 0.0;
+            let (_, found) = both_ways(&mut q, up, r, t0, w);
+            edge += usize::from(found);
+        }
+        assert!(edge > 100, "only {edge} of the starts at the threshold yielded");
     }
 }

@@ -148,9 +148,11 @@ struct Run<S> {
     /// floor accelerations, brace forces, roof displacement)
     deferred: Vec<Deferred>,
     // workspaces
-    /// drifts and four derivatives at a piece's ends, and their bounds
+    /// drifts and four derivatives at a piece's ends
     da: Vec<[f64; 5]>,
     db: Vec<[f64; 5]>,
+    /// every storey's bound on its drift's fourth derivative over the piece
+    /// ([`Ctx::drift_fourth_bounds`]; the other orders per storey where a search needs them)
     dbound4: Vec<f64>,
     zt: Vec<c64>,
     z1: Vec<c64>,
@@ -464,6 +466,10 @@ impl<S: FrameSink> Run<S> {
         let m2 = 2 * n;
         {
             let p = &self.patterns[self.cur];
+            debug_assert!(
+                !p.conj_pairs || (0..n).all(|j| self.ph.z[2 * j + 1] == self.ph.z[2 * j].conj()),
+                "the modal amplitudes of a conjugate-paired pattern are not conjugate pairs at t = {t0}"
+            );
             p.group_moduli(&self.ph.z, &mut self.zabs[..p.bound_width]);
         }
         let h = tb - t0;

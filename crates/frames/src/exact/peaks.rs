@@ -108,8 +108,12 @@ impl<S: FrameSink> Run<S> {
     pub(super) fn search_peaks(&mut self, t0: f64, t1: f64, probes: &mut u64) {
         let continuous = self.peak == PeakReading::Continuous;
         for slot_index in 0..Slot::count(self.n) {
-            if continuous && self.ruled_out(slot_index, t0, t1) {
-                continue;
+            if continuous {
+                let out = self.ruled_out(slot_index, t0, t1);
+                debug_assert_eq!(out, self.candidate_rules_out(slot_index, t0, t1), "signal {slot_index}");
+                if out {
+                    continue;
+                }
             }
             let slot = Slot::of(slot_index, self.n);
             let Some((sig, c)) = self.signal_of(slot) else { continue };
@@ -161,6 +165,18 @@ impl<S: FrameSink> Run<S> {
             let (qa, qb) = ([ya[n - 1][0], ya[n - 1][1]], [yb[n - 1][0], yb[n - 1][1]]);
             below(qa, qb, 0.0, ctx().bound4(Sig::Roof, &self.free4), self.res.peak_roof_disp_m)
         }
+    }
+
+    /// [`Run::ruled_out`]'s verdict as the generic path reaches it (the first test of
+    /// [`Run::candidate`] on [`Run::ends`]): the debug builds hold the two equal.
+    fn candidate_rules_out(&self, j: usize, t0: f64, t1: f64) -> bool {
+        let slot = Slot::of(j, self.n);
+        let Some((sig, c)) = self.signal_of(slot) else { return true };
+        let (inc, _) = self.peak_so_far(slot);
+        let (qa, qb, b4) = self.ends(sig, true);
+        search::hermite_abs_bound((t0, qa[0], qa[1]), (t1, qb[0], qb[1]), c)
+            + search::value_error(b4, t1 - t0)
+            <= inc
     }
 
     /// The signal that feeds `slot` and the offset c its peak is |q − c| of, or none where there

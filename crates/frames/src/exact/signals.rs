@@ -107,8 +107,8 @@ impl Ctx<'_> {
         let m2 = p.m2();
         let (row, scale) = self.row(sig);
         let pw = sig.power();
-        // a conjugate pair's second term is the first's conjugate (row, z and λ all are): its
-        // real part counts twice
+        // a conjugate pair's second term is the first's conjugate (row, z and λ all are, exactly:
+        // see `Pattern::new` and the amplitudes' check in `piece_ends`): its real part counts twice
         let (stride, weight) = if p.conj_pairs { (2, 2.0) } else { (1, 1.0) };
         let mut out = [0.0; NV];
         for k in (0..m2).step_by(stride) {
@@ -221,9 +221,9 @@ impl Ctx<'_> {
         row.iter().zip(z).zip(&self.p.lam_abs).map(|((a, zk), l)| a * zk.norm() * l.powi(j as i32)).sum()
     }
 
-    /// A bound on |q⁗| of `sig` (not a drift: those are [`Ctx::drift_fourth_bounds`] and [`Ctx::storey_drift_bounds`]) from the phase's
-    /// start on, given the free motion's part of every such bound in `free4`
-    /// ([`Pattern::peak_bounds`] of the groups' |z(t0)|).
+    /// A bound on |q⁗| of `sig` from the phase's start on, given the free motion's part of every
+    /// such bound in `free4` ([`Pattern::peak_bounds`] of the groups' |z(t0)|). Not for a drift:
+    /// those are [`Ctx::drift_fourth_bounds`] and [`Ctx::storey_drift_bounds`].
     #[inline]
     pub(super) fn bound4(&self, sig: Sig, free4: &[f64]) -> f64 {
         let p = self.p;

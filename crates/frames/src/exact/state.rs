@@ -188,8 +188,16 @@ impl<S: FrameSink> Run<S> {
         self.close_free_viscous();
         let p = &self.patterns[self.cur];
         let tau = t - self.ph.t0;
-        for k in 0..p.m2() {
-            self.ph.z[k] *= (p.lam[k] * tau).exp();
+        if p.conj_pairs {
+            for j in 0..p.n {
+                let e = (p.lam[2 * j] * tau).exp();
+                self.ph.z[2 * j] *= e;
+                self.ph.z[2 * j + 1] *= e.conj();
+            }
+        } else {
+            for k in 0..p.m2() {
+                self.ph.z[k] *= (p.lam[k] * tau).exp();
+            }
         }
         self.ph.t0 = t;
     }
