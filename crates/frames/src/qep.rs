@@ -98,16 +98,14 @@ impl TridiagonalQep<'_> {
     fn upper_eigenvalues(&self) -> Option<Vec<c64>> {
         let n = self.n();
         let omega = self.undamped()?;
-        // start each root at its undamped frequency, damped by the diagonal's share of C
-        // (the classical estimate ζ ≈ φᵀCφ / 2ω without the mode shape: the mean of c_ii/m_i)
-        let c_rate = (0..n).map(|i| self.c_diag[i] / self.mass[i]).sum::<f64>() / n as f64;
-        let mut z: Vec<c64> = omega
-            .iter()
-            .map(|&w| {
-                let zeta = (c_rate / (2.0 * w)).min(0.5);
-                c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
-            })
-            .collect();
+        // start each root at its undamped frequency, damped by the classical estimate
+        // ζ = φᵀCφ / (2ω φᵀMφ) with the undamped mode shape φ (one step of inverse iteration)
+        let mut work = Work::new(n);
+        let mut z: Vec<c64> = Vec::with_capacity(n);
+        for &w in &omega {
+            let zeta = (self.modal_damping(w, &mut work)? / (2.0 * w)).clamp(0.0, 0.5);
+            z.push(c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt()));
+        }
         let mut settled = false;
         // a root whose last correction was below SETTLED is not corrected again: the next would
         // be at most of the order of its square, and the eigenpair's Rayleigh step takes the root
@@ -160,6 +158,38 @@ impl TridiagonalQep<'_> {
             }
         }
         Some(z)
+    }
+
+    /// φᵀCφ / φᵀMφ for the undamped mode of circular frequency `w`: φ from one step of inverse
+    /// iteration on K_S − ω²M (pivoted, so a shift on the eigenvalue itself is safe).
+    fn modal_damping(&self, w: f64, work: &mut Work) -> Option<f64> {
+        let n = self.n();
+        let w2 = w * w;
+        for i in 0..n {
+            work.diag[i] = c64::new(self.k_diag[i] - w2 * self.mass[i], 0.0);
+        }
+        for i in 0..n.saturating_sub(1) {
+            work.off[i] = c64::new(self.k_off[i], 0.0);
+        }
+        let mut phi = self.start_vector();
+        tridiagonal::solve(
+            &mut work.diag,
+            &work.off,
+            &mut work.solve,
+            &mut phi,
+            self.term_scale(c64::new(0.0, w)),
+        )?;
+        let (mut c, mut m) = (0.0, 0.0);
+        for i in 0..n {
+            let p = phi[i].re;
+            c += self.c_diag[i] * p * p;
+            if i + 1 < n {
+                c += 2.0 * self.c_off[i] * p * phi[i + 1].re;
+            }
+            m += self.mass[i] * p * p;
+        }
+        let ratio = c / m;
+        ratio.is_finite().then_some(ratio)
     }
 
     /// The size of Q(λ)'s terms near `z` (its entries cancel to nothing at a root): what a
