@@ -145,25 +145,35 @@ impl<S: FrameSink> Run<S> {
         };
         let (ya, yb, aa, ab) = (&self.ya, &self.yb, self.ag_a, self.ag_b);
         let ctx = || Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
-        if j == 0 {
-            let (qa, qb) = (self.knot(Sig::Base, ya, aa), self.knot(Sig::Base, yb, ab));
-            below(qa, qb, 0.0, ctx().bound4(Sig::Base, &self.free4), self.res.peak_base_shear_n)
-        } else if j <= n {
-            let (i, da, db) = (j - 1, &self.da[j - 1], &self.db[j - 1]);
-            below([da[0], da[1]], [db[0], db[1]], 0.0, self.dbound4[i], self.res.peak_drift_m[i])
-        } else if j <= 2 * n {
-            let i = j - n - 1;
-            let (qa, qb) = ([ya[i][2] + aa[0], ya[i][3] + aa[1]], [yb[i][2] + ab[0], yb[i][3] + ab[1]]);
-            below(qa, qb, 0.0, ctx().bound4(Sig::Accel(i), &self.free4), self.res.peak_floor_accel_mps2[i])
-        } else if j <= 3 * n {
-            let i = j - 2 * n - 1;
-            let Some((_, c)) = self.signal_of(Slot::Force(i)) else { return true };
-            let (da, db) = (&self.da[i], &self.db[i]);
-            let inc = self.res.peak_damper_force_n[i] / self.kb[i];
-            below([da[0], da[1]], [db[0], db[1]], c, self.dbound4[i], inc)
-        } else {
-            let (qa, qb) = ([ya[n - 1][0], ya[n - 1][1]], [yb[n - 1][0], yb[n - 1][1]]);
-            below(qa, qb, 0.0, ctx().bound4(Sig::Roof, &self.free4), self.res.peak_roof_disp_m)
+        match Slot::of(j, n) {
+            Slot::Base => {
+                let (qa, qb) = (self.knot(Sig::Base, ya, aa), self.knot(Sig::Base, yb, ab));
+                below(qa, qb, 0.0, ctx().bound4(Sig::Base, &self.free4), self.res.peak_base_shear_n)
+            }
+            Slot::Drift(i) => {
+                let (da, db) = (&self.da[i], &self.db[i]);
+                below([da[0], da[1]], [db[0], db[1]], 0.0, self.dbound4[i], self.res.peak_drift_m[i])
+            }
+            Slot::Accel(i) => {
+                let (qa, qb) = ([ya[i][2] + aa[0], ya[i][3] + aa[1]], [yb[i][2] + ab[0], yb[i][3] + ab[1]]);
+                below(
+                    qa,
+                    qb,
+                    0.0,
+                    ctx().bound4(Sig::Accel(i), &self.free4),
+                    self.res.peak_floor_accel_mps2[i],
+                )
+            }
+            Slot::Force(i) => {
+                let Some((_, c)) = self.signal_of(Slot::Force(i)) else { return true };
+                let (da, db) = (&self.da[i], &self.db[i]);
+                let inc = self.res.peak_damper_force_n[i] / self.kb[i];
+                below([da[0], da[1]], [db[0], db[1]], c, self.dbound4[i], inc)
+            }
+            Slot::Roof => {
+                let (qa, qb) = ([ya[n - 1][0], ya[n - 1][1]], [yb[n - 1][0], yb[n - 1][1]]);
+                below(qa, qb, 0.0, ctx().bound4(Sig::Roof, &self.free4), self.res.peak_roof_disp_m)
+            }
         }
     }
 
