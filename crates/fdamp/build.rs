@@ -2,6 +2,10 @@
 //! every file under `crates/*/src`, sorted, exactly as `pipeline::source_files` reads a tree at
 //! run time (a test holds the two equal). Stage manifests take their code hash from this list,
 //! so they describe the code that computed them even when the binary runs in another clone.
+//!
+//! On Linux the binary is linked as a fixed-address executable (`-no-pie`): as a position-
+//! independent one, its ~65 000 relative relocations cost 0.8 ms at every start (1.9 → 1.05 ms
+//! for `fdamp --version`), and tools that drive `fdamp frame` start it once per run.
 
 use sha2::{Digest, Sha256};
 use std::fmt::Write as _;
@@ -18,6 +22,9 @@ fn collect(path: &Path, out: &mut Vec<PathBuf>) {
 }
 
 fn main() {
+    if std::env::var("CARGO_CFG_TARGET_OS").is_ok_and(|os| os == "linux") {
+        println!("cargo:rustc-link-arg-bins=-no-pie");
+    }
     let manifest_dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("cargo sets it"));
     let root = manifest_dir.join("../..");
     let mut files = Vec::new();
