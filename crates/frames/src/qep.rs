@@ -95,15 +95,14 @@ impl TridiagonalQep<'_> {
     }
 
     /// The N eigenvalues with Im λ > 0 (ascending in |λ| as started), or `None`.
-    fn upper_eigenvalues(&self) -> Option<Vec<c64>> {
+    fn upper_eigenvalues(&self, work: &mut Work) -> Option<Vec<c64>> {
         let n = self.n();
         let omega = self.undamped()?;
         // start each root at its undamped frequency, damped by the classical estimate
         // ζ = φᵀCφ / (2ω φᵀMφ) with the undamped mode shape φ (one step of inverse iteration)
-        let mut work = Work::new(n);
         let mut z: Vec<c64> = Vec::with_capacity(n);
         for &w in &omega {
-            let zeta = (self.modal_damping(w, &mut work)? / (2.0 * w)).clamp(0.0, 0.5);
+            let zeta = (self.modal_damping(w, work)? / (2.0 * w)).clamp(0.0, 0.5);
             z.push(c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt()));
         }
         let mut settled = false;
@@ -283,8 +282,8 @@ impl TridiagonalQep<'_> {
     pub(crate) fn state_modes(&self) -> Option<StateModes> {
         let n = self.n();
         let m2 = 2 * n;
-        let upper = self.upper_eigenvalues()?;
         let mut work = Work::new(n);
+        let upper = self.upper_eigenvalues(&mut work)?;
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
         let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];

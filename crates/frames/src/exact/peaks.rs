@@ -155,7 +155,7 @@ impl<S: FrameSink> Run<S> {
                 below([da[0], da[1]], [db[0], db[1]], 0.0, self.dbound4[i], self.res.peak_drift_m[i])
             }
             Slot::Accel(i) => {
-                let (qa, qb) = ([ya[i][2] + aa[0], ya[i][3] + aa[1]], [yb[i][2] + ab[0], yb[i][3] + ab[1]]);
+                let (qa, qb) = (self.knot(Sig::Accel(i), ya, aa), self.knot(Sig::Accel(i), yb, ab));
                 below(
                     qa,
                     qb,
@@ -171,7 +171,7 @@ impl<S: FrameSink> Run<S> {
                 below([da[0], da[1]], [db[0], db[1]], c, self.dbound4[i], inc)
             }
             Slot::Roof => {
-                let (qa, qb) = ([ya[n - 1][0], ya[n - 1][1]], [yb[n - 1][0], yb[n - 1][1]]);
+                let (qa, qb) = (self.knot(Sig::Roof, ya, aa), self.knot(Sig::Roof, yb, ab));
                 below(qa, qb, 0.0, ctx().bound4(Sig::Roof, &self.free4), self.res.peak_roof_disp_m)
             }
         }

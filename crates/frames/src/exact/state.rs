@@ -36,8 +36,8 @@ impl<S: FrameSink> Run<S> {
         let (up, vp) = (&self.pu, &self.pv);
         let m2 = 2 * n;
         let p = &self.patterns[self.cur];
-        // y is real: a conjugate pair's second amplitude is the first's conjugate (exactly so,
-        // whatever the rounding of V⁻¹'s second row)
+        // y is real and V⁻¹'s paired rows are exact conjugates (`Pattern::new`): a pair's second
+        // amplitude is the first's conjugate, taken so instead of summed again
         let stride = if p.conj_pairs { 2 } else { 1 };
         for k in (0..m2).step_by(stride) {
             let mut acc = c64::new(0.0, 0.0);
@@ -186,19 +186,8 @@ impl<S: FrameSink> Run<S> {
         }
         // a move that no piece booked: its free viscous work is not the run's
         self.close_free_viscous();
-        let p = &self.patterns[self.cur];
-        let tau = t - self.ph.t0;
-        if p.conj_pairs {
-            for j in 0..p.n {
-                let e = (p.lam[2 * j] * tau).exp();
-                self.ph.z[2 * j] *= e;
-                self.ph.z[2 * j + 1] *= e.conj();
-            }
-        } else {
-            for k in 0..p.m2() {
-                self.ph.z[k] *= (p.lam[k] * tau).exp();
-            }
-        }
+        self.patterns[self.cur].exp_into(t - self.ph.t0, &self.ph.z, &mut self.zt);
+        std::mem::swap(&mut self.ph.z, &mut self.zt);
         self.ph.t0 = t;
     }
 
