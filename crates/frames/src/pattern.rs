@@ -45,9 +45,18 @@ impl StepFactors {
     pub(crate) fn fill(&mut self, lam: &[c64], h: f64) {
         self.h = h;
         for (e, l) in self.e.iter_mut().zip(lam) {
-            *e = (l * h).exp();
+            *e = cexp(l * h);
         }
     }
+}
+
+/// e^x for complex x, with [`models::elementary::sin_cos`] for the rotation (the C library's
+/// `sincos` was two thirds of the closed form's exponentials, which every probe evaluates).
+#[inline]
+pub(crate) fn cexp(x: c64) -> c64 {
+    let (s, c) = models::elementary::sin_cos(x.im);
+    let r = x.re.exp();
+    c64::new(r * c, r * s)
 }
 
 /// 1/(j+1)!, j = 0..18: the series of [`phi1`].
@@ -101,9 +110,6 @@ pub(crate) struct Pattern {
     pub vu: Vec<c64>,
     /// B V_u: the drifts' rows
     pub dd: Vec<c64>,
-    /// |B V_u| and |V_u| elementwise, for derivative bounds
-    pub dd_abs: Vec<f64>,
-    pub vu_abs: Vec<f64>,
     /// the number of mode groups the bound tables sum over ([`Pattern::group_moduli`]): N
     /// conjugate pairs, or the 2N modes one by one
     pub bound_width: usize,
@@ -139,9 +145,8 @@ pub(crate) struct Pattern {
     pub w2: Vec<c64>,
     /// 1ᵀ M V_u (base shear), 2N
     pub r: Vec<c64>,
-    pub r_abs: Vec<f64>,
-    /// the free motion's viscous work potential: V_v,kᵀ C V_v,l / (λ_k + λ_l), row-major
-    /// 2N × 2N. ∫ u̇ᵀCu̇ of the free motion z(τ) = e^{Λτ} z0 over a piece is Q(z1) − Q(z0),
+    /// the free motion's viscous work potential: V_v,kᵀ C V_v,l / (λ_k + λ_l), 2N × 2N and
+    /// symmetric, its upper triangle packed row by row ([`packed_upper`]). ∫ u̇ᵀCu̇ of the free motion z(τ) = e^{Λτ} z0 over a piece is Q(z1) − Q(z0),
     /// Q(z) = zᵀ G_q z (every λ_k + λ_l has a negative real part), so a piece of any length
     /// needs no factors of its own
     pub gq: Vec<c64>,
@@ -163,6 +168,14 @@ pub(crate) struct Pattern {
     pub sine: Option<SineParts>,
     /// the factors for the run's grid step
     pub grid: StepFactors,
+}
+
+/// Where entry (k, l), k ≤ l, of a symmetric m × m matrix is in its upper triangle packed row by
+/// row.
+#[inline]
+fn packed_upper(m: usize, k: usize, l: usize) -> usize {
+    // rows of m, m − 1, … entries before row k
+    k * m - k * k.saturating_sub(1) / 2 + (l - k)
 }
 
 /// Dense row-major helpers.
@@ -251,25 +264,30 @@ impl Pattern {
         };
         let r = row_m(&vu);
         let rv = row_m(&vv);
-        // C V_v and G = V_vᵀ (C V_v), by faer's matrix products
-        let vv_m = Mat::from_fn(n, m2, |i, k| vv[i * m2 + k]);
-        let c_complex = Mat::from_fn(n, n, |i, j| c64::new(c[(i, j)], 0.0));
-        let cvv_m = &c_complex * &vv_m;
-        let cvv: Vec<c64> = (0..n * m2).map(|ik| cvv_m[(ik / m2, ik % m2)]).collect();
-        let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
-        let g_m = vv_m.transpose() * &cvv_m;
-        // symmetric: the upper triangle divided, mirrored below
-        let mut gq = vec![c64::new(0.0, 0.0); m2 * m2];
-        for k in 0..m2 {
-            for l in k..m2 {
-                let g = g_m[(k, l)] / (lam[k] + lam[l]);
-                gq[k * m2 + l] = g;
-                gq[l * m2 + k] = g;
+        // C V_v (C is banded: its zeros skipped) and G = V_vᵀ (C V_v), symmetric: the upper
+        // triangle divided by λ_k + λ_l, mirrored below
+        let mut cvv = vec![c64::new(0.0, 0.0); n * m2];
+        for i in 0..n {
+            for j in 0..n {
+                let cij = c[(i, j)];
+                if cij != 0.0 {
+                    for k in 0..m2 {
+                        cvv[i * m2 + k] += vv[j * m2 + k] * cij;
+                    }
+                }
             }
         }
-        let gdot = |w: &[c64]| -> Vec<c64> {
-            (0..m2).map(|k| (0..m2).map(|l| gq[k * m2 + l] * w[l]).sum()).collect()
-        };
+        let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
+        let mut gq = Vec::with_capacity(m2 * (m2 + 1) / 2);
+        for k in 0..m2 {
+            for l in k..m2 {
+                let g: c64 = (0..n).map(|i| vv[i * m2 + k] * cvv[i * m2 + l]).sum();
+                gq.push(g / (lam[k] + lam[l]));
+            }
+        }
+        let g_at = |k: usize, l: usize| gq[packed_upper(m2, k.min(l), k.max(l))];
+        let gdot =
+            |w: &[c64]| -> Vec<c64> { (0..m2).map(|k| (0..m2).map(|l| g_at(k, l) * w[l]).sum()).collect() };
         let dotc = |a: &[c64], b: &[c64]| -> c64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
         let gw1 = gdot(&w1);
         let gw2 = gdot(&w2);
@@ -353,9 +371,6 @@ impl Pattern {
             lam_abs,
             lam,
             conj_pairs,
-            dd_abs,
-            vu_abs,
-            r_abs,
             bound_width: width,
             dd_pow,
             peak4,
@@ -473,13 +488,13 @@ impl Pattern {
         if self.conj_pairs {
             for j in 0..self.n {
                 let (a, b) = (2 * j, 2 * j + 1);
-                let e = (self.lam[a] * tau).exp();
+                let e = cexp(self.lam[a] * tau);
                 out[a] = e * z[a];
                 out[b] = e.conj() * z[b];
             }
         } else {
             for k in 0..out.len() {
-                out[k] = (self.lam[k] * tau).exp() * z[k];
+                out[k] = cexp(self.lam[k] * tau) * z[k];
             }
         }
     }
@@ -491,12 +506,14 @@ impl Pattern {
         let m2 = self.m2();
         let mut q = c64::new(0.0, 0.0);
         for k in 0..m2 {
-            let row = &self.gq[k * m2..(k + 1) * m2];
+            // row k of the upper triangle: G_q[k][k..]
+            let start = packed_upper(m2, k, k);
+            let row = &self.gq[start..start + (m2 - k)];
             let mut acc = c64::new(0.0, 0.0);
-            for l in k + 1..m2 {
-                acc += row[l] * z[l];
+            for (g, zl) in row[1..].iter().zip(&z[k + 1..]) {
+                acc += g * zl;
             }
-            q += z[k] * (acc * 2.0 + row[k] * z[k]);
+            q += z[k] * (acc * 2.0 + row[0] * z[k]);
         }
         q
     }
@@ -553,6 +570,7 @@ mod tests {
             // the bounds: Σ_k |row_k| |λ_k|ʲ |z_k| over every mode, whichever way the tables sum
             let mut zabs = vec![0.0; p.bound_width];
             p.group_moduli(&z, &mut zabs);
+            let modulus = |row: &[c64]| -> Vec<f64> { row.iter().map(|x| x.norm()).collect() };
             let direct = |row: &[f64], power: i32| -> f64 {
                 (0..m2).map(|k| row[k] * p.lam_abs[k].powi(power) * z[k].norm()).sum()
             };
@@ -562,18 +580,18 @@ mod tests {
                 for i in 0..n {
                     let by_storey = p.storey_drift_bounds(&zabs, i)[j];
                     assert_eq!(order[i], by_storey, "storey {i}, order {j}: the two sums differ");
-                    let d = direct(&p.dd_abs[i * m2..(i + 1) * m2], j as i32);
+                    let d = direct(&modulus(&p.dd[i * m2..(i + 1) * m2]), j as i32);
                     assert!((order[i] - d).abs() <= 1e-13 * d, "storey {i}, order {j}: {} vs {d}", order[i]);
                 }
             }
             let mut peak = vec![0.0; n + 2];
             p.peak_bounds(&zabs, &mut peak);
             for i in 0..n {
-                let d = direct(&p.vu_abs[i * m2..(i + 1) * m2], 6);
+                let d = direct(&modulus(&p.vu[i * m2..(i + 1) * m2]), 6);
                 assert!((peak[i] - d).abs() <= 1e-13 * d, "floor {i}: {} vs {d}", peak[i]);
             }
-            let base = direct(&p.r_abs, 6);
-            let roof = direct(&p.vu_abs[(n - 1) * m2..], 4);
+            let base = direct(&modulus(&p.r), 6);
+            let roof = direct(&modulus(&p.vu[(n - 1) * m2..]), 4);
             assert!((peak[n] - base).abs() <= 1e-13 * base, "base shear: {} vs {base}", peak[n]);
             assert!((peak[n + 1] - roof).abs() <= 1e-13 * roof, "roof: {} vs {roof}", peak[n + 1]);
         }

@@ -52,15 +52,27 @@ pub(crate) fn pattern_modes(
 /// r by about ε cond(V) (the whole product V V⁻¹ would cost as much as the inverse).
 fn inverse_error(v: &[c64], vinv: &[c64]) -> f64 {
     let m2 = (v.len() as f64).sqrt().round() as usize;
+    // the structured modes come in exact conjugate pairs (2j, 2j + 1), V's columns and V⁻¹'s rows
+    // both: for a real r, y = V⁻¹r pairs too, and V y is twice the real part of the first
+    // members' sum (a quarter of the products); else every product
+    let paired = m2.is_multiple_of(2)
+        && (0..m2 / 2).all(|j| {
+            (0..m2).all(|i| {
+                v[i * m2 + 2 * j + 1] == v[i * m2 + 2 * j].conj()
+                    && vinv[(2 * j + 1) * m2 + i] == vinv[2 * j * m2 + i].conj()
+            })
+        });
+    let (stride, weight) = if paired { (2, 2.0) } else { (1, 1.0) };
     let mut worst = 0.0f64;
     let mut y = vec![c64::new(0.0, 0.0); m2];
     for r in [|j: usize| 1.0 + j as f64 * 0.37, |j: usize| if j.is_multiple_of(2) { 1.0 } else { -0.61 }] {
-        for (k, yk) in y.iter_mut().enumerate() {
-            *yk = vinv[k * m2..(k + 1) * m2].iter().enumerate().map(|(j, v)| v * r(j)).sum();
+        for k in (0..m2).step_by(stride) {
+            y[k] = vinv[k * m2..(k + 1) * m2].iter().enumerate().map(|(j, v)| v * r(j)).sum();
         }
         let scale = (0..m2).map(r).fold(0.0f64, |a, b| a.max(b.abs()));
         for i in 0..m2 {
-            let back: c64 = v[i * m2..(i + 1) * m2].iter().zip(&y).map(|(v, yk)| v * yk).sum();
+            let back: c64 = (0..m2).step_by(stride).map(|k| v[i * m2 + k] * y[k]).sum();
+            let back = if paired { c64::new(back.re * weight, 0.0) } else { back };
             worst = worst.max((back - r(i)).norm() / scale);
         }
     }

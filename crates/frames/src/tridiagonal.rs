@@ -52,8 +52,9 @@ pub(crate) fn symmetric_eigenvalues(d: &mut [f64], e: &mut [f64]) -> Option<()> 
                     deflated = true;
                     break;
                 }
-                s = f / r;
-                c = g / r;
+                let ri = 1.0 / r;
+                s = f * ri;
+                c = g * ri;
                 g = d[i + 1] - p;
                 r = (d[i] - g) * s + 2.0 * c * b;
                 p = s * r;

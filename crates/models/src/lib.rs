@@ -19,6 +19,7 @@
 //! means spring + *viscous* dashpot; ours is spring + *friction slider* in series.
 
 pub mod den_hartog;
+pub mod elementary;
 mod error;
 mod frame;
 pub mod linear;

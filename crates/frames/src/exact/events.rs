@@ -31,7 +31,7 @@ impl<S: FrameSink> Run<S> {
             let (da, db) = (self.da[i], self.db[i]);
             let found = if self.stuck[i] {
                 let sig = Sig::Drift(i);
-                let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1], db[2], db[3]]);
+                let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1]]);
                 let r = self.fs[i] / self.kb[i];
                 if stays_inside(qa, qb, self.up[i], r, tb - t0, self.dbound4[i]) {
                     continue;
@@ -51,7 +51,7 @@ impl<S: FrameSink> Run<S> {
                 best
             } else {
                 let sig = Sig::DriftVel(i);
-                let (qa, qb) = ([da[1], da[2], da[3], da[4]], [db[1], db[2], db[3], db[4]]);
+                let (qa, qb) = ([da[1], da[2], da[3], da[4]], [db[1], db[2]]);
                 let bd = ctx.storey_drift_bounds(i, &self.zabs);
                 let bounds = (bd[2], bd[3], bd[5]);
                 let mut pr = SigProbe { ctx: &ctx, sig, z: &mut self.zt, count: &mut *probes };
@@ -110,19 +110,20 @@ impl<S: FrameSink> Run<S> {
 }
 
 /// Whether a stuck storey's |d − u_p| stays below r = f_s/k_b on the piece for certain: its
-/// Hermite bound from the ends (`qa`, `qb`: d and ḋ first) and the fourth derivative's bound `b4`
+/// Hermite bound from the ends (`qa`: d and three derivatives, `qb`: d and ḋ) and the fourth derivative's bound `b4`
 /// over the width `w`, with a margin that also keeps it clear of [`first_crossing`]'s "starts on
 /// the threshold" test. Both directions' searches would rule the piece out by the same bound,
 /// each alone; most pieces of a stuck storey end here.
 #[inline]
-fn stays_inside(qa: [f64; 4], qb: [f64; 4], up: f64, r: f64, w: f64, b4: f64) -> bool {
+fn stays_inside(qa: [f64; 4], qb: [f64; 2], up: f64, r: f64, w: f64, b4: f64) -> bool {
     let reach = (qa[0] - up).abs().max((qb[0] - up).abs())
         + 4.0 / 27.0 * w * (qa[1].abs() + qb[1].abs())
         + search::value_error(b4, w);
     reach + 1e-9 * (up.abs() + r + qa[0].abs() + qb[0].abs()) < r
 }
 
-/// The first t in (a, b] where σ q − θ reaches 0. When it starts on zero (just after an event,
+/// The first t in (a, b] where σ q − θ reaches 0, given q and three derivatives at a and q, q'
+/// at b. When it starts on zero (just after an event,
 /// or grazing) it must be seen to leave it first: with e = σ q − θ ≈ e' τ + e'' τ²/2 + e''' τ³/6 +
 /// R, |R| ≤ B4 τ⁴/24, the sign of the first non-zero derivative says whether the event is here
 /// at once, and otherwise gives an interval it cannot come back in, after which the search
@@ -133,7 +134,7 @@ fn first_crossing<P: Probe>(
     sigma: f64,
     theta: f64,
     (ta, qa): (f64, [f64; 4]),
-    (tb, qb): (f64, [f64; 4]),
+    (tb, qb): (f64, [f64; 2]),
     (b1, b2, b4): (f64, f64, f64),
 ) -> Option<f64> {
     let ea = sigma * qa[0] - theta;
@@ -216,6 +217,7 @@ mod tests {
     /// whether either search found a yield.
     fn both_ways(q: &mut Sine, up: f64, r: f64, t0: f64, w: f64) -> (bool, bool) {
         let (qa, qb) = (q.d(t0), q.d(t0 + w));
+        let qb = [qb[0], qb[1]];
         let b4 = q.a * q.w.powi(4);
         let bounds = (q.a * q.w, q.a * q.w * q.w, b4);
         let found: Vec<f64> = [1.0, -1.0]

@@ -119,6 +119,8 @@ fn drift_of(y: &[[f64; 5]], i: usize) -> [f64; 5] {
 struct Run<S> {
     n: usize,
     mass: Vec<f64>,
+    /// 1/m_i (the equation of motion's derivatives at the piece ends)
+    mass_inv: Vec<f64>,
     mtot: f64,
     k_frame: Mat<f64>,
     k_storey: Vec<f64>,
@@ -148,7 +150,8 @@ struct Run<S> {
     /// floor accelerations, brace forces, roof displacement)
     deferred: Vec<Deferred>,
     // workspaces
-    /// drifts and four derivatives at a piece's ends
+    /// drifts and four derivatives at a piece's start, and three at its end (the end's fourth is
+    /// never a knot: [`Run::derivatives_at`])
     da: Vec<[f64; 5]>,
     db: Vec<[f64; 5]>,
     /// every storey's bound on its drift's fourth derivative over the piece
@@ -156,8 +159,8 @@ struct Run<S> {
     dbound4: Vec<f64>,
     zt: Vec<c64>,
     z1: Vec<c64>,
-    /// u and four derivatives per floor at the piece's start and end, and a_g with three
-    /// ([`Run::derivatives_at`])
+    /// u and four derivatives per floor at the piece's start, three at its end, and a_g with
+    /// three ([`Run::derivatives_at`])
     ya: Vec<[f64; 5]>,
     yb: Vec<[f64; 5]>,
     ag_a: [f64; 4],
@@ -277,6 +280,7 @@ impl<S: FrameSink> Run<S> {
         Run {
             n,
             mass: building.mass().to_vec(),
+            mass_inv: building.mass().iter().map(|m| 1.0 / m).collect(),
             mtot: building.total_mass(),
             k_frame: building.stiffness_matrix(),
             k_storey: building.stiffness().to_vec(),

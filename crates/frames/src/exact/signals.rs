@@ -87,19 +87,6 @@ impl Ctx<'_> {
         }
     }
 
-    /// The moduli of the modal row of `sig` (for the bounds).
-    #[inline]
-    fn abs_row(&self, sig: Sig) -> &[f64] {
-        let p = self.p;
-        let m2 = p.m2();
-        match sig {
-            Sig::Drift(i) | Sig::DriftVel(i) => &p.dd_abs[i * m2..(i + 1) * m2],
-            Sig::Accel(i) => &p.vu_abs[i * m2..(i + 1) * m2],
-            Sig::Base => &p.r_abs[..],
-            Sig::Roof => &p.vu_abs[(p.n - 1) * m2..p.n * m2],
-        }
-    }
-
     /// The first `NV` (≤ 5) of q, q', q'', … of `sig` at t, given z(t).
     #[inline]
     pub(super) fn eval_n<const NV: usize>(&self, sig: Sig, t: f64, z: &[c64]) -> [f64; NV] {
@@ -217,8 +204,12 @@ impl Ctx<'_> {
     /// powers of |λ| itself).
     pub(super) fn bound_at(&self, sig: Sig, order: usize, z: &[c64]) -> f64 {
         let j = sig.power() as usize + order;
-        let row = self.abs_row(sig);
-        row.iter().zip(z).zip(&self.p.lam_abs).map(|((a, zk), l)| a * zk.norm() * l.powi(j as i32)).sum()
+        let (row, _) = self.row(sig);
+        row.iter()
+            .zip(z)
+            .zip(&self.p.lam_abs)
+            .map(|((a, zk), l)| a.norm() * zk.norm() * l.powi(j as i32))
+            .sum()
     }
 
     /// A bound on |q⁗| of `sig` from the phase's start on, given the free motion's part of every

@@ -53,8 +53,8 @@ impl<S: FrameSink> Run<S> {
         debug_assert!(self.q_base.is_none(), "the last phase's free viscous work is not booked");
     }
 
-    /// u and its first four derivatives at t into `y` (y[i][j] = u_i⁽ʲ⁾), given z at t; the end's
-    /// a_g with three derivatives goes with it. The free motion y = V z (u, u̇) continues by the
+    /// u and its first four derivatives (three at a piece's end) at t into `y` (y[i][j] = u_i⁽ʲ⁾),
+    /// given z at t; the end's a_g with three derivatives goes with it. The free motion y = V z (u, u̇) continues by the
     /// homogeneous equation, M y⁽ʲ⁺²⁾ = −C y⁽ʲ⁺¹⁾ − K_S y⁽ʲ⁾, so its rounding stays relative to the
     /// free amplitude (the whole equation would cancel F0 and M1a_g against the static offsets,
     /// which a residual drift makes large); the particular solution's derivatives are known
@@ -73,23 +73,27 @@ impl<S: FrameSink> Run<S> {
             o[0] = *u;
             o[1] = *v;
         }
-        // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}
+        // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}.
+        // The end of a piece is read to the third order only (its fourth is never a knot)
         let (cd, co, kd, ko) = (&self.c_diag[..n], &self.c_off[..n - 1], &p.ks_diag[..n], &p.ks_off[..n - 1]);
-        let mass = &self.mass[..n];
+        let minv = &self.mass_inv[..n];
         let out = &mut out[..n];
-        for j in 0..3 {
+        let orders = match y {
+            Which::Start => 3,
+            Which::End => 2,
+        };
+        for j in 0..orders {
+            // row i of −(C y⁽ʲ⁺¹⁾ + K_S y⁽ʲ⁾) / m_i, its neighbours' terms added where it has them
+            let row = |out: &[[f64; 5]], i: usize| cd[i] * out[i][j + 1] + kd[i] * out[i][j];
             for i in 0..n {
-                let mut sc = cd[i] * out[i][j + 1];
-                let mut sk = kd[i] * out[i][j];
+                let mut s = row(out, i);
                 if i > 0 {
-                    sc += co[i - 1] * out[i - 1][j + 1];
-                    sk += ko[i - 1] * out[i - 1][j];
+                    s += co[i - 1] * out[i - 1][j + 1] + ko[i - 1] * out[i - 1][j];
                 }
                 if i + 1 < n {
-                    sc += co[i] * out[i + 1][j + 1];
-                    sk += ko[i] * out[i + 1][j];
+                    s += co[i] * out[i + 1][j + 1] + ko[i] * out[i + 1][j];
                 }
-                out[i][j + 2] = (-sc - sk) / mass[i];
+                out[i][j + 2] = -s * minv[i];
             }
         }
         // plus the particular solution
@@ -155,13 +159,20 @@ impl<S: FrameSink> Run<S> {
                 let a_old = old.value(t);
                 let p = &self.patterns[self.cur];
                 let (da, ds) = (a_new - a_old, s_old - s_new);
-                // Q(z + δ) = Q(z) + 2 zᵀG_q δ + δᵀG_q δ for δ = w1 da + w2 ds
+                // Q(z + δ) = Q(z) + 2 zᵀG_q δ + δᵀG_q δ for δ = w1 da + w2 ds; only Q's real part
+                // counts, and with conjugate pairs (z, w1, w2 and G_q w all paired) a pair's second
+                // terms are the first's conjugates
+                let (stride, weight) = if p.conj_pairs { (2, 2.0) } else { (1, 1.0) };
                 let (mut g1, mut g2) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0));
-                for k in 0..p.m2() {
+                for k in (0..p.m2()).step_by(stride) {
                     g1 += self.ph.z[k] * p.gw1[k];
                     g2 += self.ph.z[k] * p.gw2[k];
                     self.ph.z[k] += p.w1[k] * da + p.w2[k] * ds;
+                    if p.conj_pairs {
+                        self.ph.z[k + 1] = self.ph.z[k].conj();
+                    }
                 }
+                let (g1, g2) = (c64::new(g1.re * weight, 0.0), c64::new(g2.re * weight, 0.0));
                 if let Some(q) = self.q_base {
                     let jump = (g1 * da + g2 * ds) * 2.0
                         + p.q11 * (da * da)

@@ -50,17 +50,19 @@ fn step_work(p: &Pattern, ph: &Phase, z1: &[c64], t0: f64, h: f64) -> (f64, f64)
     match ph.forcing {
         Accel::Ramp { t0: ts, a0, slope } => {
             let ag0 = a0 + slope * (t0 - ts);
-            // Σ rv_k z_k ∫e^{λτ}, Σ rv_k z_k ∫τe^{λτ}, Σ cg1_k z_k ∫e^{λτ}
+            // Σ rv_k z_k ∫e^{λτ}, Σ rv_k z_k ∫τe^{λτ}, Σ cg1_k z_k ∫e^{λτ}; only their real parts
+            // count, so a conjugate pair's second term (the first's conjugate) is the first again
+            let (stride, weight) = if p.conj_pairs { (2, 2.0) } else { (1, 1.0) };
             let (mut i0, mut i1, mut cross) = (c64::new(0.0, 0.0), c64::new(0.0, 0.0), c64::new(0.0, 0.0));
-            for k in 0..m2 {
+            for k in (0..m2).step_by(stride) {
                 let dz = z1[k] - z0[k];
                 i0 += p.rv_l[k] * dz;
                 i1 += p.rv_l[k] * z1[k] * h - p.rv_l2[k] * dz;
                 cross += p.cg1_l[k] * dz;
             }
-            let free_in = i0 * ag0 + i1 * slope;
-            let input = slope * p.mg1 * (ag0 * h + 0.5 * slope * h * h) - free_in.re;
-            let viscous = h * slope * slope * p.g1cg1 - 2.0 * slope * cross.re;
+            let free_in = (i0 * ag0 + i1 * slope).re * weight;
+            let input = slope * p.mg1 * (ag0 * h + 0.5 * slope * h * h) - free_in;
+            let viscous = h * slope * slope * p.g1cg1 - 2.0 * slope * cross.re * weight;
             (input, viscous)
         }
         Accel::Sine { amp, lambda } => {
