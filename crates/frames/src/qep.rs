@@ -170,14 +170,10 @@ impl TridiagonalQep<'_> {
         for i in 0..n.saturating_sub(1) {
             work.off[i] = c64::new(self.k_off[i], 0.0);
         }
-        let mut phi = self.start_vector();
-        tridiagonal::solve(
-            &mut work.diag,
-            &work.off,
-            &mut work.solve,
-            &mut phi,
-            self.term_scale(c64::new(0.0, w)),
-        )?;
+        self.start_vector(&mut work.x);
+        let scale = self.term_scale(c64::new(0.0, w));
+        tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, &mut work.x, scale)?;
+        let phi = &work.x;
         let (mut c, mut m) = (0.0, 0.0);
         for i in 0..n {
             let p = phi[i].re;
@@ -220,9 +216,11 @@ impl TridiagonalQep<'_> {
         Some(())
     }
 
-    /// A vector no mode singles out, to start inverse iteration from.
-    fn start_vector(&self) -> Vec<c64> {
-        (0..self.n()).map(|i| c64::new(1.0 + 0.31 * i as f64, 0.0)).collect()
+    /// A vector no mode singles out, to start inverse iteration from, into `x`.
+    fn start_vector(&self, x: &mut [c64]) {
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = c64::new(1.0 + 0.31 * i as f64, 0.0);
+        }
     }
 
     /// The eigenpair near the root `z`: one step of inverse iteration, the root refined by the
@@ -230,12 +228,12 @@ impl TridiagonalQep<'_> {
     /// continuant's rounding; Q is complex symmetric, so φ is its own left vector), one more
     /// step there; `None` if the residual is not round-off. V⁻¹ from the pencil's orthogonality
     /// is only as good as these pairs.
-    fn eigenpair(&self, z: c64, work: &mut Work) -> Option<(c64, Vec<c64>)> {
-        let mut x = self.start_vector();
-        self.inverse_step(z, &mut x, work)?;
-        let z = z - self.rayleigh_step(z, &x, work);
-        self.inverse_step(z, &mut x, work)?;
-        (self.residual(z, &x, work) <= 1e-13 * self.term_scale(z)).then_some((z, x))
+    fn eigenpair(&self, z: c64, x: &mut [c64], work: &mut Work) -> Option<c64> {
+        self.start_vector(x);
+        self.inverse_step(z, x, work)?;
+        let z = z - self.rayleigh_step(z, x, work);
+        self.inverse_step(z, x, work)?;
+        (self.residual(z, x, work) <= 1e-13 * self.term_scale(z)).then_some(z)
     }
 
     /// φᵀQ(λ)φ / φᵀ(2λM + C)φ: the Newton correction of λ for the vector φ.
@@ -287,25 +285,25 @@ impl TridiagonalQep<'_> {
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
         let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];
+        let (mut phi, mut cphi, mut mphi) =
+            (vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n]);
         for (j, &root) in upper.iter().enumerate() {
-            let (z, mut phi) = self.eigenpair(root, &mut work)?;
+            let z = self.eigenpair(root, &mut phi, &mut work)?;
             // a unit state vector (φ, λφ), as a general solver returns it
             let s = 1.0 / (1.0 + z.norm_sqr()).sqrt();
             phi.iter_mut().for_each(|x| *x *= s);
             // C φ and M φ
-            let cphi: Vec<c64> = (0..n)
-                .map(|i| {
-                    let mut y = phi[i] * self.c_diag[i];
-                    if i > 0 {
-                        y += phi[i - 1] * self.c_off[i - 1];
-                    }
-                    if i + 1 < n {
-                        y += phi[i + 1] * self.c_off[i];
-                    }
-                    y
-                })
-                .collect();
-            let mphi: Vec<c64> = (0..n).map(|i| phi[i] * self.mass[i]).collect();
+            for i in 0..n {
+                let mut y = phi[i] * self.c_diag[i];
+                if i > 0 {
+                    y += phi[i - 1] * self.c_off[i - 1];
+                }
+                if i + 1 < n {
+                    y += phi[i + 1] * self.c_off[i];
+                }
+                cphi[i] = y;
+                mphi[i] = phi[i] * self.mass[i];
+            }
             // φᵀ(C + 2λM)φ, unconjugated
             let norm: c64 = (0..n).map(|i| phi[i] * (cphi[i] + mphi[i] * z * 2.0)).sum();
             if !(norm.norm_sqr() > 0.0) {
@@ -332,17 +330,18 @@ impl TridiagonalQep<'_> {
     }
 }
 
-/// Work space of the eigenpairs: Q(λ)'s diagonal and off-diagonal, the solve's.
+/// Work space of the eigenpairs: Q(λ)'s diagonal and off-diagonal, the solve's, a vector.
 struct Work {
     diag: Vec<c64>,
     off: Vec<c64>,
     solve: SolveSpace,
+    x: Vec<c64>,
 }
 
 impl Work {
     fn new(n: usize) -> Self {
         let z = c64::new(0.0, 0.0);
-        Self { diag: vec![z; n], off: vec![z; n], solve: SolveSpace::new(n) }
+        Self { diag: vec![z; n], off: vec![z; n], solve: SolveSpace::new(n), x: vec![z; n] }
     }
 }
 
@@ -521,7 +520,8 @@ mod tests {
                 let mut work = Work::new(n);
                 let mass = c.mass.iter().fold(0.0f64, |a, &b| a.max(b));
                 let mut backward = |z: c64| {
-                    let mut x = q.start_vector();
+                    let mut x = vec![c64::new(0.0, 0.0); n];
+                    q.start_vector(&mut x);
                     for _ in 0..2 {
                         q.inverse_step(z, &mut x, &mut work)
                             .unwrap_or_else(|| panic!("N = {n}: no vector at {z}"));

@@ -165,6 +165,12 @@ struct Run<S> {
     yb: Vec<[f64; 5]>,
     ag_a: [f64; 4],
     ag_b: [f64; 4],
+    /// whether `yb` holds the next piece's start (u and three derivatives): a piece ended on the
+    /// grid under a ramp, and nothing but a ramp's change has happened since
+    /// ([`Run::carry_knots`])
+    carried: bool,
+    /// C 1 / M per floor: how u⁽³⁾ jumps when a ramp's level does
+    c_row_sum_per_mass: Vec<f64>,
     /// C's diagonal and off-diagonal (tridiagonal: a₀M + a₁K)
     c_diag: Vec<f64>,
     c_off: Vec<f64>,
@@ -277,6 +283,8 @@ impl<S: FrameSink> Run<S> {
         let m2 = 2 * n;
         let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
         let c = building.damping_matrix();
+        let c_row_sum_per_mass =
+            (0..n).map(|i| (0..n).map(|j| c[(i, j)]).sum::<f64>() / building.mass()[i]).collect();
         Run {
             n,
             mass: building.mass().to_vec(),
@@ -325,6 +333,8 @@ impl<S: FrameSink> Run<S> {
             yb: vec![[0.0; 5]; n],
             ag_a: [0.0; 4],
             ag_b: [0.0; 4],
+            carried: false,
+            c_row_sum_per_mass,
             zabs: vec![0.0; m2],
             free4: vec![0.0; n + 2],
             free_u: vec![0.0; n],
@@ -456,6 +466,9 @@ impl<S: FrameSink> Run<S> {
         self.ph.z.copy_from_slice(&self.z1);
         self.ph.t0 = t1;
         self.t = t1;
+        self.carried = event.is_none()
+            && matches!(self.ph.forcing, Accel::Ramp { .. })
+            && !self.patterns[self.cur].general;
         if let Some((te, ev)) = event {
             self.switch(te, ev)?;
         }
@@ -509,12 +522,14 @@ impl<S: FrameSink> Run<S> {
         if self.peak == PeakReading::Continuous {
             ctx.p.peak_bounds(&self.zabs, &mut self.free4);
         }
-        // from the phase's own z, not the last piece's end: the same state, but the knots then
-        // agree with the closed form the searches probe to the last bit (reusing the end's u and
-        // u̇ across a change of forcing cost 14 % more probes)
-        let z0 = std::mem::take(&mut self.ph.z);
-        self.derivatives_at(t0, &z0, Which::Start);
-        self.ph.z = z0;
+        if self.carried {
+            self.start_from_carried(t0);
+        } else {
+            let z0 = std::mem::take(&mut self.ph.z);
+            self.derivatives_at(t0, &z0, Which::Start);
+            self.ph.z = z0;
+        }
+        self.carried = false;
         let z1 = std::mem::take(&mut self.z1);
         self.derivatives_at(tb, &z1, Which::End);
         self.z1 = z1;

@@ -16,6 +16,7 @@ impl<S: FrameSink> Run<S> {
     /// Start the phase of the current pattern at t from the physical state in (x_u, x_v).
     pub(super) fn start_phase(&mut self, t: f64, forcing: Accel) {
         let n = self.n;
+        self.carried = false;
         // F0 = Bᵀ e, e_i = k_b,i u_p,i (stuck) or −s_i f_s,i (slipping)
         let e = |i: usize| if self.stuck[i] { self.kb[i] * self.up[i] } else { -self.dir[i] * self.fs[i] };
         for j in 0..n {
@@ -126,6 +127,57 @@ impl<S: FrameSink> Run<S> {
         }
     }
 
+    /// The start of a piece from the last one's end (`carried`: the same instant, a ramp's
+    /// change at most since, which [`Run::carry_knots`] applied): its u and three derivatives
+    /// as they are, the fourth from the equation of motion (the free motion's: a ramp's
+    /// particular part has none), a_g's from the forcing. The closed form at the start would give
+    /// the same to round-off, for twice the work (its O(N²) modal sums).
+    pub(super) fn start_from_carried(&mut self, t: f64) {
+        let n = self.n;
+        let p = &self.patterns[self.cur];
+        let (cd, co, kd, ko) = (&self.c_diag[..n], &self.c_off[..n - 1], &p.ks_diag[..n], &p.ks_off[..n - 1]);
+        let minv = &self.mass_inv[..n];
+        let (ya, yb) = (&mut self.ya[..n], &self.yb[..n]);
+        ya.copy_from_slice(yb);
+        for i in 0..n {
+            let mut s = cd[i] * ya[i][3] + kd[i] * ya[i][2];
+            if i > 0 {
+                s += co[i - 1] * ya[i - 1][3] + ko[i - 1] * ya[i - 1][2];
+            }
+            if i + 1 < n {
+                s += co[i] * ya[i + 1][3] + ko[i] * ya[i + 1][2];
+            }
+            ya[i][4] = -s * minv[i];
+        }
+        self.ag_a = self.ph.forcing.derivatives(t);
+        #[cfg(debug_assertions)]
+        {
+            let carried = self.ya.clone();
+            let z0 = self.ph.z.clone();
+            self.derivatives_at(t, &z0, Which::Start);
+            let scale = self.ya.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+            for (c, d) in carried.iter().zip(&self.ya) {
+                for (j, (x, y)) in c.iter().zip(d).enumerate() {
+                    debug_assert!(
+                        (x - y).abs() <= 1e-9 * scale,
+                        "carried knot of order {j} at t = {t}: {x} against the closed form's {y}"
+                    );
+                }
+            }
+            self.ya = carried;
+        }
+    }
+
+    /// A ramp's change at t (level by `da`, slope by −`ds`) in knots carried to the next piece
+    /// ([`Run::start_from_carried`]): u and u̇ are continuous, ü jumps with the level (by −da:
+    /// the absolute acceleration is continuous) and u⁽³⁾ with both (M u⁽³⁾ = −C ü − K u̇ − M ȧ_g).
+    fn carry_knots(&mut self, da: f64, ds: f64) {
+        for (y, c1) in self.yb.iter_mut().zip(&self.c_row_sum_per_mass) {
+            y[2] -= da;
+            y[3] += da * c1 + ds;
+        }
+    }
+
     /// The particular solution (u, u̇) at t.
     fn particular_state(&mut self, t: f64) {
         let n = self.n;
@@ -181,8 +233,12 @@ impl<S: FrameSink> Run<S> {
                     self.q_base = Some(q + jump);
                 }
                 self.ph.forcing = new;
+                if self.carried {
+                    self.carry_knots(da, ds);
+                }
             }
             _ => {
+                self.carried = false;
                 self.close_free_viscous();
                 self.physical(t);
                 self.start_phase(t, new);
@@ -195,6 +251,7 @@ impl<S: FrameSink> Run<S> {
         if t == self.ph.t0 {
             return;
         }
+        self.carried = false;
         // a move that no piece booked: its free viscous work is not the run's
         self.close_free_viscous();
         self.patterns[self.cur].exp_into(t - self.ph.t0, &self.ph.z, &mut self.zt);
