@@ -76,12 +76,14 @@ pub(crate) struct SolveSpace {
     lower: Vec<c64>,
     upper: Vec<c64>,
     upper2: Vec<c64>,
+    /// the reciprocals of the final pivots (the back substitution multiplies by them)
+    pivot_inv: Vec<c64>,
 }
 
 impl SolveSpace {
     pub(crate) fn new(n: usize) -> Self {
         let z = c64::new(0.0, 0.0);
-        Self { lower: vec![z; n], upper: vec![z; n], upper2: vec![z; n] }
+        Self { lower: vec![z; n], upper: vec![z; n], upper2: vec![z; n], pivot_inv: vec![z; n] }
     }
 }
 
@@ -100,25 +102,31 @@ pub(crate) fn solve(
     let n = d.len();
     let zero = c64::new(0.0, 0.0);
     let tiny = f64::EPSILON * scale;
-    let (dl, du, du2) = (&mut work.lower[..n], &mut work.upper[..n], &mut work.upper2[..n]);
+    let (dl, du, du2, pinv) =
+        (&mut work.lower[..n], &mut work.upper[..n], &mut work.upper2[..n], &mut work.pivot_inv[..n]);
     let off = n.saturating_sub(1);
     dl[..off].copy_from_slice(&e[..off]);
     du[..off].copy_from_slice(&e[..off]);
     du2.iter_mut().for_each(|x| *x = zero);
-    let floor = |x: &mut c64| {
-        if x.norm_sqr() < tiny * tiny {
+    // 1/x with one division (x's squared modulus), for a pivot floored at `tiny`
+    let floored_inverse = |x: &mut c64| {
+        let mut m = x.norm_sqr();
+        if m < tiny * tiny {
             *x = c64::new(tiny, 0.0);
+            m = tiny * tiny;
         }
+        x.conj() * (1.0 / m)
     };
     for i in 0..off {
         if d[i].norm_sqr() >= dl[i].norm_sqr() {
-            floor(&mut d[i]);
-            let fact = dl[i] / d[i];
+            pinv[i] = floored_inverse(&mut d[i]);
+            let fact = dl[i] * pinv[i];
             d[i + 1] -= fact * du[i];
             b[i + 1] -= fact * b[i];
         } else {
-            // swap rows i and i + 1; the second super-diagonal fills in
-            let fact = d[i] / dl[i];
+            // swap rows i and i + 1; the second super-diagonal fills in (|dl| > |d| ≥ 0: no floor)
+            pinv[i] = dl[i].conj() * (1.0 / dl[i].norm_sqr());
+            let fact = d[i] * pinv[i];
             d[i] = dl[i];
             let temp = d[i + 1];
             d[i + 1] = du[i] - fact * temp;
@@ -133,7 +141,7 @@ pub(crate) fn solve(
         }
     }
     if n > 0 {
-        floor(&mut d[n - 1]);
+        pinv[n - 1] = floored_inverse(&mut d[n - 1]);
     }
     for i in (0..n).rev() {
         let mut x = b[i];
@@ -143,7 +151,7 @@ pub(crate) fn solve(
         if i + 2 < n {
             x -= du2[i] * b[i + 2];
         }
-        b[i] = x / d[i];
+        b[i] = x * pinv[i];
     }
     b.iter().all(|x| x.re.is_finite() && x.im.is_finite()).then_some(())
 }

@@ -337,6 +337,30 @@ fn results_do_not_depend_on_the_search_grid() {
         assert!(base.peak_drift_m[i] >= samples.peak_drift_m[i]);
         assert!(base.peak_floor_accel_mps2[i] >= samples.peak_floor_accel_mps2[i]);
     }
+    // and read on a grid 20 times finer than the record's (its samples, where the floor
+    // accelerations have their kinks, among the instants) the peaks come up to the located ones
+    // from below, within (ωh)²/8 of each for the building's highest braced frequency ω (a
+    // quarter period is the default grid step h)
+    let h_fine = rec.dt_s / 20.0;
+    let omega_max = 2.0 * std::f64::consts::PI / (4.0 * h);
+    let allowed = (omega_max * h_fine).powi(2) / 8.0;
+    let fine = run(&b, &d, &load, 45.0, samples_on(h_fine));
+    let mut gap = 0.0f64;
+    for (c, s) in [
+        (&base.peak_drift_m, &fine.peak_drift_m),
+        (&base.peak_floor_accel_mps2, &fine.peak_floor_accel_mps2),
+        (
+            &vec![base.peak_base_shear_n, base.peak_roof_disp_m],
+            &vec![fine.peak_base_shear_n, fine.peak_roof_disp_m],
+        ),
+    ] {
+        for (c, s) in c.iter().zip(s.iter()) {
+            assert!(c >= s, "a located peak {c} below the fine grid's reading {s}");
+            gap = gap.max((c - s) / c);
+        }
+    }
+    eprintln!("located peaks above a grid of dt/20's reading by at most {gap:.1e} (allowed {allowed:.1e})");
+    assert!(gap < allowed, "{gap:e}");
 }
 
 #[test]

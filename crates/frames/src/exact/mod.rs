@@ -323,7 +323,7 @@ impl<S: FrameSink> Run<S> {
             peak: opts.peak,
             eigensolver: opts.eigensolver,
             work: FrameWork::default(),
-            deferred: (0..Slot::count(n)).map(|_| Deferred::idle(n, first)).collect(),
+            deferred: (0..Slot::count(n)).map(|_| Deferred::idle()).collect(),
             da: vec![[0.0; 5]; n],
             db: vec![[0.0; 5]; n],
             dbound4: vec![0.0; n],

@@ -6,7 +6,6 @@
 
 use super::signals::{Ctx, Phase, Sig, SigProbe};
 use super::{DEPTH, Run};
-use crate::load::Accel;
 use crate::result::FrameResult;
 use crate::search::{self, Knot};
 use crate::sink::FrameSink;
@@ -22,13 +21,14 @@ pub(super) struct Candidate {
     b4: f64,
 }
 
-/// A step whose maximum of one peak signal may beat the peak so far but has not been located:
-/// it is located only if it still can at the end of the run, or when a later candidate of the
-/// same signal arrives while it still can (so at most one waits per signal). While a response
-/// grows, each step's end value beats the last step's bound, and the candidates are dropped
-/// without the splits that locating them costs.
-pub(super) struct Deferred {
-    waiting: bool,
+/// A step whose maximum of one peak signal may beat the peak so far but has not been located: it
+/// is located only if it still can at the end of the run, or when [`WAITING`] others of the same
+/// signal wait and a later one arrives while all still can. While a response grows, each step's
+/// end value soon beats the waiting steps' bounds, and they are dropped without the splits that
+/// locating them costs (a response just starting from rest has bounds far above its values for a
+/// few steps: with one waiting, each of those was located to the last digit of a value
+/// 10⁻²⁰ of the peak to come).
+struct Waiting {
     pattern: usize,
     ph: Phase,
     cand: Candidate,
@@ -36,29 +36,62 @@ pub(super) struct Deferred {
     upper: f64,
 }
 
+/// How many steps of one signal may wait at once.
+const WAITING: usize = 8;
+
+/// The waiting steps of one peak signal, oldest first (`queue[..len]`; the rest is space kept
+/// for reuse, so waiting allocates only the first time the queue grows that long).
+pub(super) struct Deferred {
+    queue: Vec<Waiting>,
+    len: usize,
+}
+
 impl Deferred {
-    /// Nothing waiting (space for an N-storey building's phase).
-    pub(super) fn idle(n: usize, forcing: Accel) -> Self {
-        Deferred {
-            waiting: false,
-            pattern: 0,
-            ph: Phase::at_rest(n, forcing),
-            cand: Candidate { sig: Sig::Base, c: 0.0, a: (0.0, 0.0, 0.0), b: (0.0, 0.0, 0.0), b4: 0.0 },
-            upper: 0.0,
-        }
+    /// Nothing waiting.
+    pub(super) fn idle() -> Self {
+        Deferred { queue: Vec::new(), len: 0 }
     }
 
-    /// Wait with `cand` of the phase `ph` of pattern `pattern` (copied in place: no allocation).
+    /// The waiting steps, oldest first.
+    fn waiting(&self) -> &[Waiting] {
+        &self.queue[..self.len]
+    }
+
+    /// Drop every waiting step that cannot beat `inc`.
+    fn drop_below(&mut self, inc: f64) {
+        let mut kept = 0;
+        for j in 0..self.len {
+            if self.queue[j].upper > inc {
+                self.queue.swap(kept, j);
+                kept += 1;
+            }
+        }
+        self.len = kept;
+    }
+
+    /// Drop the oldest waiting step (its space kept for reuse; the queue is not empty).
+    fn drop_oldest(&mut self) {
+        self.queue[..self.len].rotate_left(1);
+        self.len -= 1;
+    }
+
+    /// Wait with `cand` of the phase `ph` of pattern `pattern` (copied into kept space where
+    /// there is some).
     fn hold(&mut self, pattern: usize, ph: &Phase, cand: Candidate, upper: f64) {
-        self.waiting = true;
-        self.pattern = pattern;
-        self.ph.t0 = ph.t0;
-        self.ph.z.copy_from_slice(&ph.z);
-        self.ph.forcing = ph.forcing;
-        self.ph.s0.copy_from_slice(&ph.s0);
-        self.ph.bs0.copy_from_slice(&ph.bs0);
-        self.cand = cand;
-        self.upper = upper;
+        if self.len == self.queue.len() {
+            self.queue.push(Waiting { pattern, ph: ph.clone(), cand, upper });
+        } else {
+            let w = &mut self.queue[self.len];
+            w.pattern = pattern;
+            w.ph.t0 = ph.t0;
+            w.ph.z.copy_from_slice(&ph.z);
+            w.ph.forcing = ph.forcing;
+            w.ph.s0.copy_from_slice(&ph.s0);
+            w.ph.bs0.copy_from_slice(&ph.bs0);
+            w.cand = cand;
+            w.upper = upper;
+        }
+        self.len += 1;
     }
 }
 
@@ -273,26 +306,26 @@ impl<S: FrameSink> Run<S> {
         let (ea, eb) = ((ka.1 - c).abs(), (kb_.1 - c).abs());
         let ends = if eb >= ea { (kb_.0, eb) } else { (ka.0, ea) };
         let mut best = (ends.1 > inc).then_some(ends);
-        let inc = inc.max(ends.1);
-        let d = &mut self.deferred[slot_index];
-        if d.waiting && d.upper <= inc {
-            d.waiting = false;
-        }
+        let mut inc = inc.max(ends.1);
+        self.deferred[slot_index].drop_below(inc);
         if upper > inc {
-            if d.waiting {
-                // two candidates: locate the older one now
-                let older = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
-                let o = d.cand;
+            if self.deferred[slot_index].len == WAITING {
+                // the queue is full: locate its oldest now
+                let w = &self.deferred[slot_index].waiting()[0];
+                let older = Ctx { p: &self.patterns[w.pattern], ph: &w.ph, mtot: self.mtot };
+                let o = w.cand;
                 let mut pr = SigProbe { ctx: &older, sig: o.sig, z: &mut self.zt, count: &mut *probes };
-                if let Some(r) = search::max_abs(&mut pr, o.c, o.a, o.b, o.b4, inc, DEPTH) {
+                let found = search::max_abs(&mut pr, o.c, o.a, o.b, o.b4, inc, DEPTH);
+                self.deferred[slot_index].drop_oldest();
+                if let Some(r) = found {
+                    // beyond inc, so beyond the ends too
                     best = Some(r);
+                    inc = r.1;
+                    self.deferred[slot_index].drop_below(inc);
                 }
             }
-            let inc2 = best.map_or(inc, |r| r.1.max(inc));
-            if upper > inc2 {
-                d.hold(self.cur, &self.ph, cand, upper);
-            } else {
-                d.waiting = false;
+            if upper > inc {
+                self.deferred[slot_index].hold(self.cur, &self.ph, cand, upper);
             }
         }
         best
@@ -310,29 +343,26 @@ impl<S: FrameSink> Run<S> {
         }
     }
 
-    /// Locate the candidates still waiting (they may beat the peaks found).
+    /// Locate the candidates still waiting (they may beat the peaks found), oldest first.
     pub(super) fn resolve_deferred(&mut self) {
         let n = self.n;
         let mut probes = 0;
         for j in 0..self.deferred.len() {
-            let d = &self.deferred[j];
-            if !d.waiting {
-                continue;
-            }
             let slot = Slot::of(j, n);
-            let (inc, scale) = self.peak_so_far(slot);
-            if d.upper <= inc {
-                continue;
+            for k in 0..self.deferred[j].len {
+                let (inc, scale) = self.peak_so_far(slot);
+                let d = &self.deferred[j].waiting()[k];
+                if d.upper <= inc {
+                    continue;
+                }
+                let ctx = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
+                let o = d.cand;
+                let mut pr = SigProbe { ctx: &ctx, sig: o.sig, z: &mut self.zt, count: &mut probes };
+                if let Some((t, v)) = search::max_abs(&mut pr, o.c, o.a, o.b, o.b4, inc, DEPTH) {
+                    slot.set(&mut self.res, &self.fs, t, v * scale);
+                }
             }
-            let ctx = Ctx { p: &self.patterns[d.pattern], ph: &d.ph, mtot: self.mtot };
-            let o = d.cand;
-            let mut pr = SigProbe { ctx: &ctx, sig: o.sig, z: &mut self.zt, count: &mut probes };
-            if let Some((t, v)) = search::max_abs(&mut pr, o.c, o.a, o.b, o.b4, inc, DEPTH) {
-                slot.set(&mut self.res, &self.fs, t, v * scale);
-            }
-        }
-        for d in &mut self.deferred {
-            d.waiting = false;
+            self.deferred[j].len = 0;
         }
         self.work.probes += probes;
     }
