@@ -207,12 +207,24 @@ pub fn run(a: &FrameArgs) -> anyhow::Result<ExitCode> {
                     PatternEigensolver::Structured
                 },
             };
-            // the history is assembled only when it is written
-            if a.history.is_some() {
-                frames::exact::run(&building, &dampers, &load, t_end, &opts, &mut history)?
+            // the history is assembled only when it is written; the patterns are left to the
+            // process's end (one run: freeing their thousands of tables is work nobody needs)
+            let mut cache = frames::exact::PatternCache::new();
+            let result = if a.history.is_some() {
+                frames::exact::run_cached(&building, &dampers, &load, t_end, &opts, &mut history, &mut cache)
             } else {
-                frames::exact::run(&building, &dampers, &load, t_end, &opts, &mut NullFrameSink)?
-            }
+                frames::exact::run_cached(
+                    &building,
+                    &dampers,
+                    &load,
+                    t_end,
+                    &opts,
+                    &mut NullFrameSink,
+                    &mut cache,
+                )
+            };
+            std::mem::forget(cache);
+            result?
         }
         "newmark" => {
             let dt = a.dt.context("--integrator newmark needs --dt (s)")?;

@@ -8,7 +8,8 @@
 
 use crate::error::FrameError;
 use crate::pattern_modes::{self, PatternEigensolver, StateModes};
-use faer::linalg::solvers::{PartialPivLu, Solve};
+use crate::tridiagonal::SpdFactor;
+use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 
 /// The sine parts of a pattern for a harmonic load of frequency λ: U_g solves
@@ -128,8 +129,8 @@ pub(crate) struct Pattern {
     pub uv_by_mode: Vec<f64>,
     /// V⁻¹, row-major 2N × 2N
     pub vinv: Vec<c64>,
-    /// LU of K_S
-    pub lu: PartialPivLu<f64>,
+    /// K_S's factors (a shear building's K_S is tridiagonal and positive definite)
+    pub ks_factor: SpdFactor,
     /// K_S's diagonal and off-diagonal (a shear building's stiffness is tridiagonal): the
     /// equation of motion's derivatives ([`crate::exact`]'s `state.rs`)
     pub ks_diag: Vec<f64>,
@@ -240,15 +241,15 @@ impl Pattern {
                     vu[i * m2 + k] - if i > 0 { vu[(i - 1) * m2 + k] } else { c64::new(0.0, 0.0) };
             }
         }
-        let lu = ks.partial_piv_lu();
         let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
         let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
-        let ones_m = Mat::from_fn(n, 1, |i, _| mass[i]);
-        let g1m = lu.solve(&ones_m);
-        let g1: Vec<f64> = (0..n).map(|i| g1m[(i, 0)]).collect();
-        let cg = Mat::from_fn(n, 1, |i, _| (0..n).map(|j| c[(i, j)] * g1[j]).sum::<f64>());
-        let g2m = lu.solve(&cg);
-        let g2: Vec<f64> = (0..n).map(|i| g2m[(i, 0)]).collect();
+        let ks_factor = SpdFactor::new(&ks_diag, &ks_off)
+            .ok_or_else(|| la_err("a pattern's stiffness K_S is not positive definite"))?;
+        let mut g1 = mass.to_vec();
+        ks_factor.solve_in_place(&mut g1);
+        let cg: Vec<f64> = (0..n).map(|i| (0..n).map(|j| c[(i, j)] * g1[j]).sum::<f64>()).collect();
+        let mut g2 = cg.clone();
+        ks_factor.solve_in_place(&mut g2);
         let drift =
             |x: &[f64]| -> Vec<f64> { (0..n).map(|i| x[i] - if i > 0 { x[i - 1] } else { 0.0 }).collect() };
         let project = |top: &[f64], bottom: &[f64]| -> Vec<c64> {
@@ -278,16 +279,38 @@ impl Pattern {
             }
         }
         let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
-        let mut gq = Vec::with_capacity(m2 * (m2 + 1) / 2);
-        for k in 0..m2 {
-            for l in k..m2 {
-                let g: c64 = (0..n).map(|i| vv[i * m2 + k] * cvv[i * m2 + l]).sum();
-                gq.push(g / (lam[k] + lam[l]));
+        // row k of the packed triangle accumulates V_v[i][k] C V_v[i][k..] floor by floor
+        let mut gq = vec![c64::new(0.0, 0.0); m2 * (m2 + 1) / 2];
+        for i in 0..n {
+            let (vrow, crow) = (&vv[i * m2..(i + 1) * m2], &cvv[i * m2..(i + 1) * m2]);
+            for k in 0..m2 {
+                let start = packed_upper(m2, k, k);
+                let vk = vrow[k];
+                for (g, c) in gq[start..start + (m2 - k)].iter_mut().zip(&crow[k..]) {
+                    *g += vk * c;
+                }
             }
         }
-        let g_at = |k: usize, l: usize| gq[packed_upper(m2, k.min(l), k.max(l))];
-        let gdot =
-            |w: &[c64]| -> Vec<c64> { (0..m2).map(|k| (0..m2).map(|l| g_at(k, l) * w[l]).sum()).collect() };
+        for k in 0..m2 {
+            let start = packed_upper(m2, k, k);
+            for (g, l) in gq[start..start + (m2 - k)].iter_mut().zip(k..m2) {
+                *g /= lam[k] + lam[l];
+            }
+        }
+        // G_q w from the triangle: each off-diagonal entry serves its row and its column
+        let gdot = |w: &[c64]| -> Vec<c64> {
+            let mut out = vec![c64::new(0.0, 0.0); m2];
+            for k in 0..m2 {
+                let start = packed_upper(m2, k, k);
+                let row = &gq[start..start + (m2 - k)];
+                out[k] += row[0] * w[k];
+                for (g, l) in row[1..].iter().zip(k + 1..m2) {
+                    out[k] += g * w[l];
+                    out[l] += g * w[k];
+                }
+            }
+            out
+        };
         let dotc = |a: &[c64], b: &[c64]| -> c64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
         let gw1 = gdot(&w1);
         let gw2 = gdot(&w2);
@@ -296,7 +319,7 @@ impl Pattern {
         let rv_l2: Vec<c64> = (0..m2).map(|k| rv[k] / (lam[k] * lam[k])).collect();
         let cg1_l: Vec<c64> = (0..m2).map(|k| cg1[k] / lam[k]).collect();
         let mg1 = (0..n).map(|i| mass[i] * g1[i]).sum();
-        let g1cg1 = (0..n).map(|i| g1[i] * cg[(i, 0)]).sum();
+        let g1cg1 = (0..n).map(|i| g1[i] * cg[i]).sum();
         let sine = match lambda {
             None => None,
             Some(l) => {
@@ -378,7 +401,7 @@ impl Pattern {
             vu,
             dd,
             vinv,
-            lu,
+            ks_factor,
             ks_diag,
             ks_off,
             bg1: drift(&g1),

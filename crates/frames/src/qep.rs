@@ -204,15 +204,17 @@ impl TridiagonalQep<'_> {
             .fold(0.0f64, f64::max)
     }
 
-    /// One step of inverse iteration at `z`: x ← Q(z)⁻¹x, normalised.
-    fn inverse_step(&self, z: c64, x: &mut [c64], work: &mut Work) -> Option<()> {
+    /// One step of inverse iteration at `z`: x ← Q(z)⁻¹x, normalised (`scale`: Q's
+    /// [`TridiagonalQep::term_scale`] near z).
+    fn inverse_step(&self, z: c64, x: &mut [c64], work: &mut Work, scale: f64) -> Option<()> {
         self.q_at(z, &mut work.diag, &mut work.off);
-        tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, x, self.term_scale(z))?;
+        tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, x, scale)?;
         let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
         if !(norm > 0.0 && norm.is_finite()) {
             return None;
         }
-        x.iter_mut().for_each(|v| *v /= norm);
+        let inv = 1.0 / norm;
+        x.iter_mut().for_each(|v| *v *= inv);
         Some(())
     }
 
@@ -229,11 +231,13 @@ impl TridiagonalQep<'_> {
     /// step there; `None` if the residual is not round-off. V⁻¹ from the pencil's orthogonality
     /// is only as good as these pairs.
     fn eigenpair(&self, z: c64, x: &mut [c64], work: &mut Work) -> Option<c64> {
+        // the size of Q's terms, which the refinement (~1e-8 of z) does not change
+        let scale = self.term_scale(z);
         self.start_vector(x);
-        self.inverse_step(z, x, work)?;
+        self.inverse_step(z, x, work, scale)?;
         let z = z - self.rayleigh_step(z, x, work);
-        self.inverse_step(z, x, work)?;
-        (self.residual(z, x, work) <= 1e-13 * self.term_scale(z)).then_some(z)
+        self.inverse_step(z, x, work, scale)?;
+        (self.residual(z, x, work) <= 1e-13 * scale).then_some(z)
     }
 
     /// φᵀQ(λ)φ / φᵀ(2λM + C)φ: the Newton correction of λ for the vector φ.
@@ -523,7 +527,7 @@ mod tests {
                     let mut x = vec![c64::new(0.0, 0.0); n];
                     q.start_vector(&mut x);
                     for _ in 0..2 {
-                        q.inverse_step(z, &mut x, &mut work)
+                        q.inverse_step(z, &mut x, &mut work, q.term_scale(z))
                             .unwrap_or_else(|| panic!("N = {n}: no vector at {z}"));
                     }
                     q.residual(z, &x, &mut work) / (z.norm_sqr() * mass)

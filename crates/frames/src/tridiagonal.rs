@@ -1,6 +1,7 @@
-//! Two kernels on tridiagonal matrices for the patterns' modes ([`crate::qep`]): the eigenvalues
-//! of a real symmetric one (implicit QL) and a solve with a complex symmetric one (Gaussian
-//! elimination with partial pivoting). Hand-written because faer's dense routines would first
+//! Three kernels on tridiagonal matrices for the stick/slip patterns: for their modes
+//! ([`crate::qep`]) the eigenvalues of a real symmetric one (implicit QL) and a solve with a
+//! complex symmetric one (Gaussian elimination with partial pivoting), and for their static
+//! offsets the LDLᵀ factors of a real positive definite one. Hand-written because faer's dense routines would first
 //! reduce or factorise what is already banded (ARCHITECTURE.md says why it matters here).
 
 use faer::c64;
@@ -69,6 +70,52 @@ pub(crate) fn symmetric_eigenvalues(d: &mut [f64], e: &mut [f64]) -> Option<()> 
         }
     }
     d.iter().all(|x| x.is_finite()).then_some(())
+}
+
+/// The LDLᵀ factors of a real symmetric positive definite tridiagonal matrix (a pattern's K_S:
+/// the static offsets and the ramps' particular solutions solve with it), without pivoting,
+/// which such a matrix does not need.
+pub(crate) struct SpdFactor {
+    /// L's subdiagonal
+    lower: Vec<f64>,
+    /// 1/D
+    pivot_inv: Vec<f64>,
+}
+
+impl SpdFactor {
+    /// The factors of the matrix with diagonal `d` and off-diagonal `e` (`e[i]` joining i and
+    /// i + 1), or `None` if a pivot is not positive (the matrix is not positive definite).
+    pub(crate) fn new(d: &[f64], e: &[f64]) -> Option<Self> {
+        let n = d.len();
+        let mut lower = vec![0.0; n.saturating_sub(1)];
+        let mut pivot_inv = vec![0.0; n];
+        let mut pivot = *d.first()?;
+        for i in 0..n {
+            if i > 0 {
+                lower[i - 1] = e[i - 1] * pivot_inv[i - 1];
+                pivot = d[i] - lower[i - 1] * e[i - 1];
+            }
+            if !(pivot > 0.0 && pivot.is_finite()) {
+                return None;
+            }
+            pivot_inv[i] = 1.0 / pivot;
+        }
+        Some(Self { lower, pivot_inv })
+    }
+
+    /// Solve T x = b in place.
+    pub(crate) fn solve_in_place(&self, b: &mut [f64]) {
+        let n = self.pivot_inv.len();
+        for i in 1..n {
+            b[i] -= self.lower[i - 1] * b[i - 1];
+        }
+        for (x, d) in b.iter_mut().zip(&self.pivot_inv) {
+            *x *= d;
+        }
+        for i in (0..n.saturating_sub(1)).rev() {
+            b[i] -= self.lower[i] * b[i + 1];
+        }
+    }
 }
 
 /// Work space of [`solve`] for matrices of up to its length.
@@ -175,6 +222,30 @@ mod tests {
                 y
             })
             .collect()
+    }
+
+    #[test]
+    fn the_positive_definite_factors_solve_and_refuse_an_indefinite_matrix() {
+        // a graded chain (a shear building's stiffness with braces in two storeys) against the
+        // product: T x = b for a known x
+        let k = [3.0e7, 1.0e5, 2.5e7, 4.0e3, 8.0e6, 1.2e6];
+        let n = k.len();
+        let d: Vec<f64> = (0..n).map(|i| k[i] + if i + 1 < n { k[i + 1] } else { 0.0 }).collect();
+        let e: Vec<f64> = (1..n).map(|i| -k[i]).collect();
+        let x0: Vec<f64> = (0..n).map(|i| 1.0 - 0.37 * i as f64).collect();
+        let mut b: Vec<f64> = (0..n)
+            .map(|i| {
+                d[i] * x0[i]
+                    + if i > 0 { e[i - 1] * x0[i - 1] } else { 0.0 }
+                    + if i + 1 < n { e[i] * x0[i + 1] } else { 0.0 }
+            })
+            .collect();
+        SpdFactor::new(&d, &e).unwrap_or_else(|| panic!("positive definite")).solve_in_place(&mut b);
+        for i in 0..n {
+            assert!((b[i] - x0[i]).abs() < 1e-12, "x[{i}] = {} vs {}", b[i], x0[i]);
+        }
+        // tridiag(−1, 1, −1) has a negative eigenvalue: its second pivot is 1 − 1 = 0
+        assert!(SpdFactor::new(&[1.0, 1.0, 1.0], &[-1.0, -1.0]).is_none());
     }
 
     #[test]

@@ -187,7 +187,6 @@ struct Run<S> {
     /// booking began plus the ramps' jumps of Q since (`None`: nothing open;
     /// [`Pattern::viscous_potential`], [`Run::close_free_viscous`])
     q_base: Option<c64>,
-    rhs: Mat<f64>,
     x_u: Vec<f64>,
     x_v: Vec<f64>,
     x_a: Vec<f64>,
@@ -340,7 +339,6 @@ impl<S: FrameSink> Run<S> {
             free_u: vec![0.0; n],
             free_v: vec![0.0; n],
             q_base: None,
-            rhs: Mat::zeros(n, 1),
             x_u: vec![0.0; n],
             x_v: vec![0.0; n],
             x_a: vec![0.0; n],

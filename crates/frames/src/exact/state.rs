@@ -10,7 +10,6 @@ use super::{Run, Which};
 use crate::load::Accel;
 use crate::sink::{FrameSink, FrameState};
 use faer::c64;
-use faer::linalg::solvers::Solve;
 
 impl<S: FrameSink> Run<S> {
     /// Start the phase of the current pattern at t from the physical state in (x_u, x_v).
@@ -20,13 +19,10 @@ impl<S: FrameSink> Run<S> {
         // F0 = Bᵀ e, e_i = k_b,i u_p,i (stuck) or −s_i f_s,i (slipping)
         let e = |i: usize| if self.stuck[i] { self.kb[i] * self.up[i] } else { -self.dir[i] * self.fs[i] };
         for j in 0..n {
-            self.rhs[(j, 0)] = e(j) - if j + 1 < n { e(j + 1) } else { 0.0 };
+            self.ph.s0[j] = e(j) - if j + 1 < n { e(j + 1) } else { 0.0 };
         }
         let p = &self.patterns[self.cur];
-        p.lu.solve_in_place(&mut self.rhs);
-        for j in 0..n {
-            self.ph.s0[j] = self.rhs[(j, 0)];
-        }
+        p.ks_factor.solve_in_place(&mut self.ph.s0);
         for j in 0..n {
             self.ph.bs0[j] = self.ph.s0[j] - if j > 0 { self.ph.s0[j - 1] } else { 0.0 };
         }
