@@ -73,7 +73,7 @@ fn inverse_error(v: &[c64], vinv: &[c64]) -> f64 {
         for i in 0..m2 {
             let back: c64 = (0..m2).step_by(stride).map(|k| v[i * m2 + k] * y[k]).sum();
             let back = if paired { c64::new(back.re * weight, 0.0) } else { back };
-            worst = worst.max((back - r(i)).norm() / scale);
+            worst = worst.max((back - r(i)).norm_sqr().sqrt() / scale);
         }
     }
     worst

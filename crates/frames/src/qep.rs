@@ -52,6 +52,11 @@ impl TridiagonalQep<'_> {
             };
             (p1, d1) = (p0, d0);
             (p0, d0) = (p, d);
+            // every fourth row: a row multiplies the terms by at most |λ|²m + |λ|c + k (a few
+            // powers of ten), so four stay far inside the range the window below leaves
+            if i % 4 != 3 {
+                continue;
+            }
             let size = p0.re.abs()
                 + p0.im.abs()
                 + d0.re.abs()
@@ -100,11 +105,16 @@ impl TridiagonalQep<'_> {
         let omega = self.undamped()?;
         // start each root at its undamped frequency, damped by the classical estimate
         // ζ = φᵀCφ / (2ω φᵀMφ) with the undamped mode shape φ (one step of inverse iteration)
-        let mut z: Vec<c64> = Vec::with_capacity(n);
-        for &w in &omega {
-            let zeta = (self.modal_damping(w, work)? / (2.0 * w)).clamp(0.0, 0.5);
-            z.push(c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt()));
-        }
+        let ratios = self.modal_dampings(&omega, work)?;
+        let z: Vec<c64> = omega
+            .iter()
+            .zip(&ratios)
+            .map(|(&w, r)| {
+                let zeta = (r / (2.0 * w)).clamp(0.0, 0.5);
+                c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
+            })
+            .collect();
+        let mut z = z;
         let mut settled = false;
         // a root whose last correction was below SETTLED is not corrected again: the next would
         // be at most of the order of its square, and the eigenpair's Rayleigh step takes the root
@@ -159,32 +169,38 @@ impl TridiagonalQep<'_> {
         Some(z)
     }
 
-    /// φᵀCφ / φᵀMφ for the undamped mode of circular frequency `w`: φ from one step of inverse
-    /// iteration on K_S − ω²M (pivoted, so a shift on the eigenvalue itself is safe).
-    fn modal_damping(&self, w: f64, work: &mut Work) -> Option<f64> {
-        let n = self.n();
-        let w2 = w * w;
-        for i in 0..n {
-            work.diag[i] = c64::new(self.k_diag[i] - w2 * self.mass[i], 0.0);
-        }
-        for i in 0..n.saturating_sub(1) {
-            work.off[i] = c64::new(self.k_off[i], 0.0);
-        }
-        self.start_vector(&mut work.x);
-        let scale = self.term_scale(c64::new(0.0, w));
-        tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, &mut work.x, scale)?;
-        let phi = &work.x;
-        let (mut c, mut m) = (0.0, 0.0);
-        for i in 0..n {
-            let p = phi[i].re;
-            c += self.c_diag[i] * p * p;
-            if i + 1 < n {
-                c += 2.0 * self.c_off[i] * p * phi[i + 1].re;
+    /// φᵀCφ / φᵀMφ for the undamped mode of each circular frequency in `omega`: φ from one step
+    /// of inverse iteration on K_S − ω²M (pivoted, so a shift on the eigenvalue itself is safe),
+    /// every mode's solve in one batch.
+    fn modal_dampings(&self, omega: &[f64], work: &mut Work) -> Option<Vec<f64>> {
+        let (n, k) = (self.n(), omega.len());
+        let b = &mut work.batch;
+        for (sys, &w) in omega.iter().enumerate() {
+            let w2 = w * w;
+            for i in 0..n {
+                b.d[i * k + sys] = c64::new(self.k_diag[i] - w2 * self.mass[i], 0.0);
+                b.e[i * k + sys] = c64::new(if i + 1 < n { self.k_off[i] } else { 0.0 }, 0.0);
+                b.x[i * k + sys] = start_entry(i);
             }
-            m += self.mass[i] * p * p;
+            b.scales[sys] = self.term_scale(c64::new(0.0, w));
         }
-        let ratio = c / m;
-        ratio.is_finite().then_some(ratio)
+        tridiagonal::solve_batch(&mut b.d, &b.e, &mut b.x, &b.scales[..k], &mut b.space)?;
+        (0..k)
+            .map(|sys| {
+                let phi = |i: usize| b.x[i * k + sys].re;
+                let (mut c, mut m) = (0.0, 0.0);
+                for i in 0..n {
+                    let p = phi(i);
+                    c += self.c_diag[i] * p * p;
+                    if i + 1 < n {
+                        c += 2.0 * self.c_off[i] * p * phi(i + 1);
+                    }
+                    m += self.mass[i] * p * p;
+                }
+                let ratio = c / m;
+                ratio.is_finite().then_some(ratio)
+            })
+            .collect()
     }
 
     /// The size of Q(λ)'s terms near `z` (its entries cancel to nothing at a root): what a
@@ -205,7 +221,9 @@ impl TridiagonalQep<'_> {
     }
 
     /// One step of inverse iteration at `z`: x ← Q(z)⁻¹x, normalised (`scale`: Q's
-    /// [`TridiagonalQep::term_scale`] near z).
+    /// [`TridiagonalQep::term_scale`] near z). The runs take it in batches
+    /// ([`TridiagonalQep::batch_inverse_step`]); the tests measure backward errors with it.
+    #[cfg(test)]
     fn inverse_step(&self, z: c64, x: &mut [c64], work: &mut Work, scale: f64) -> Option<()> {
         self.q_at(z, &mut work.diag, &mut work.off);
         tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, x, scale)?;
@@ -221,23 +239,64 @@ impl TridiagonalQep<'_> {
     /// A vector no mode singles out, to start inverse iteration from, into `x`.
     fn start_vector(&self, x: &mut [c64]) {
         for (i, xi) in x.iter_mut().enumerate() {
-            *xi = c64::new(1.0 + 0.31 * i as f64, 0.0);
+            *xi = start_entry(i);
         }
     }
 
-    /// The eigenpair near the root `z`: one step of inverse iteration, the root refined by the
-    /// Rayleigh functional of that vector (a Newton step on the matrix itself, free of the
-    /// continuant's rounding; Q is complex symmetric, so φ is its own left vector), one more
-    /// step there; `None` if the residual is not round-off. V⁻¹ from the pencil's orthogonality
-    /// is only as good as these pairs.
-    fn eigenpair(&self, z: c64, x: &mut [c64], work: &mut Work) -> Option<c64> {
-        // the size of Q's terms, which the refinement (~1e-8 of z) does not change
-        let scale = self.term_scale(z);
-        self.start_vector(x);
-        self.inverse_step(z, x, work, scale)?;
-        let z = z - self.rayleigh_step(z, x, work);
-        self.inverse_step(z, x, work, scale)?;
-        (self.residual(z, x, work) <= 1e-13 * scale).then_some(z)
+    /// The eigenpair near each root in `roots`: one step of inverse iteration, the root refined
+    /// by the Rayleigh functional of that vector (a Newton step on the matrix itself, free of the
+    /// continuant's rounding; Q is complex symmetric, so φ is its own left vector), one more step
+    /// there; `None` if a residual is not round-off. The roots' solves go in batches
+    /// ([`tridiagonal::solve_batch`]). The refined roots, and the vectors one after another
+    /// (N entries each). V⁻¹ from the pencil's orthogonality is only as good as these pairs.
+    fn eigenpairs(&self, roots: &[c64], work: &mut Work) -> Option<(Vec<c64>, Vec<c64>)> {
+        let (n, k) = (self.n(), roots.len());
+        // the size of Q's terms at each root, which the refinement (~1e-8 of it) does not change
+        for (sys, z) in roots.iter().enumerate() {
+            work.batch.scales[sys] = self.term_scale(*z);
+        }
+        let mut x = vec![c64::new(0.0, 0.0); n * k];
+        for xs in x.chunks_exact_mut(n) {
+            self.start_vector(xs);
+        }
+        self.batch_inverse_step(roots, &mut x, work)?;
+        let refined: Vec<c64> =
+            roots.iter().zip(x.chunks_exact(n)).map(|(&z, xs)| z - self.rayleigh_step(z, xs, work)).collect();
+        self.batch_inverse_step(&refined, &mut x, work)?;
+        for (sys, (&z, xs)) in refined.iter().zip(x.chunks_exact(n)).enumerate() {
+            if !(self.residual(z, xs, work) <= 1e-13 * work.batch.scales[sys]) {
+                return None;
+            }
+        }
+        Some((refined, x))
+    }
+
+    /// One step of inverse iteration at each of `roots` on its vector in `x` (N entries each,
+    /// one after another): x_s ← Q(z_s)⁻¹x_s, normalised, with the batch's scales.
+    fn batch_inverse_step(&self, roots: &[c64], x: &mut [c64], work: &mut Work) -> Option<()> {
+        let (n, k) = (self.n(), roots.len());
+        let b = &mut work.batch;
+        for (sys, &z) in roots.iter().enumerate() {
+            for i in 0..n {
+                b.d[i * k + sys] = z * z * self.mass[i] + z * self.c_diag[i] + self.k_diag[i];
+                b.e[i * k + sys] =
+                    if i + 1 < n { z * self.c_off[i] + self.k_off[i] } else { c64::new(0.0, 0.0) };
+                b.x[i * k + sys] = x[sys * n + i];
+            }
+        }
+        tridiagonal::solve_batch(&mut b.d, &b.e, &mut b.x, &b.scales[..k], &mut b.space)?;
+        for (sys, xs) in x.chunks_exact_mut(n).enumerate() {
+            for (i, xi) in xs.iter_mut().enumerate() {
+                *xi = b.x[i * k + sys];
+            }
+            let norm = xs.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None;
+            }
+            let inv = 1.0 / norm;
+            xs.iter_mut().for_each(|v| *v *= inv);
+        }
+        Some(())
     }
 
     /// φᵀQ(λ)φ / φᵀ(2λM + C)φ: the Newton correction of λ for the vector φ.
@@ -289,10 +348,11 @@ impl TridiagonalQep<'_> {
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
         let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];
+        let (roots, vectors) = self.eigenpairs(&upper, &mut work)?;
         let (mut phi, mut cphi, mut mphi) =
             (vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); n]);
-        for (j, &root) in upper.iter().enumerate() {
-            let z = self.eigenpair(root, &mut phi, &mut work)?;
+        for (j, (&z, xs)) in roots.iter().zip(vectors.chunks_exact(n)).enumerate() {
+            phi.copy_from_slice(xs);
             // a unit state vector (φ, λφ), as a general solver returns it
             let s = 1.0 / (1.0 + z.norm_sqr()).sqrt();
             phi.iter_mut().for_each(|x| *x *= s);
@@ -334,19 +394,49 @@ impl TridiagonalQep<'_> {
     }
 }
 
-/// Work space of the eigenpairs: Q(λ)'s diagonal and off-diagonal, the solve's, a vector.
+/// Work space of the eigenpairs: Q(λ)'s diagonal and off-diagonal, a single solve's (tests), and
+/// a batch of N systems side by side ([`tridiagonal::solve_batch`]).
 struct Work {
     diag: Vec<c64>,
     off: Vec<c64>,
+    #[cfg(test)]
     solve: SolveSpace,
+    batch: Batch,
+}
+
+/// N tridiagonal systems of N rows, entry i of system s at i·N + s, and their scales.
+struct Batch {
+    d: Vec<c64>,
+    e: Vec<c64>,
     x: Vec<c64>,
+    scales: Vec<f64>,
+    space: SolveSpace,
 }
 
 impl Work {
     fn new(n: usize) -> Self {
         let z = c64::new(0.0, 0.0);
-        Self { diag: vec![z; n], off: vec![z; n], solve: SolveSpace::new(n), x: vec![z; n] }
+        let batch = Batch {
+            d: vec![z; n * n],
+            e: vec![z; n * n],
+            x: vec![z; n * n],
+            scales: vec![0.0; n],
+            space: SolveSpace::new(n * n),
+        };
+        Self {
+            diag: vec![z; n],
+            off: vec![z; n],
+            #[cfg(test)]
+            solve: SolveSpace::new(n),
+            batch,
+        }
     }
+}
+
+/// Entry i of the vector inverse iteration starts from (no mode singles it out).
+#[inline]
+fn start_entry(i: usize) -> c64 {
+    c64::new(1.0 + 0.31 * i as f64, 0.0)
 }
 
 #[cfg(test)]

@@ -118,7 +118,8 @@ impl SpdFactor {
     }
 }
 
-/// Work space of [`solve`] for matrices of up to its length.
+/// Work space of [`solve`] and [`solve_batch`] for up to its length of entries (n rows times k
+/// systems).
 pub(crate) struct SolveSpace {
     lower: Vec<c64>,
     upper: Vec<c64>,
@@ -128,9 +129,9 @@ pub(crate) struct SolveSpace {
 }
 
 impl SolveSpace {
-    pub(crate) fn new(n: usize) -> Self {
+    pub(crate) fn new(len: usize) -> Self {
         let z = c64::new(0.0, 0.0);
-        Self { lower: vec![z; n], upper: vec![z; n], upper2: vec![z; n], pivot_inv: vec![z; n] }
+        Self { lower: vec![z; len], upper: vec![z; len], upper2: vec![z; len], pivot_inv: vec![z; len] }
     }
 }
 
@@ -138,7 +139,9 @@ impl SolveSpace {
 /// off-diagonal `e`, `e[i]` joining i and i + 1) by Gaussian elimination with partial pivoting
 /// (LAPACK's gtsv). A pivot below ε × `scale` (the size of T's terms) is replaced by that: T is
 /// singular at an eigenvalue found to the last bit, and inverse iteration wants the solve
-/// anyway. `None` only for a result that is not finite.
+/// anyway. `None` only for a result that is not finite. (The runs solve in batches,
+/// [`solve_batch`]; this one system is the tests' reference.)
+#[cfg(test)]
 pub(crate) fn solve(
     d: &mut [c64],
     e: &[c64],
@@ -146,17 +149,33 @@ pub(crate) fn solve(
     b: &mut [c64],
     scale: f64,
 ) -> Option<()> {
-    let n = d.len();
+    solve_batch(d, e, b, &[scale], work)
+}
+
+/// [`solve`] for k = `scales.len()` systems at once, stored row by row with the systems side by
+/// side (entry i of system s at i·k + s; `e` likewise, its last row unused), each with its own
+/// `scales[s]`. The systems' eliminations are independent chains of divisions and products, so
+/// stepping them together overlaps their latencies (one system alone waits on each pivot's
+/// division). The results are each system's [`solve`], bit for bit.
+pub(crate) fn solve_batch(
+    d: &mut [c64],
+    e: &[c64],
+    b: &mut [c64],
+    scales: &[f64],
+    work: &mut SolveSpace,
+) -> Option<()> {
+    let k = scales.len();
+    let len = d.len();
+    let n = len / k.max(1);
     let zero = c64::new(0.0, 0.0);
-    let tiny = f64::EPSILON * scale;
     let (dl, du, du2, pinv) =
-        (&mut work.lower[..n], &mut work.upper[..n], &mut work.upper2[..n], &mut work.pivot_inv[..n]);
-    let off = n.saturating_sub(1);
+        (&mut work.lower[..len], &mut work.upper[..len], &mut work.upper2[..len], &mut work.pivot_inv[..len]);
+    let off = n.saturating_sub(1) * k;
     dl[..off].copy_from_slice(&e[..off]);
     du[..off].copy_from_slice(&e[..off]);
     du2.iter_mut().for_each(|x| *x = zero);
     // 1/x with one division (x's squared modulus), for a pivot floored at `tiny`
-    let floored_inverse = |x: &mut c64| {
+    let floored_inverse = |x: &mut c64, tiny: f64| {
         let mut m = x.norm_sqr();
         if m < tiny * tiny {
             *x = c64::new(tiny, 0.0);
@@ -164,43 +183,53 @@ pub(crate) fn solve(
         }
         x.conj() * (1.0 / m)
     };
-    for i in 0..off {
-        if d[i].norm_sqr() >= dl[i].norm_sqr() {
-            pinv[i] = floored_inverse(&mut d[i]);
-            let fact = dl[i] * pinv[i];
-            d[i + 1] -= fact * du[i];
-            b[i + 1] -= fact * b[i];
-        } else {
-            // swap rows i and i + 1; the second super-diagonal fills in (|dl| > |d| ≥ 0: no floor)
-            pinv[i] = dl[i].conj() * (1.0 / dl[i].norm_sqr());
-            let fact = d[i] * pinv[i];
-            d[i] = dl[i];
-            let temp = d[i + 1];
-            d[i + 1] = du[i] - fact * temp;
-            if i + 2 < n {
-                du2[i] = du[i + 1];
-                du[i + 1] = -fact * du2[i];
+    for i in 0..n.saturating_sub(1) {
+        for (sys, scale) in scales.iter().enumerate() {
+            let (r, r1) = (i * k + sys, (i + 1) * k + sys);
+            if d[r].norm_sqr() >= dl[r].norm_sqr() {
+                pinv[r] = floored_inverse(&mut d[r], f64::EPSILON * scale);
+                let fact = dl[r] * pinv[r];
+                d[r1] -= fact * du[r];
+                b[r1] -= fact * b[r];
+            } else {
+                // swap rows i and i + 1; the second super-diagonal fills in (|dl| > |d| ≥ 0: no
+                // floor)
+                pinv[r] = dl[r].conj() * (1.0 / dl[r].norm_sqr());
+                let fact = d[r] * pinv[r];
+                d[r] = dl[r];
+                let temp = d[r1];
+                d[r1] = du[r] - fact * temp;
+                if i + 2 < n {
+                    du2[r] = du[r1];
+                    du[r1] = -fact * du2[r];
+                }
+                du[r] = temp;
+                let tb = b[r];
+                b[r] = b[r1];
+                b[r1] = tb - fact * b[r1];
             }
-            du[i] = temp;
-            let tb = b[i];
-            b[i] = b[i + 1];
-            b[i + 1] = tb - fact * b[i + 1];
         }
     }
     if n > 0 {
-        pinv[n - 1] = floored_inverse(&mut d[n - 1]);
+        for (sys, scale) in scales.iter().enumerate() {
+            let r = (n - 1) * k + sys;
+            pinv[r] = floored_inverse(&mut d[r], f64::EPSILON * scale);
+        }
     }
     for i in (0..n).rev() {
-        let mut x = b[i];
-        if i + 1 < n {
-            x -= du[i] * b[i + 1];
+        for sys in 0..k {
+            let r = i * k + sys;
+            let mut x = b[r];
+            if i + 1 < n {
+                x -= du[r] * b[r + k];
+            }
+            if i + 2 < n {
+                x -= du2[r] * b[r + 2 * k];
+            }
+            b[r] = x * pinv[r];
         }
-        if i + 2 < n {
-            x -= du2[i] * b[i + 2];
-        }
-        b[i] = x * pinv[i];
     }
-    b.iter().all(|x| x.re.is_finite() && x.im.is_finite()).then_some(())
+    b[..len].iter().all(|x| x.re.is_finite() && x.im.is_finite()).then_some(())
 }
 
 #[cfg(test)]
@@ -264,6 +293,50 @@ mod tests {
             solve(&mut d, &e, &mut SolveSpace::new(n), &mut b, 1.0).unwrap_or_else(|| panic!("not finite"));
             for i in 0..n {
                 assert!((b[i] - x0[i]).norm() < 1e-12, "x[{i}] = {} vs {}", b[i], x0[i]);
+            }
+        }
+    }
+
+    /// One tridiagonal system: diagonal, off-diagonal, right-hand side, scale.
+    struct System {
+        d: Vec<c64>,
+        e: Vec<c64>,
+        b: Vec<c64>,
+        scale: f64,
+    }
+
+    #[test]
+    fn a_batch_of_systems_solves_as_each_alone() {
+        // three systems side by side, one of which swaps rows at every step and one singular
+        let n = 6;
+        let systems: Vec<System> = (0..3)
+            .map(|s| System {
+                d: (0..n)
+                    .map(|i| match s {
+                        0 => c64::new(1e-4 * (i + 1) as f64, -1e-4),
+                        1 => c64::new(2.0 - 2.0 * (std::f64::consts::PI / (n + 1) as f64).cos(), 0.0),
+                        _ => c64::new(3.0 + 0.2 * i as f64, 0.4),
+                    })
+                    .collect(),
+                e: (0..n).map(|i| c64::new(-1.0 + 0.05 * (i + s) as f64, 0.1 * s as f64)).collect(),
+                b: (0..n).map(|i| c64::new(1.0 + 0.31 * i as f64, -0.2 * s as f64)).collect(),
+                scale: 1.0 + s as f64,
+            })
+            .collect();
+        let k = systems.len();
+        let interleave = |f: fn(&System) -> &Vec<c64>| -> Vec<c64> {
+            (0..n * k).map(|r| f(&systems[r % k])[r / k]).collect()
+        };
+        let (mut d, e, mut b) = (interleave(|s| &s.d), interleave(|s| &s.e), interleave(|s| &s.b));
+        let scales: Vec<f64> = systems.iter().map(|s| s.scale).collect();
+        solve_batch(&mut d, &e, &mut b, &scales, &mut SolveSpace::new(n * k))
+            .unwrap_or_else(|| panic!("not finite"));
+        for (s, sys) in systems.iter().enumerate() {
+            let (mut d1, mut x) = (sys.d.clone(), sys.b.clone());
+            solve(&mut d1, &sys.e, &mut SolveSpace::new(n), &mut x, sys.scale)
+                .unwrap_or_else(|| panic!("not finite"));
+            for i in 0..n {
+                assert_eq!(b[i * k + s], x[i], "system {s}, row {i}");
             }
         }
     }
