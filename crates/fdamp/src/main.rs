@@ -12,6 +12,12 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// mimalloc rather than glibc's malloc: a building run's pattern tables (thousands of small
+/// blocks) cost glibc a page fault for most fresh pages, a tenth of a 10-storey run
+/// (`docs/performance.md`); the stages' allocations gain too.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// Friction dampers on a linear SDOF frame: the Patankar & Shrikhande study, reproduced.
 ///
 /// Start with `cargo xtask reproduce` to rebuild every table and figure; use the subcommands
