@@ -11,6 +11,8 @@
 //! 10 storeys of 1 kg, T₁ = 1.0 s, the same dampers and record): the run alone, to set against
 //! the peer's `analyze` alone.
 //!
+//! The runs allocate through mimalloc, as the `fdamp` binary does.
+//!
 //! Run with `cargo bench --workspace --bench frames`.
 
 #[path = "../tests/common/mod.rs"]
@@ -20,6 +22,9 @@ use divan::{Bencher, black_box};
 use frames::exact::{self, ExactOptions};
 use frames::{Building, GroundLoad, NullFrameSink, SlipDistribution, StoreyDampers, newmark};
 use std::sync::LazyLock;
+
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 static RECORD: LazyLock<common::Record> = LazyLock::new(|| common::rsn77(0.36));
 
