@@ -33,6 +33,7 @@ pub mod rosenbrock;
 mod search;
 mod sink;
 mod tridiagonal;
+mod viscous;
 
 pub use building::Building;
 pub use dampers::{SlipDistribution, StoreyDampers};

@@ -9,6 +9,7 @@
 use crate::error::FrameError;
 use crate::pattern_modes::{self, PatternEigensolver, StateModes};
 use crate::tridiagonal::SpdFactor;
+use crate::viscous::ViscousPotential;
 use faer::linalg::solvers::Solve;
 use faer::{Mat, c64};
 
@@ -23,7 +24,7 @@ pub(crate) struct SineParts {
     /// U_gᵀ C U_g and U_gᴴ C U_g
     pub ucu: c64,
     pub ucub: f64,
-    /// the work potentials of a harmonic (see [`Pattern::gq`]): 1ᵀ M V_v,k / (λ_k ± iλ),
+    /// the work potentials of a harmonic (see [`ViscousPotential`]): 1ᵀ M V_v,k / (λ_k ± iλ),
     /// U_gᵀ C V_v,k / (λ_k + iλ), conj(U_g)ᵀ C V_v,k / (λ_k − iλ)
     pub rv_p: Vec<c64>,
     pub rv_m: Vec<c64>,
@@ -146,18 +147,15 @@ pub(crate) struct Pattern {
     pub w2: Vec<c64>,
     /// 1ᵀ M V_u (base shear), 2N
     pub r: Vec<c64>,
-    /// the free motion's viscous work potential: V_v,kᵀ C V_v,l / (λ_k + λ_l), 2N × 2N and
-    /// symmetric, its upper triangle packed row by row ([`packed_upper`]). ∫ u̇ᵀCu̇ of the free motion z(τ) = e^{Λτ} z0 over a piece is Q(z1) − Q(z0),
-    /// Q(z) = zᵀ G_q z (every λ_k + λ_l has a negative real part), so a piece of any length
-    /// needs no factors of its own
-    pub gq: Vec<c64>,
-    /// G_q w1, G_q w2 and w1ᵀG_q w1, w1ᵀG_q w2, w2ᵀG_q w2: Q after a ramp's jump
-    /// ([`Pattern::w1`]) without re-evaluating it
+    /// the free motion's viscous work potential Q(z) ([`ViscousPotential`])
+    pub viscous: ViscousPotential,
+    /// G_q w1, G_q w2 and w1ᵀG_q w1, w1ᵀG_q w2, w2ᵀG_q w2 (their real parts): Q after a ramp's
+    /// jump ([`Pattern::w1`]) without re-evaluating it
     pub gw1: Vec<c64>,
     pub gw2: Vec<c64>,
-    pub q11: c64,
-    pub q12: c64,
-    pub q22: c64,
+    pub q11: f64,
+    pub q12: f64,
+    pub q22: f64,
     /// 1ᵀ M V_v,k / λ_k and / λ_k², g1ᵀ C V_v,k / λ_k: the input and cross work's potentials
     /// (∫ e^{λτ} = (e^{λh} − 1)/λ, ∫ τ e^{λτ} = h e^{λh}/λ − (e^{λh} − 1)/λ²)
     pub rv_l: Vec<c64>,
@@ -169,14 +167,6 @@ pub(crate) struct Pattern {
     pub sine: Option<SineParts>,
     /// the factors for the run's grid step
     pub grid: StepFactors,
-}
-
-/// Where entry (k, l), k ≤ l, of a symmetric m × m matrix is in its upper triangle packed row by
-/// row.
-#[inline]
-fn packed_upper(m: usize, k: usize, l: usize) -> usize {
-    // rows of m, m − 1, … entries before row k
-    k * m - k * k.saturating_sub(1) / 2 + (l - k)
 }
 
 /// Dense row-major helpers.
@@ -265,8 +255,7 @@ impl Pattern {
         };
         let r = row_m(&vu);
         let rv = row_m(&vv);
-        // C V_v (C is banded: its zeros skipped) and G = V_vᵀ (C V_v), symmetric: the upper
-        // triangle divided by λ_k + λ_l, mirrored below
+        // C V_v (C is banded: its zeros skipped), for the work's potentials
         let mut cvv = vec![c64::new(0.0, 0.0); n * m2];
         for i in 0..n {
             for j in 0..n {
@@ -279,42 +268,11 @@ impl Pattern {
             }
         }
         let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
-        // row k of the packed triangle accumulates V_v[i][k] C V_v[i][k..] floor by floor
-        let mut gq = vec![c64::new(0.0, 0.0); m2 * (m2 + 1) / 2];
-        for i in 0..n {
-            let (vrow, crow) = (&vv[i * m2..(i + 1) * m2], &cvv[i * m2..(i + 1) * m2]);
-            for k in 0..m2 {
-                let start = packed_upper(m2, k, k);
-                let vk = vrow[k];
-                for (g, c) in gq[start..start + (m2 - k)].iter_mut().zip(&crow[k..]) {
-                    *g += vk * c;
-                }
-            }
-        }
-        for k in 0..m2 {
-            let start = packed_upper(m2, k, k);
-            for (g, l) in gq[start..start + (m2 - k)].iter_mut().zip(k..m2) {
-                *g /= lam[k] + lam[l];
-            }
-        }
-        // G_q w from the triangle: each off-diagonal entry serves its row and its column
-        let gdot = |w: &[c64]| -> Vec<c64> {
-            let mut out = vec![c64::new(0.0, 0.0); m2];
-            for k in 0..m2 {
-                let start = packed_upper(m2, k, k);
-                let row = &gq[start..start + (m2 - k)];
-                out[k] += row[0] * w[k];
-                for (g, l) in row[1..].iter().zip(k + 1..m2) {
-                    out[k] += g * w[l];
-                    out[l] += g * w[k];
-                }
-            }
-            out
-        };
-        let dotc = |a: &[c64], b: &[c64]| -> c64 { a.iter().zip(b).map(|(x, y)| x * y).sum() };
-        let gw1 = gdot(&w1);
-        let gw2 = gdot(&w2);
-        let (q11, q12, q22) = (dotc(&w1, &gw1), dotc(&w1, &gw2), dotc(&w2, &gw2));
+        let viscous = ViscousPotential::new(&vv, &cvv, &lam, conj_pairs);
+        let gw1 = viscous.apply(&w1);
+        let gw2 = viscous.apply(&w2);
+        let dot_re = |a: &[c64], b: &[c64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x * y).re).sum() };
+        let (q11, q12, q22) = (dot_re(&w1, &gw1), dot_re(&w1, &gw2), dot_re(&w2, &gw2));
         let rv_l: Vec<c64> = (0..m2).map(|k| rv[k] / lam[k]).collect();
         let rv_l2: Vec<c64> = (0..m2).map(|k| rv[k] / (lam[k] * lam[k])).collect();
         let cg1_l: Vec<c64> = (0..m2).map(|k| cg1[k] / lam[k]).collect();
@@ -411,7 +369,7 @@ impl Pattern {
             w1,
             w2,
             r,
-            gq,
+            viscous,
             gw1,
             gw2,
             q11,
@@ -522,23 +480,10 @@ impl Pattern {
         }
     }
 
-    /// The viscous work potential Q(z) = zᵀ G_q z ([`Pattern::gq`]; symmetric: the diagonal
-    /// once, the rest twice).
+    /// The viscous work potential Q(z) ([`ViscousPotential::value`]).
     #[inline]
-    pub(crate) fn viscous_potential(&self, z: &[c64]) -> c64 {
-        let m2 = self.m2();
-        let mut q = c64::new(0.0, 0.0);
-        for k in 0..m2 {
-            // row k of the upper triangle: G_q[k][k..]
-            let start = packed_upper(m2, k, k);
-            let row = &self.gq[start..start + (m2 - k)];
-            let mut acc = c64::new(0.0, 0.0);
-            for (g, zl) in row[1..].iter().zip(&z[k + 1..]) {
-                acc += g * zl;
-            }
-            q += z[k] * (acc * 2.0 + row[0] * z[k]);
-        }
-        q
+    pub(crate) fn viscous_potential(&self, z: &[c64]) -> f64 {
+        self.viscous.value(z)
     }
 }
 
@@ -613,6 +558,22 @@ mod tests {
                 let d = direct(&modulus(&p.vu[i * m2..(i + 1) * m2]), 6);
                 assert!((peak[i] - d).abs() <= 1e-13 * d, "floor {i}: {} vs {d}", peak[i]);
             }
+            // the viscous potential: all the free motion's energy is dissipated in the end, so
+            // Q(z) = ∫₀^∞ −u̇ᵀCu̇ … = −(½ u̇ᵀMu̇ + ½ uᵀK_S u) of the state it stands for (here y)
+            let mass = [2.0e5, 1.5e5, 1.0e5];
+            let ks_u = |i: usize| {
+                p.ks_diag[i] * y[i]
+                    + if i > 0 { p.ks_off[i - 1] * y[i - 1] } else { 0.0 }
+                    + if i + 1 < n { p.ks_off[i] * y[i + 1] } else { 0.0 }
+            };
+            let energy: f64 =
+                (0..n).map(|i| 0.5 * mass[i] * y[n + i] * y[n + i] + 0.5 * y[i] * ks_u(i)).sum();
+            let q = p.viscous_potential(&z);
+            assert!(
+                (q + energy).abs() <= 1e-10 * energy,
+                "ξ = {xi}, {solver:?}: Q = {q} against −E = {}",
+                -energy
+            );
             let base = direct(&modulus(&p.r), 6);
             let roof = direct(&modulus(&p.vu[(n - 1) * m2..]), 4);
             assert!((peak[n] - base).abs() <= 1e-13 * base, "base shear: {} vs {base}", peak[n]);

@@ -67,10 +67,10 @@ impl<S: FrameSink> Run<S> {
         event
     }
 
-    /// Change the pattern at an event.
+    /// Change the pattern at an event (the piece that ends at te has its end knots there).
     pub(super) fn switch(&mut self, te: f64, ev: Event) -> Result<(), FrameError> {
         self.work.events += 1;
-        self.physical(te);
+        self.state_from_end_knots();
         let drift = |u: &[f64], i: usize| u[i] - if i > 0 { u[i - 1] } else { 0.0 };
         match ev {
             Event::Yield(i, sigma) => {

@@ -186,7 +186,7 @@ struct Run<S> {
     /// the free motion's viscous work not yet booked is Q(z) now less this: Q(z) where the
     /// booking began plus the ramps' jumps of Q since (`None`: nothing open;
     /// [`Pattern::viscous_potential`], [`Run::close_free_viscous`])
-    q_base: Option<c64>,
+    q_base: Option<f64>,
     x_u: Vec<f64>,
     x_v: Vec<f64>,
     x_a: Vec<f64>,

@@ -220,7 +220,7 @@ impl<S: FrameSink> Run<S> {
                         self.ph.z[k + 1] = self.ph.z[k].conj();
                     }
                 }
-                let (g1, g2) = (c64::new(g1.re * weight, 0.0), c64::new(g2.re * weight, 0.0));
+                let (g1, g2) = (g1.re * weight, g2.re * weight);
                 if let Some(q) = self.q_base {
                     let jump = (g1 * da + g2 * ds) * 2.0
                         + p.q11 * (da * da)
@@ -268,7 +268,23 @@ impl<S: FrameSink> Run<S> {
             self.x_v[i] = self.pv[i] + self.free_v[i];
             self.x_a[i] = ctx.eval_n::<1>(Sig::Accel(i), t, &self.zt)[0];
         }
-        for i in 0..n {
+        self.brace_state();
+    }
+
+    /// At an event, the state the pattern switch needs (x_u, x_v, x_f, x_p; not the
+    /// accelerations) from the piece's end knots, which hold it at the event already (u and u̇ as
+    /// [`Run::physical`] sums them, bit for bit).
+    pub(super) fn state_from_end_knots(&mut self) {
+        for ((u, v), y) in self.x_u.iter_mut().zip(self.x_v.iter_mut()).zip(&self.yb) {
+            *u = y[0];
+            *v = y[1];
+        }
+        self.brace_state();
+    }
+
+    /// The braces' forces and the sliders' positions from x_u.
+    fn brace_state(&mut self) {
+        for i in 0..self.n {
             let d = self.x_u[i] - if i > 0 { self.x_u[i - 1] } else { 0.0 };
             self.x_f[i] =
                 if !self.stuck[i] { self.dir[i] * self.fs[i] } else { self.kb[i] * (d - self.up[i]) };

@@ -1,7 +1,7 @@
 //! The input and viscous work of one piece of the exact integrator, in closed form: along a
 //! phase u̇ is the particular solution's velocity (constant for a ramp, a sinusoid for a sine)
 //! plus Σ_k V_v,k z_k e^{λ_k τ}, so p·u̇ and u̇ᵀCu̇ are sums of τʲ e^{wτ} terms. Each integral is a
-//! difference of potentials at the piece's ends (the pattern's [`Pattern::gq`], `rv_l`, …), so a
+//! difference of potentials at the piece's ends (the pattern's [`Pattern::viscous`], `rv_l`, …), so a
 //! piece of any length (an event cuts most) costs the same as a grid step and needs no factors.
 //! The free motion's own viscous work telescopes along a phase: its O(N²) potential is taken at
 //! the phase's ends only, the ramps' jumps in between in O(N) each.
@@ -36,7 +36,7 @@ impl<S: FrameSink> Run<S> {
     pub(super) fn close_free_viscous(&mut self) {
         if let Some(q0) = self.q_base.take() {
             let q = self.patterns[self.cur].viscous_potential(&self.ph.z);
-            self.viscous += (q - q0).re;
+            self.viscous += q - q0;
         }
     }
 }
