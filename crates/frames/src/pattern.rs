@@ -108,6 +108,8 @@ pub(crate) struct Pattern {
     /// [`Pattern::exp_into`] computes half the exponentials
     pub conj_pairs: bool,
     pub lam_abs: Vec<f64>,
+    /// the largest |λ_k|: a bound on the free motion's frequencies
+    pub lam_max: f64,
     /// V's displacement half, row-major N × 2N (the velocity half is in [`Pattern::uv_by_mode`])
     pub vu: Vec<c64>,
     /// B V_u: the drifts' rows
@@ -349,6 +351,7 @@ impl Pattern {
         Ok(Self {
             n,
             general,
+            lam_max: lam_abs.iter().fold(0.0, |a: f64, b| a.max(*b)),
             lam_abs,
             lam,
             conj_pairs,

@@ -130,11 +130,19 @@ pub(crate) fn slope_error(b4: f64, w: f64) -> f64 {
 pub(crate) trait Probe {
     /// (q, q', q'') at t.
     fn at(&mut self, t: f64) -> [f64; 3];
+
+    /// A bound Ω on the signal's frequencies (|q⁽ʲ⁺¹⁾| ≲ Ω |q⁽ʲ⁾| for its parts), which lets
+    /// [`root`] stop one probe early; ∞ if unknown.
+    fn frequency(&self) -> f64 {
+        f64::INFINITY
+    }
 }
 
-/// The root of e(t) = σ q(t) − θ in [lo, hi] with e(lo) < 0 ≤ e(hi), by Newton's method on the
-/// analytic derivative kept inside the bracket (bisection where a step would leave it), to
-/// round-off in t.
+/// The root of e(t) = σ q(t) − θ in [lo, hi] with e(lo) < 0 ≤ e(hi), by Halley's method on the
+/// analytic derivatives kept inside the bracket (bisection where a step would leave it), to
+/// round-off in t. Halley's error after a step δ is about Ω² δ³ for a signal of frequencies up
+/// to Ω ([`Probe::frequency`]): once that is below a tenth of t's rounding, the step's end is
+/// the root without probing it.
 pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Knot) -> f64 {
     let (mut a, mut b) = (lo.0, hi.0);
     let (ea, eb) = (sigma * lo.1 - theta, sigma * hi.1 - theta);
@@ -146,9 +154,10 @@ pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Kn
     if !(x > a && x < b) {
         x = 0.5 * (a + b);
     }
+    let omega2 = p.frequency().powi(2);
     for _ in 0..100 {
-        let [q, dq, _] = p.at(x);
-        let (e, de) = (sigma * q - theta, sigma * dq);
+        let [q, dq, ddq] = p.at(x);
+        let (e, de, dde) = (sigma * q - theta, sigma * dq, sigma * ddq);
         if e == 0.0 {
             return x;
         }
@@ -160,9 +169,13 @@ pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Kn
         if b - a <= 4.0 * f64::EPSILON * a.abs().max(b.abs()).max(1e-300) {
             return b;
         }
-        let step = e / de;
+        // Halley's step (Newton's where its correction is not small)
+        let newton = e / de;
+        let c = 0.5 * newton * dde / de;
+        let step = if c.abs() < 0.5 { newton / (1.0 - c) } else { newton };
         let next = x - step;
-        if step.abs() <= 2.0 * f64::EPSILON * x.abs().max(1e-300) {
+        let rounding = 2.0 * f64::EPSILON * x.abs().max(1e-300);
+        if step.abs() <= rounding || omega2 * step.abs().powi(3) <= 0.1 * rounding {
             return if next >= a && next <= b { next } else { x };
         }
         x = if step.is_finite() && next > a && next < b { next } else { 0.5 * (a + b) };
@@ -315,6 +328,47 @@ mod tests {
         // same sign add up at neither, so take one slope at a time)
         let (a, b) = ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0));
         assert!((hermite_max_abs(a, b, 0.0).1 - hermite_abs_bound(a, b, 0.0)).abs() < 1e-15);
+    }
+
+    /// q(t) = sin(ω t) with its frequency known.
+    struct KnownSine(f64, u64);
+    impl Probe for KnownSine {
+        fn at(&mut self, t: f64) -> [f64; 3] {
+            self.1 += 1;
+            let (s, c) = (self.0 * t).sin_cos();
+            [s, self.0 * c, -self.0 * self.0 * s]
+        }
+        fn frequency(&self) -> f64 {
+            self.0
+        }
+    }
+
+    #[test]
+    fn a_root_is_located_to_round_off_in_a_few_probes() {
+        // sin(ω t) = θ on the rising side, from the ends of a step around it, t far from zero
+        // (its rounding is then coarse) and near it
+        for (w, theta, t0) in [(80.0f64, 0.3f64, 20.0f64), (3.0, -0.7, 0.001), (150.0, 0.95, 41.0)] {
+            let k = 2.0 * std::f64::consts::PI / w;
+            let base = (t0 / k).floor() * k;
+            let exact = base + theta.asin() / w;
+            let knot = |t: f64| (t, (w * t).sin(), w * (w * t).cos());
+            let (lo, hi) = (knot(exact - 0.2 / w), knot(exact + 0.15 / w));
+            let mut known = KnownSine(w, 0);
+            let r = root(&mut known, 1.0, theta, lo, hi);
+            let mut unknown = Fn3(|t: f64| [(w * t).sin(), w * (w * t).cos(), -w * w * (w * t).sin()], 0);
+            let r_full = root(&mut unknown, 1.0, theta, lo, hi);
+            assert!((r - exact).abs() <= 8.0 * f64::EPSILON * exact.abs(), "{r} vs {exact}");
+            assert!(
+                (r - r_full).abs() <= 8.0 * f64::EPSILON * exact.abs(),
+                "{r} vs {r_full} (to the last step)"
+            );
+            assert!(
+                known.1 <= unknown.1 && known.1 <= 4,
+                "{} probes (to the last step: {})",
+                known.1,
+                unknown.1
+            );
+        }
     }
 
     #[test]

@@ -247,6 +247,15 @@ pub(super) struct SigProbe<'a, 'b> {
 
 impl Probe for SigProbe<'_, '_> {
     #[inline]
+    fn frequency(&self) -> f64 {
+        let forcing = match self.ctx.ph.forcing {
+            Accel::Ramp { .. } => 0.0,
+            Accel::Sine { lambda, .. } => lambda,
+        };
+        self.ctx.p.lam_max.max(forcing)
+    }
+
+    #[inline]
     fn at(&mut self, t: f64) -> [f64; 3] {
         *self.count += 1;
         self.ctx.z_at(t, self.z);
