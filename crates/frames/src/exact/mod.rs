@@ -149,6 +149,8 @@ struct Run<S> {
     /// the waiting peak candidates, one per peak signal ([`Slot::of`]: base shear, drifts,
     /// floor accelerations, brace forces, roof displacement)
     deferred: Vec<Deferred>,
+    /// the peak signals a piece could not rule out ([`Run::search_peaks`])
+    live: Vec<usize>,
     // workspaces
     /// drifts and four derivatives at a piece's start, and three at its end (the end's fourth is
     /// never a knot: [`Run::derivatives_at`])
@@ -323,6 +325,7 @@ impl<S: FrameSink> Run<S> {
             eigensolver: opts.eigensolver,
             work: FrameWork::default(),
             deferred: (0..Slot::count(n)).map(|_| Deferred::idle()).collect(),
+            live: Vec::with_capacity(Slot::count(n)),
             da: vec![[0.0; 5]; n],
             db: vec![[0.0; 5]; n],
             dbound4: vec![0.0; n],

@@ -140,14 +140,18 @@ impl<S: FrameSink> Run<S> {
     /// the continuous maxima, or the values at t1 when the peaks are read at the grid instants.
     pub(super) fn search_peaks(&mut self, t0: f64, t1: f64, probes: &mut u64) {
         let continuous = self.peak == PeakReading::Continuous;
-        for slot_index in 0..Slot::count(self.n) {
-            if continuous {
-                let out = self.ruled_out(slot_index, t0, t1);
-                debug_assert_eq!(out, self.candidate_rules_out(slot_index, t0, t1), "signal {slot_index}");
-                if out {
-                    continue;
-                }
-            }
+        let mut live = std::mem::take(&mut self.live);
+        live.clear();
+        if continuous {
+            self.not_ruled_out(t0, t1, &mut live);
+            debug_assert!(
+                (0..Slot::count(self.n)).all(|j| live.contains(&j) != self.candidate_rules_out(j, t0, t1)),
+                "the early rule-out and the generic test differ at t = {t0}"
+            );
+        } else {
+            live.extend(0..Slot::count(self.n));
+        }
+        for &slot_index in &live {
             let slot = Slot::of(slot_index, self.n);
             let Some((sig, c)) = self.signal_of(slot) else { continue };
             let (inc, scale) = self.peak_so_far(slot);
@@ -162,14 +166,14 @@ impl<S: FrameSink> Run<S> {
                 slot.set(&mut self.res, &self.fs, t, v * scale);
             }
         }
+        self.live = live;
     }
 
-    /// Whether the peak signal of index `j` ([`Slot::of`]) cannot beat its peak so far on the
-    /// piece [t0, t1]: the Hermite bound of its ends says so, the first test of
-    /// [`Run::candidate`], made here straight from the knots (most signals, most pieces, end
-    /// here), or there is nothing to look for.
-    #[inline]
-    fn ruled_out(&self, j: usize, t0: f64, t1: f64) -> bool {
+    /// The peak signals ([`Slot::of`]'s indices, in order) that may beat their peaks so far on
+    /// the piece [t0, t1], into `live`: the others are ruled out by their ends' Hermite bound, the
+    /// first test of [`Run::candidate`], made here family by family straight from the knots (most
+    /// signals, most pieces, end here), or have nothing to look for.
+    fn not_ruled_out(&self, t0: f64, t1: f64, live: &mut Vec<usize>) {
         let n = self.n;
         let w = t1 - t0;
         let below = |qa: [f64; 2], qb: [f64; 2], c: f64, b4: f64, inc: f64| {
@@ -177,40 +181,42 @@ impl<S: FrameSink> Run<S> {
                 <= inc
         };
         let (ya, yb, aa, ab) = (&self.ya, &self.yb, self.ag_a, self.ag_b);
-        let ctx = || Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
-        match Slot::of(j, n) {
-            Slot::Base => {
-                let (qa, qb) = (self.knot(Sig::Base, ya, aa), self.knot(Sig::Base, yb, ab));
-                below(qa, qb, 0.0, ctx().bound4(Sig::Base, &self.free4), self.res.peak_base_shear_n)
+        let ctx = Ctx { p: &self.patterns[self.cur], ph: &self.ph, mtot: self.mtot };
+        let r = &self.res;
+        let (qa, qb) = (self.knot(Sig::Base, ya, aa), self.knot(Sig::Base, yb, ab));
+        if !below(qa, qb, 0.0, ctx.bound4(Sig::Base, &self.free4), r.peak_base_shear_n) {
+            live.push(0);
+        }
+        for i in 0..n {
+            let (da, db) = (&self.da[i], &self.db[i]);
+            if !below([da[0], da[1]], [db[0], db[1]], 0.0, self.dbound4[i], r.peak_drift_m[i]) {
+                live.push(1 + i);
             }
-            Slot::Drift(i) => {
-                let (da, db) = (&self.da[i], &self.db[i]);
-                below([da[0], da[1]], [db[0], db[1]], 0.0, self.dbound4[i], self.res.peak_drift_m[i])
+        }
+        for i in 0..n {
+            let (qa, qb) = ([ya[i][2] + aa[0], ya[i][3] + aa[1]], [yb[i][2] + ab[0], yb[i][3] + ab[1]]);
+            if !below(qa, qb, 0.0, ctx.bound4(Sig::Accel(i), &self.free4), r.peak_floor_accel_mps2[i]) {
+                live.push(1 + n + i);
             }
-            Slot::Accel(i) => {
-                let (qa, qb) = (self.knot(Sig::Accel(i), ya, aa), self.knot(Sig::Accel(i), yb, ab));
-                below(
-                    qa,
-                    qb,
-                    0.0,
-                    ctx().bound4(Sig::Accel(i), &self.free4),
-                    self.res.peak_floor_accel_mps2[i],
-                )
+        }
+        for i in 0..n {
+            // a stuck brace's force |k_b (d − u_p)| while its peak is below f_s
+            if !(self.stuck[i] && self.kb[i] > 0.0) || r.peak_damper_force_n[i] >= self.fs[i] {
+                continue;
             }
-            Slot::Force(i) => {
-                let Some((_, c)) = self.signal_of(Slot::Force(i)) else { return true };
-                let (da, db) = (&self.da[i], &self.db[i]);
-                let inc = self.res.peak_damper_force_n[i] / self.kb[i];
-                below([da[0], da[1]], [db[0], db[1]], c, self.dbound4[i], inc)
+            let (da, db) = (&self.da[i], &self.db[i]);
+            let inc = r.peak_damper_force_n[i] / self.kb[i];
+            if !below([da[0], da[1]], [db[0], db[1]], self.up[i], self.dbound4[i], inc) {
+                live.push(1 + 2 * n + i);
             }
-            Slot::Roof => {
-                let (qa, qb) = (self.knot(Sig::Roof, ya, aa), self.knot(Sig::Roof, yb, ab));
-                below(qa, qb, 0.0, ctx().bound4(Sig::Roof, &self.free4), self.res.peak_roof_disp_m)
-            }
+        }
+        let (qa, qb) = (self.knot(Sig::Roof, ya, aa), self.knot(Sig::Roof, yb, ab));
+        if !below(qa, qb, 0.0, ctx.bound4(Sig::Roof, &self.free4), r.peak_roof_disp_m) {
+            live.push(1 + 3 * n);
         }
     }
 
-    /// [`Run::ruled_out`]'s verdict as the generic path reaches it (the first test of
+    /// [`Run::not_ruled_out`]'s verdict on signal `j` as the generic path reaches it (the first test of
     /// [`Run::candidate`] on [`Run::ends`]): the debug builds hold the two equal.
     fn candidate_rules_out(&self, j: usize, t0: f64, t1: f64) -> bool {
         let slot = Slot::of(j, self.n);
