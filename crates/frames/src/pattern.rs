@@ -119,12 +119,12 @@ pub(crate) struct Pattern {
     pub bound_width: usize,
     /// |B V_u|_ik |λ_k|ʲ, laid out [g][i][j] (group g, storey i, j < [`DRIFT_ORDERS`]): the
     /// derivative bounds accumulate group by group, every storey's at once
-    /// ([`Pattern::drift_bound_order`], [`Pattern::storey_drift_bounds`])
+    /// ([`Pattern::storey_drift_bounds`])
     pub dd_pow: Vec<f64>,
-    /// the fourth derivative's bound rows of the other peak signals, laid out [g][row] for the
-    /// N + 2 rows: the N floor accelerations |V_u|_ik |λ_k|⁶, the base shear |1ᵀ M V_u|_k
-    /// |λ_k|⁶, the roof |V_u|_(N−1)k |λ_k|⁴ ([`Pattern::peak_bounds`])
-    pub peak4: Vec<f64>,
+    /// the fourth derivative's bound rows of every peak signal, laid out [g][row] for the 2N + 2
+    /// rows: the N drifts |B V_u|_ik |λ_k|⁴, the N floor accelerations |V_u|_ik |λ_k|⁶, the base
+    /// shear |1ᵀ M V_u|_k |λ_k|⁶, the roof |V_u|_(N−1)k |λ_k|⁴ ([`Pattern::fourth_bounds`])
+    pub fourth: Vec<f64>,
     /// V_u's and V_v's entries mode by mode: for mode k, Re V_u, Im V_u, Re V_v, Im V_v (N
     /// each), so the free motion's u and u̇ at every floor accumulate mode by mode, 2N
     /// independent sums at once ([`Pattern::free_motion`]). With conjugate pairs only each
@@ -333,12 +333,13 @@ impl Pattern {
                 }
             }
         }
-        let mut peak4 = Vec::with_capacity(width * (n + 2));
+        let mut fourth = Vec::with_capacity(width * (2 * n + 2));
         for g in 0..width {
             let (k, l) = (member(g), lam_abs[member(g)]);
-            peak4.extend((0..n).map(|i| vu_abs[i * m2 + k] * l.powi(6)));
-            peak4.push(r_abs[k] * l.powi(6));
-            peak4.push(vu_abs[(n - 1) * m2 + k] * l.powi(4));
+            fourth.extend((0..n).map(|i| dd_abs[i * m2 + k] * l.powi(4)));
+            fourth.extend((0..n).map(|i| vu_abs[i * m2 + k] * l.powi(6)));
+            fourth.push(r_abs[k] * l.powi(6));
+            fourth.push(vu_abs[(n - 1) * m2 + k] * l.powi(4));
         }
         let (stride, weight) = if conj_pairs { (2, 2.0) } else { (1, 1.0) };
         let mut uv_by_mode = Vec::with_capacity(4 * n * m2);
@@ -357,7 +358,7 @@ impl Pattern {
             conj_pairs,
             bound_width: width,
             dd_pow,
-            peak4,
+            fourth,
             uv_by_mode,
             vu,
             dd,
@@ -425,23 +426,8 @@ impl Pattern {
         }
     }
 
-    /// Every storey's bound on |d_i⁽ʲ⁾| of order `j` (< [`DRIFT_ORDERS`]) of the free motion whose
-    /// groups' |z| are `zabs` ([`Pattern::group_moduli`]), into `out` (without the rounding
-    /// margin).
-    #[inline]
-    pub(crate) fn drift_bound_order(&self, zabs: &[f64], j: usize, out: &mut [f64]) {
-        let n = self.n;
-        let out = &mut out[..n];
-        out.fill(0.0);
-        for (col, za) in self.dd_pow.chunks_exact(n * DRIFT_ORDERS).zip(zabs) {
-            for (o, c) in out.iter_mut().zip(col.chunks_exact(DRIFT_ORDERS)) {
-                *o += c[j] * za;
-            }
-        }
-    }
-
-    /// Storey i's bounds on |d_i⁽ʲ⁾|, every j < [`DRIFT_ORDERS`], as [`Pattern::drift_bound_order`]
-    /// gives each.
+    /// Storey i's bounds on |d_i⁽ʲ⁾|, every j < [`DRIFT_ORDERS`], of the free motion whose groups'
+    /// |z| are `zabs` ([`Pattern::group_moduli`]; without the rounding margin).
     #[inline]
     pub(crate) fn storey_drift_bounds(&self, zabs: &[f64], i: usize) -> [f64; DRIFT_ORDERS] {
         let n = self.n;
@@ -454,12 +440,12 @@ impl Pattern {
         out
     }
 
-    /// The fourth derivative's bounds of the N + 2 other peak signals ([`Pattern::peak4`]) of
-    /// the free motion whose groups' |z| are `zabs`, into `out` (without the rounding margin).
+    /// The fourth derivative's bounds of the 2N + 2 peak signals ([`Pattern::fourth`]) of the
+    /// free motion whose groups' |z| are `zabs`, into `out` (without the rounding margin).
     #[inline]
-    pub(crate) fn peak_bounds(&self, zabs: &[f64], out: &mut [f64]) {
+    pub(crate) fn fourth_bounds(&self, zabs: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        for (col, za) in self.peak4.chunks_exact(self.n + 2).zip(zabs) {
+        for (col, za) in self.fourth.chunks_exact(2 * self.n + 2).zip(zabs) {
             for (o, c) in out.iter_mut().zip(col) {
                 *o += c * za;
             }
@@ -545,21 +531,20 @@ mod tests {
             let direct = |row: &[f64], power: i32| -> f64 {
                 (0..m2).map(|k| row[k] * p.lam_abs[k].powi(power) * z[k].norm()).sum()
             };
-            let mut order = vec![0.0; n];
-            for j in 0..DRIFT_ORDERS {
-                p.drift_bound_order(&zabs, j, &mut order);
-                for i in 0..n {
-                    let by_storey = p.storey_drift_bounds(&zabs, i)[j];
-                    assert_eq!(order[i], by_storey, "storey {i}, order {j}: the two sums differ");
-                    let d = direct(&modulus(&p.dd[i * m2..(i + 1) * m2]), j as i32);
-                    assert!((order[i] - d).abs() <= 1e-13 * d, "storey {i}, order {j}: {} vs {d}", order[i]);
-                }
-            }
-            let mut peak = vec![0.0; n + 2];
-            p.peak_bounds(&zabs, &mut peak);
+            let mut peak = vec![0.0; 2 * n + 2];
+            p.fourth_bounds(&zabs, &mut peak);
             for i in 0..n {
+                let by_storey = p.storey_drift_bounds(&zabs, i);
+                for (j, b) in by_storey.iter().enumerate() {
+                    let d = direct(&modulus(&p.dd[i * m2..(i + 1) * m2]), j as i32);
+                    assert!((b - d).abs() <= 1e-13 * d, "storey {i}, order {j}: {b} vs {d}");
+                }
+                assert!(
+                    (peak[i] - by_storey[4]).abs() <= 1e-13 * by_storey[4],
+                    "storey {i}: the two sums differ"
+                );
                 let d = direct(&modulus(&p.vu[i * m2..(i + 1) * m2]), 6);
-                assert!((peak[i] - d).abs() <= 1e-13 * d, "floor {i}: {} vs {d}", peak[i]);
+                assert!((peak[n + i] - d).abs() <= 1e-13 * d, "floor {i}: {} vs {d}", peak[n + i]);
             }
             // the viscous potential: all the free motion's energy is dissipated in the end, so
             // Q(z) = ∫₀^∞ −u̇ᵀCu̇ … = −(½ u̇ᵀMu̇ + ½ uᵀK_S u) of the state it stands for (here y)
@@ -579,8 +564,8 @@ mod tests {
             );
             let base = direct(&modulus(&p.r), 6);
             let roof = direct(&modulus(&p.vu[(n - 1) * m2..]), 4);
-            assert!((peak[n] - base).abs() <= 1e-13 * base, "base shear: {} vs {base}", peak[n]);
-            assert!((peak[n + 1] - roof).abs() <= 1e-13 * roof, "roof: {} vs {roof}", peak[n + 1]);
+            assert!((peak[2 * n] - base).abs() <= 1e-13 * base, "base shear: {} vs {base}", peak[2 * n]);
+            assert!((peak[2 * n + 1] - roof).abs() <= 1e-13 * roof, "roof: {} vs {roof}", peak[2 * n + 1]);
         }
     }
 }

@@ -179,8 +179,9 @@ struct Run<S> {
     /// the bound tables' |z| per mode group at the piece's start (its first
     /// [`Pattern::bound_width`])
     zabs: Vec<f64>,
-    /// the free motion's part of the fourth derivatives' bounds of the floor accelerations, the
-    /// base shear and the roof at the piece's start ([`Pattern::peak_bounds`])
+    /// the free motion's part of the fourth derivatives' bounds of the drifts, the floor
+    /// accelerations, the base shear and the roof at the piece's start
+    /// ([`Pattern::fourth_bounds`])
     free4: Vec<f64>,
     /// the free motion's u and u̇ per floor ([`Pattern::free_motion`])
     free_u: Vec<f64>,
@@ -338,7 +339,7 @@ impl<S: FrameSink> Run<S> {
             carried: false,
             c_row_sum_per_mass,
             zabs: vec![0.0; m2],
-            free4: vec![0.0; n + 2],
+            free4: vec![0.0; 2 * n + 2],
             free_u: vec![0.0; n],
             free_v: vec![0.0; n],
             q_base: None,
@@ -519,10 +520,8 @@ impl<S: FrameSink> Run<S> {
         } else {
             ctx.z_at(tb, &mut self.z1);
         }
-        ctx.drift_fourth_bounds(&self.zabs, &mut self.dbound4);
-        if self.peak == PeakReading::Continuous {
-            ctx.p.peak_bounds(&self.zabs, &mut self.free4);
-        }
+        ctx.p.fourth_bounds(&self.zabs, &mut self.free4);
+        ctx.drift_fourth_bounds(&self.free4, &mut self.dbound4);
         if self.carried {
             self.start_from_carried(t0);
         } else {

@@ -169,13 +169,14 @@ impl Ctx<'_> {
         }
     }
 
-    /// Every storey's bound on |d_i⁗| from the phase's start on into `out`, given the groups'
-    /// |z(t0)| in `zabs` ([`Pattern::group_moduli`]; the free motion decays: |z_k(t)| ≤
-    /// |z_k(t0)|). Each piece needs it for the peaks and the stuck storeys' yields; the other
-    /// orders only where a search looks closer ([`Ctx::storey_drift_bounds`]).
+    /// Every storey's bound on |d_i⁗| from the phase's start on into `out`, given the free
+    /// motion's part of every fourth-derivative bound in `free4` ([`Pattern::fourth_bounds`] of
+    /// the groups' |z(t0)|; the free motion decays: |z_k(t)| ≤ |z_k(t0)|). Each piece needs it
+    /// for the peaks and the stuck storeys' yields; the other orders only where a search looks
+    /// closer ([`Ctx::storey_drift_bounds`]).
     #[inline]
-    pub(super) fn drift_fourth_bounds(&self, zabs: &[f64], out: &mut [f64]) {
-        self.p.drift_bound_order(zabs, 4, out);
+    pub(super) fn drift_fourth_bounds(&self, free4: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(&free4[..out.len()]);
         if let (Accel::Sine { amp, lambda }, Some(s)) = (self.ph.forcing, &self.p.sine) {
             for (o, bug) in out.iter_mut().zip(&s.bug) {
                 *o += (amp * bug).norm() * lambda.powi(4);
@@ -213,15 +214,15 @@ impl Ctx<'_> {
     }
 
     /// A bound on |q⁗| of `sig` from the phase's start on, given the free motion's part of every
-    /// such bound in `free4` ([`Pattern::peak_bounds`] of the groups' |z(t0)|). Not for a drift:
+    /// such bound in `free4` ([`Pattern::fourth_bounds`] of the groups' |z(t0)|). Not for a drift:
     /// those are [`Ctx::drift_fourth_bounds`] and [`Ctx::storey_drift_bounds`].
     #[inline]
     pub(super) fn bound4(&self, sig: Sig, free4: &[f64]) -> f64 {
         let p = self.p;
         let row = match sig {
-            Sig::Accel(i) => i,
-            Sig::Base => p.n,
-            Sig::Roof => p.n + 1,
+            Sig::Accel(i) => p.n + i,
+            Sig::Base => 2 * p.n,
+            Sig::Roof => 2 * p.n + 1,
             Sig::Drift(_) | Sig::DriftVel(_) => unreachable!("drift bounds come from drift_fourth_bounds"),
         };
         let free = free4[row];
