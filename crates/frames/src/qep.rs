@@ -182,7 +182,7 @@ impl TridiagonalQep<'_> {
                 b.e[i * k + sys] = c64::new(if i + 1 < n { self.k_off[i] } else { 0.0 }, 0.0);
                 b.x[i * k + sys] = start_entry(i);
             }
-            b.scales[sys] = self.term_scale(c64::new(0.0, w));
+            b.scales[sys] = work.term_scale.at(c64::new(0.0, w));
         }
         tridiagonal::solve_batch(&mut b.d, &b.e, &mut b.x, &b.scales[..k], &mut b.space)?;
         (0..k)
@@ -204,20 +204,10 @@ impl TridiagonalQep<'_> {
     }
 
     /// The size of Q(λ)'s terms near `z` (its entries cancel to nothing at a root): what a
-    /// residual is round-off against.
+    /// residual is round-off against (the runs keep the rows' sizes: [`TermScale`]).
+    #[cfg(test)]
     fn term_scale(&self, z: c64) -> f64 {
-        let n = self.n();
-        let zn = z.norm_sqr().sqrt();
-        (0..n)
-            .map(|i| {
-                let off = |j: usize| self.c_off[j].abs() * zn + self.k_off[j].abs();
-                self.mass[i] * zn * zn
-                    + self.c_diag[i].abs() * zn
-                    + self.k_diag[i].abs()
-                    + if i > 0 { off(i - 1) } else { 0.0 }
-                    + if i + 1 < n { off(i) } else { 0.0 }
-            })
-            .fold(0.0f64, f64::max)
+        TermScale::of(self).at(z)
     }
 
     /// One step of inverse iteration at `z`: x ← Q(z)⁻¹x, normalised (`scale`: Q's
@@ -253,7 +243,7 @@ impl TridiagonalQep<'_> {
         let (n, k) = (self.n(), roots.len());
         // the size of Q's terms at each root, which the refinement (~1e-8 of it) does not change
         for (sys, z) in roots.iter().enumerate() {
-            work.batch.scales[sys] = self.term_scale(*z);
+            work.batch.scales[sys] = work.term_scale.at(*z);
         }
         let mut x = vec![c64::new(0.0, 0.0); n * k];
         for xs in x.chunks_exact_mut(n) {
@@ -343,7 +333,7 @@ impl TridiagonalQep<'_> {
     pub(crate) fn state_modes(&self) -> Option<StateModes> {
         let n = self.n();
         let m2 = 2 * n;
-        let mut work = Work::new(n);
+        let mut work = Work::new(self);
         let upper = self.upper_eigenvalues(&mut work)?;
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
@@ -397,6 +387,8 @@ impl TridiagonalQep<'_> {
 /// Work space of the eigenpairs: Q(λ)'s diagonal and off-diagonal, a single solve's (tests), and
 /// a batch of N systems side by side ([`tridiagonal::solve_batch`]).
 struct Work {
+    /// the rows' term sizes
+    term_scale: TermScale,
     diag: Vec<c64>,
     off: Vec<c64>,
     #[cfg(test)]
@@ -414,7 +406,8 @@ struct Batch {
 }
 
 impl Work {
-    fn new(n: usize) -> Self {
+    fn new(q: &TridiagonalQep<'_>) -> Self {
+        let n = q.n();
         let z = c64::new(0.0, 0.0);
         let batch = Batch {
             d: vec![z; n * n],
@@ -424,12 +417,38 @@ impl Work {
             space: SolveSpace::new(n * n),
         };
         Self {
+            term_scale: TermScale::of(q),
             diag: vec![z; n],
             off: vec![z; n],
             #[cfg(test)]
             solve: SolveSpace::new(n),
             batch,
         }
+    }
+}
+
+/// Q(λ)'s terms in row i are at most m_i |λ|² + c_i |λ| + k_i (c_i, k_i: the absolute row sums
+/// of C and K_S): their largest over the rows is what a residual is round-off against.
+struct TermScale {
+    rows: Vec<[f64; 3]>,
+}
+
+impl TermScale {
+    fn of(q: &TridiagonalQep<'_>) -> Self {
+        let n = q.n();
+        let row_sum = |d: &[f64], o: &[f64], i: usize| {
+            d[i].abs() + if i > 0 { o[i - 1].abs() } else { 0.0 } + if i + 1 < n { o[i].abs() } else { 0.0 }
+        };
+        let rows = (0..n)
+            .map(|i| [q.mass[i], row_sum(q.c_diag, q.c_off, i), row_sum(q.k_diag, q.k_off, i)])
+            .collect();
+        Self { rows }
+    }
+
+    /// The size of Q(z)'s terms.
+    fn at(&self, z: c64) -> f64 {
+        let zn = z.norm_sqr().sqrt();
+        self.rows.iter().map(|[m, c, k]| (m * zn + c) * zn + k).fold(0.0f64, f64::max)
     }
 }
 
@@ -611,7 +630,7 @@ mod tests {
                 let c = random_case(&mut rng, n);
                 let q = c.qep();
                 let modes = q.state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
-                let mut work = Work::new(n);
+                let mut work = Work::new(&q);
                 let mass = c.mass.iter().fold(0.0f64, |a, &b| a.max(b));
                 let mut backward = |z: c64| {
                     let mut x = vec![c64::new(0.0, 0.0); n];

@@ -209,7 +209,7 @@ impl Ctx<'_> {
         row.iter()
             .zip(z)
             .zip(&self.p.lam_abs)
-            .map(|((a, zk), l)| a.norm() * zk.norm() * l.powi(j as i32))
+            .map(|((a, zk), l)| a.norm_sqr().sqrt() * zk.norm_sqr().sqrt() * l.powi(j as i32))
             .sum()
     }
 
