@@ -244,17 +244,26 @@ impl Pattern {
         ks_factor.solve_in_place(&mut g2);
         let drift =
             |x: &[f64]| -> Vec<f64> { (0..n).map(|i| x[i] - if i > 0 { x[i - 1] } else { 0.0 }).collect() };
+        // a per-mode vector of a real input: with conjugate pairs, each pair's second entry is
+        // the first's conjugate (exactly: conjugation commutes with the real products and sums)
+        let per_mode = |f: &dyn Fn(usize) -> c64| -> Vec<c64> {
+            let mut out = vec![c64::new(0.0, 0.0); m2];
+            let stride = if conj_pairs { 2 } else { 1 };
+            for k in (0..m2).step_by(stride) {
+                out[k] = f(k);
+                if conj_pairs {
+                    out[k + 1] = out[k].conj();
+                }
+            }
+            out
+        };
         let project = |top: &[f64], bottom: &[f64]| -> Vec<c64> {
-            (0..m2)
-                .map(|k| (0..n).map(|j| vinv[k * m2 + j] * top[j] + vinv[k * m2 + n + j] * bottom[j]).sum())
-                .collect()
+            per_mode(&|k| (0..n).map(|j| vinv[k * m2 + j] * top[j] + vinv[k * m2 + n + j] * bottom[j]).sum())
         };
         let w1 = project(&g1, &vec![0.0; n]);
         let neg_g1: Vec<f64> = g1.iter().map(|x| -x).collect();
         let w2 = project(&g2, &neg_g1);
-        let row_m = |v: &[c64]| -> Vec<c64> {
-            (0..m2).map(|k| (0..n).map(|i| v[i * m2 + k] * mass[i]).sum()).collect()
-        };
+        let row_m = |v: &[c64]| -> Vec<c64> { per_mode(&|k| (0..n).map(|i| v[i * m2 + k] * mass[i]).sum()) };
         let r = row_m(&vu);
         let rv = row_m(&vv);
         // C V_v (C is banded: its zeros skipped), for the work's potentials
@@ -269,15 +278,15 @@ impl Pattern {
                 }
             }
         }
-        let cg1: Vec<c64> = (0..m2).map(|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum()).collect();
+        let cg1 = per_mode(&|k| (0..n).map(|i| cvv[i * m2 + k] * g1[i]).sum());
         let viscous = ViscousPotential::new(&vv, &cvv, &lam, conj_pairs);
         let gw1 = viscous.apply(&w1);
         let gw2 = viscous.apply(&w2);
         let dot_re = |a: &[c64], b: &[c64]| -> f64 { a.iter().zip(b).map(|(x, y)| (x * y).re).sum() };
         let (q11, q12, q22) = (dot_re(&w1, &gw1), dot_re(&w1, &gw2), dot_re(&w2, &gw2));
-        let rv_l: Vec<c64> = (0..m2).map(|k| rv[k] / lam[k]).collect();
-        let rv_l2: Vec<c64> = (0..m2).map(|k| rv[k] / (lam[k] * lam[k])).collect();
-        let cg1_l: Vec<c64> = (0..m2).map(|k| cg1[k] / lam[k]).collect();
+        let rv_l = per_mode(&|k| rv[k] / lam[k]);
+        let rv_l2 = per_mode(&|k| rv[k] / (lam[k] * lam[k]));
+        let cg1_l = per_mode(&|k| cg1[k] / lam[k]);
         let mg1 = (0..n).map(|i| mass[i] * g1[i]).sum();
         let g1cg1 = (0..n).map(|i| g1[i] * cg[i]).sum();
         let sine = match lambda {
