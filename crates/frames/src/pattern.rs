@@ -408,8 +408,9 @@ impl Pattern {
     #[inline]
     pub(crate) fn group_moduli(&self, z: &[c64], out: &mut [f64]) {
         if self.conj_pairs {
+            // the pair's second amplitude is the first's conjugate: the same modulus
             for (j, o) in out.iter_mut().enumerate() {
-                *o = z[2 * j].norm_sqr().sqrt() + z[2 * j + 1].norm_sqr().sqrt();
+                *o = 2.0 * z[2 * j].norm_sqr().sqrt();
             }
         } else {
             for (o, zk) in out.iter_mut().zip(z) {
@@ -454,7 +455,18 @@ impl Pattern {
     #[inline]
     pub(crate) fn fourth_bounds(&self, zabs: &[f64], out: &mut [f64]) {
         out.fill(0.0);
-        for (col, za) in self.fourth.chunks_exact(2 * self.n + 2).zip(zabs) {
+        let (rows, zabs) = (2 * self.n + 2, &zabs[..self.bound_width]);
+        // two groups a pass (each entry's sum in group order, as one at a time): half the loads
+        // and stores of `out`
+        let mut pairs = self.fourth.chunks_exact(2 * rows).zip(zabs.chunks_exact(2));
+        for (cols, za) in &mut pairs {
+            let (c0, c1) = cols.split_at(rows);
+            for ((o, a), b) in out.iter_mut().zip(c0).zip(c1) {
+                *o = (*o + a * za[0]) + b * za[1];
+            }
+        }
+        if zabs.len() % 2 == 1 {
+            let (col, za) = (&self.fourth[(zabs.len() - 1) * rows..], zabs[zabs.len() - 1]);
             for (o, c) in out.iter_mut().zip(col) {
                 *o += c * za;
             }

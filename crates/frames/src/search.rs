@@ -117,13 +117,15 @@ pub(crate) fn slope_range(a: Knot, b: Knot) -> (f64, f64) {
 #[inline]
 pub(crate) fn value_error(b4: f64, w: f64) -> f64 {
     let w2 = w * w;
-    b4 * w2 * w2 / 384.0
+    // times the reciprocal (a division is a long wait on every piece's ~40 bounds); its rounding
+    // is 1e-16 of a bound that carries a 1e-12 margin
+    b4 * w2 * w2 * (1.0 / 384.0)
 }
 
 /// |q' − H'| on an interval of width w, given |q⁗| ≤ b4 (√3/216 ≈ 1/125, rounded up).
 #[inline]
 pub(crate) fn slope_error(b4: f64, w: f64) -> f64 {
-    b4 * w * w * w / 96.0
+    b4 * w * w * w * (1.0 / 96.0)
 }
 
 /// A signal the searches can probe: q and q' (and q'') at any t of the interval.

@@ -32,7 +32,7 @@ impl<S: FrameSink> Run<S> {
             let found = if self.stuck[i] {
                 let sig = Sig::Drift(i);
                 let (qa, qb) = ([da[0], da[1], da[2], da[3]], [db[0], db[1]]);
-                let r = self.fs[i] / self.kb[i];
+                let r = self.yield_drift[i];
                 if stays_inside(qa, qb, self.up[i], r, tb - t0, self.dbound4[i]) {
                     continue;
                 }

@@ -129,6 +129,8 @@ struct Run<S> {
     fs: Vec<f64>,
     /// storeys that can slip (k_b > 0 and f_s finite)
     active: Vec<bool>,
+    /// f_s/k_b: how far a stuck storey's drift may move from its slider's position
+    yield_drift: Vec<f64>,
     lambda: Option<f64>,
     patterns: Vec<Pattern>,
     index: HashMap<Vec<bool>, usize>,
@@ -285,6 +287,7 @@ impl<S: FrameSink> Run<S> {
         let m2 = 2 * n;
         let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
         let c = building.damping_matrix();
+        let yield_drift = (0..n).map(|i| fs[i] / kb[i]).collect();
         let c_row_sum_per_mass =
             (0..n).map(|i| (0..n).map(|j| c[(i, j)]).sum::<f64>() / building.mass()[i]).collect();
         Run {
@@ -299,6 +302,7 @@ impl<S: FrameSink> Run<S> {
             c,
             kb,
             fs,
+            yield_drift,
             active,
             lambda,
             patterns: Vec::new(),
@@ -494,7 +498,7 @@ impl<S: FrameSink> Run<S> {
         let h = tb - t0;
         // the grid's instants carry round-off of ulp(t), so grid steps differ from the cached
         // length by up to ~1e-12 relative late in a record: within GRID_SLACK the cached
-        // e^{λh} are used and corrected by the difference δ (to O((λδ)⁴), far below round-off);
+        // e^{λh} are used and corrected by the difference δ (to O((λδ)³), far below round-off);
         // the work needs no factors (`work.rs`)
         let use_grid = (h - grid_h).abs() <= GRID_SLACK * grid_h;
         {
@@ -510,8 +514,7 @@ impl<S: FrameSink> Run<S> {
             let stride = if ctx.p.conj_pairs { 2 } else { 1 };
             for k in (0..m2).step_by(stride) {
                 let x = ctx.p.lam[k] * delta;
-                let corr =
-                    if delta == 0.0 { c64::new(1.0, 0.0) } else { 1.0 + x * (1.0 + x * (0.5 + x / 6.0)) };
+                let corr = if delta == 0.0 { c64::new(1.0, 0.0) } else { 1.0 + x * (1.0 + 0.5 * x) };
                 self.z1[k] = ctx.p.grid.e[k] * corr * self.ph.z[k];
                 if ctx.p.conj_pairs {
                     self.z1[k + 1] = self.z1[k].conj();
