@@ -131,6 +131,8 @@ struct Run<S> {
     active: Vec<bool>,
     /// f_s/k_b: how far a stuck storey's drift may move from its slider's position
     yield_drift: Vec<f64>,
+    /// 1/k_b (a brace's peak force searched as its drift)
+    kb_inv: Vec<f64>,
     lambda: Option<f64>,
     patterns: Vec<Pattern>,
     index: HashMap<Vec<bool>, usize>,
@@ -288,6 +290,7 @@ impl<S: FrameSink> Run<S> {
         let active: Vec<bool> = (0..n).map(|i| kb[i] > 0.0 && fs[i].is_finite()).collect();
         let c = building.damping_matrix();
         let yield_drift = (0..n).map(|i| fs[i] / kb[i]).collect();
+        let kb_inv = kb.iter().map(|k| 1.0 / k).collect();
         let c_row_sum_per_mass =
             (0..n).map(|i| (0..n).map(|j| c[(i, j)]).sum::<f64>() / building.mass()[i]).collect();
         Run {
@@ -303,6 +306,7 @@ impl<S: FrameSink> Run<S> {
             kb,
             fs,
             yield_drift,
+            kb_inv,
             active,
             lambda,
             patterns: Vec::new(),

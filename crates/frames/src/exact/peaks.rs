@@ -205,7 +205,7 @@ impl<S: FrameSink> Run<S> {
                 continue;
             }
             let (da, db) = (&self.da[i], &self.db[i]);
-            let inc = r.peak_damper_force_n[i] / self.kb[i];
+            let inc = r.peak_damper_force_n[i] * self.kb_inv[i];
             if !below([da[0], da[1]], [db[0], db[1]], self.up[i], self.dbound4[i], inc) {
                 live.push(1 + 2 * n + i);
             }
@@ -344,7 +344,7 @@ impl<S: FrameSink> Run<S> {
             Slot::Base => (self.res.peak_base_shear_n, 1.0),
             Slot::Drift(i) => (self.res.peak_drift_m[i], 1.0),
             Slot::Accel(i) => (self.res.peak_floor_accel_mps2[i], 1.0),
-            Slot::Force(i) => (self.res.peak_damper_force_n[i] / self.kb[i], self.kb[i]),
+            Slot::Force(i) => (self.res.peak_damper_force_n[i] * self.kb_inv[i], self.kb[i]),
             Slot::Roof => (self.res.peak_roof_disp_m, 1.0),
         }
     }
