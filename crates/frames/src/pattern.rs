@@ -233,6 +233,13 @@ impl Pattern {
                     vu[i * m2 + k] - if i > 0 { vu[(i - 1) * m2 + k] } else { c64::new(0.0, 0.0) };
             }
         }
+        // a shear building's K_S and C are tridiagonal: the static solves, the piece ends'
+        // derivatives and the structured modes take them so
+        if !(0..n).all(|i| (0..n).all(|j| i.abs_diff(j) <= 1 || (ks[(i, j)] == 0.0 && c[(i, j)] == 0.0))) {
+            return Err(la_err(
+                "a pattern's stiffness and damping must be tridiagonal (a shear building's chain)",
+            ));
+        }
         let ks_diag: Vec<f64> = (0..n).map(|i| ks[(i, i)]).collect();
         let ks_off: Vec<f64> = (0..n.saturating_sub(1)).map(|i| ks[(i, i + 1)]).collect();
         let ks_factor = SpdFactor::new(&ks_diag, &ks_off)
@@ -511,6 +518,46 @@ mod tests {
             (0..3).map(|i| if braced && i != 1 { 0.7 * b.stiffness()[i] } else { 0.0 }).collect();
         Pattern::new(b.mass(), &b.stiffness_matrix(), &b.damping_matrix(), &kb, None, solver)
             .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn a_ramps_jump_in_the_viscous_potential_is_its_quadratic_expansion() {
+        // Q(z + δ) − Q(z) = 2 Re zᵀG δ + Q(δ), and the jump's constants q11, q12, q22 are Q's
+        // values: what `change_forcing` adds to the open viscous work without evaluating Q
+        for (xi, braced, solver) in [
+            (0.05, true, PatternEigensolver::Structured),
+            (0.05, true, PatternEigensolver::General),
+            (0.9, false, PatternEigensolver::General),
+            (0.9, true, PatternEigensolver::Structured),
+        ] {
+            let p = pattern(xi, braced, solver);
+            let m2 = p.m2();
+            let amplitudes = |y: &[f64]| -> Vec<c64> {
+                let mut z: Vec<c64> =
+                    (0..m2).map(|k| (0..m2).map(|j| p.vinv[k * m2 + j] * y[j]).sum()).collect();
+                if p.conj_pairs {
+                    for j in 0..p.n {
+                        z[2 * j + 1] = z[2 * j].conj();
+                    }
+                }
+                z
+            };
+            let y1: Vec<f64> = (0..m2).map(|j| 0.3 - 0.17 * j as f64 + 0.05 * (j * j) as f64).collect();
+            let y2: Vec<f64> = (0..m2).map(|j| (1.3 * j as f64).sin()).collect();
+            let (z, d) = (amplitudes(&y1), amplitudes(&y2));
+            let q = |v: &[c64]| p.viscous_potential(v);
+            let sum: Vec<c64> = z.iter().zip(&d).map(|(a, b)| a + b).collect();
+            let cross: f64 = z.iter().zip(&p.viscous.apply(&d)).map(|(a, b)| (a * b).re).sum();
+            let (jump, expansion) = (q(&sum) - q(&z), 2.0 * cross + q(&d));
+            let scale = q(&z).abs().max(q(&d).abs());
+            assert!((jump - expansion).abs() <= 1e-10 * scale, "ξ = {xi}, {solver:?}: {jump} vs {expansion}");
+            let w12: Vec<c64> = p.w1.iter().zip(&p.w2).map(|(a, b)| a + b).collect();
+            let q12 = 0.5 * (q(&w12) - q(&p.w1) - q(&p.w2));
+            let s = q(&p.w1).abs().max(q(&p.w2).abs());
+            assert!((p.q11 - q(&p.w1)).abs() <= 1e-10 * s, "q11 {} vs {}", p.q11, q(&p.w1));
+            assert!((p.q22 - q(&p.w2)).abs() <= 1e-10 * s, "q22 {} vs {}", p.q22, q(&p.w2));
+            assert!((p.q12 - q12).abs() <= 1e-10 * s, "q12 {} vs {q12}", p.q12);
+        }
     }
 
     #[test]

@@ -106,7 +106,7 @@ impl TridiagonalQep<'_> {
         // start each root at its undamped frequency, damped by the classical estimate
         // ζ = φᵀCφ / (2ω φᵀMφ) with the undamped mode shape φ (one step of inverse iteration)
         let ratios = self.modal_dampings(&omega, work)?;
-        let z: Vec<c64> = omega
+        let mut z: Vec<c64> = omega
             .iter()
             .zip(&ratios)
             .map(|(&w, r)| {
@@ -114,7 +114,6 @@ impl TridiagonalQep<'_> {
                 c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
             })
             .collect();
-        let mut z = z;
         let mut settled = false;
         // a root whose last correction was below SETTLED is not corrected again: the next would
         // be at most of the order of its square, and the eigenpair's Rayleigh step takes the root
@@ -184,7 +183,14 @@ impl TridiagonalQep<'_> {
             }
             b.scales[sys] = work.term_scale.at(c64::new(0.0, w));
         }
-        tridiagonal::solve_batch(&mut b.d, &b.e, &mut b.x, &b.scales[..k], &mut b.space)?;
+        let len = n * k;
+        tridiagonal::solve_batch(
+            &mut b.d[..len],
+            &b.e[..len],
+            &mut b.x[..len],
+            &b.scales[..k],
+            &mut b.space,
+        )?;
         (0..k)
             .map(|sys| {
                 let phi = |i: usize| b.x[i * k + sys].re;
@@ -274,7 +280,14 @@ impl TridiagonalQep<'_> {
                 b.x[i * k + sys] = x[sys * n + i];
             }
         }
-        tridiagonal::solve_batch(&mut b.d, &b.e, &mut b.x, &b.scales[..k], &mut b.space)?;
+        let len = n * k;
+        tridiagonal::solve_batch(
+            &mut b.d[..len],
+            &b.e[..len],
+            &mut b.x[..len],
+            &b.scales[..k],
+            &mut b.space,
+        )?;
         for (sys, xs) in x.chunks_exact_mut(n).enumerate() {
             for (i, xi) in xs.iter_mut().enumerate() {
                 *xi = b.x[i * k + sys];

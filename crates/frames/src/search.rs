@@ -142,9 +142,9 @@ pub(crate) trait Probe {
 
 /// The root of e(t) = σ q(t) − θ in [lo, hi] with e(lo) < 0 ≤ e(hi), by Halley's method on the
 /// analytic derivatives kept inside the bracket (bisection where a step would leave it), to
-/// round-off in t. Halley's error after a step δ is about Ω² δ³ for a signal of frequencies up
-/// to Ω ([`Probe::frequency`]): once that is below a tenth of t's rounding, the step's end is
-/// the root without probing it.
+/// round-off in t. Halley's error after a step δ is about K δ³ with K ≲ max(Ω², (e''/e')²) for
+/// a signal of frequencies up to Ω ([`Probe::frequency`]): once that is below a tenth of t's
+/// rounding, the step's end is the root without probing it.
 pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Knot) -> f64 {
     let (mut a, mut b) = (lo.0, hi.0);
     let (ea, eb) = (sigma * lo.1 - theta, sigma * hi.1 - theta);
@@ -174,10 +174,15 @@ pub(crate) fn root<P: Probe>(p: &mut P, sigma: f64, theta: f64, lo: Knot, hi: Kn
         // Halley's step (Newton's where its correction is not small)
         let newton = e / de;
         let c = 0.5 * newton * dde / de;
-        let step = if c.abs() < 0.5 { newton / (1.0 - c) } else { newton };
+        let halley = c.abs() < 0.5;
+        let step = if halley { newton / (1.0 - c) } else { newton };
         let next = x - step;
         let rounding = 2.0 * f64::EPSILON * x.abs().max(1e-300);
-        if step.abs() <= rounding || omega2 * step.abs().powi(3) <= 0.1 * rounding {
+        // Halley's next error is about |(e''/2e')² − e'''/6e'| δ³: Ω bounds the signal's parts,
+        // e''/e' is the point's own ratio, which grows without bound near a stationary point (a
+        // grazing crossing), so the larger of the two squared stands for it
+        let ratio2 = omega2.max((dde / de).powi(2));
+        if step.abs() <= rounding || (halley && ratio2 * step.abs().powi(3) <= 0.1 * rounding) {
             return if next >= a && next <= b { next } else { x };
         }
         x = if step.is_finite() && next > a && next < b { next } else { 0.5 * (a + b) };
@@ -369,6 +374,23 @@ mod tests {
                 "{} probes (to the last step: {})",
                 known.1,
                 unknown.1
+            );
+        }
+        // a grazing crossing: sin(ω t) = 1 − g just below a maximum, where e' → 0 and e''/e' ≫ Ω
+        // (the early stop must not take a step's end there for the root)
+        for (w, g) in [(100.0f64, 1e-6f64), (1000.0, 1e-8), (10.0, 1e-12)] {
+            let k = 2.0 * std::f64::consts::PI / w;
+            let peak_t = ((20.0 / k).floor() + 0.25) * k;
+            let knot = |t: f64| (t, (w * t).sin(), w * (w * t).cos());
+            let (lo, hi) = (knot(peak_t - 1.0 / w), knot(peak_t));
+            let mut known = KnownSine(w, 0);
+            let r = root(&mut known, 1.0, 1.0 - g, lo, hi);
+            let mut unknown = Fn3(|t: f64| [(w * t).sin(), w * (w * t).cos(), -w * w * (w * t).sin()], 0);
+            let r_full = root(&mut unknown, 1.0, 1.0 - g, lo, hi);
+            let ulps = (r - r_full).abs() / (f64::EPSILON * r.abs());
+            assert!(
+                ulps <= 4.0,
+                "ω = {w}, g = {g}: the early stop's root {ulps} units of rounding from the full iteration's"
             );
         }
     }

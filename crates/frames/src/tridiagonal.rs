@@ -118,8 +118,7 @@ impl SpdFactor {
     }
 }
 
-/// Work space of [`solve`] and [`solve_batch`] for up to its length of entries (n rows times k
-/// systems).
+/// Work space of [`solve_batch`] for up to its length of entries (n rows times k systems).
 pub(crate) struct SolveSpace {
     lower: Vec<c64>,
     upper: Vec<c64>,
@@ -152,11 +151,12 @@ pub(crate) fn solve(
     solve_batch(d, e, b, &[scale], work)
 }
 
-/// [`solve`] for k = `scales.len()` systems at once, stored row by row with the systems side by
-/// side (entry i of system s at i·k + s; `e` likewise, its last row unused), each with its own
-/// `scales[s]`. The systems' eliminations are independent chains of divisions and products, so
-/// stepping them together overlaps their latencies (one system alone waits on each pivot's
-/// division). The results are each system's [`solve`], bit for bit.
+/// Solve T_s x_s = b_s in place for k = `scales.len()` complex symmetric tridiagonal systems at
+/// once, each as `solve` does one (partial pivoting, a pivot floored at ε × `scales[s]`), stored
+/// row by row with the systems side by side (entry i of system s at i·k + s; `e` likewise, its
+/// last row unused). The systems' eliminations are independent chains of divisions and
+/// products, so stepping them together overlaps their latencies (one system alone waits on each
+/// pivot's division); each system's result is its own solve's, bit for bit.
 pub(crate) fn solve_batch(
     d: &mut [c64],
     e: &[c64],

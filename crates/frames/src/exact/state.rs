@@ -110,7 +110,7 @@ impl<S: FrameSink> Run<S> {
                     out[i][1] += self.pv[i];
                     let Some(sp) = &p.sine else { continue };
                     let mut w = -amp * sp.ug[i] * e * il;
-                    for o in &mut out[i][2..] {
+                    for o in &mut out[i][2..2 + orders] {
                         w *= il;
                         *o += w.im;
                     }
