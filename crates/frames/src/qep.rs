@@ -183,14 +183,7 @@ impl TridiagonalQep<'_> {
             }
             b.scales[sys] = work.term_scale.at(c64::new(0.0, w));
         }
-        let len = n * k;
-        tridiagonal::solve_batch(
-            &mut b.d[..len],
-            &b.e[..len],
-            &mut b.x[..len],
-            &b.scales[..k],
-            &mut b.space,
-        )?;
+        b.solve(n, k)?;
         (0..k)
             .map(|sys| {
                 let phi = |i: usize| b.x[i * k + sys].re;
@@ -223,13 +216,7 @@ impl TridiagonalQep<'_> {
     fn inverse_step(&self, z: c64, x: &mut [c64], work: &mut Work, scale: f64) -> Option<()> {
         self.q_at(z, &mut work.diag, &mut work.off);
         tridiagonal::solve(&mut work.diag, &work.off, &mut work.solve, x, scale)?;
-        let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-        if !(norm > 0.0 && norm.is_finite()) {
-            return None;
-        }
-        let inv = 1.0 / norm;
-        x.iter_mut().for_each(|v| *v *= inv);
-        Some(())
+        normalise(x)
     }
 
     /// A vector no mode singles out, to start inverse iteration from, into `x`.
@@ -280,24 +267,12 @@ impl TridiagonalQep<'_> {
                 b.x[i * k + sys] = x[sys * n + i];
             }
         }
-        let len = n * k;
-        tridiagonal::solve_batch(
-            &mut b.d[..len],
-            &b.e[..len],
-            &mut b.x[..len],
-            &b.scales[..k],
-            &mut b.space,
-        )?;
+        b.solve(n, k)?;
         for (sys, xs) in x.chunks_exact_mut(n).enumerate() {
             for (i, xi) in xs.iter_mut().enumerate() {
                 *xi = b.x[i * k + sys];
             }
-            let norm = xs.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-            if !(norm > 0.0 && norm.is_finite()) {
-                return None;
-            }
-            let inv = 1.0 / norm;
-            xs.iter_mut().for_each(|v| *v *= inv);
+            normalise(xs)?;
         }
         Some(())
     }
@@ -418,6 +393,20 @@ struct Batch {
     space: SolveSpace,
 }
 
+impl Batch {
+    /// Solve the first k systems of n rows in place ([`tridiagonal::solve_batch`]).
+    fn solve(&mut self, n: usize, k: usize) -> Option<()> {
+        let len = n * k;
+        tridiagonal::solve_batch(
+            &mut self.d[..len],
+            &self.e[..len],
+            &mut self.x[..len],
+            &self.scales[..k],
+            &mut self.space,
+        )
+    }
+}
+
 impl Work {
     fn new(q: &TridiagonalQep<'_>) -> Self {
         let n = q.n();
@@ -438,6 +427,17 @@ impl Work {
             batch,
         }
     }
+}
+
+/// x scaled to unit length, or `None` if its length is zero or not finite.
+fn normalise(x: &mut [c64]) -> Option<()> {
+    let norm = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+    if !(norm > 0.0 && norm.is_finite()) {
+        return None;
+    }
+    let inv = 1.0 / norm;
+    x.iter_mut().for_each(|v| *v *= inv);
+    Some(())
 }
 
 /// Q(λ)'s terms in row i are at most m_i |λ|² + c_i |λ| + k_i (c_i, k_i: the absolute row sums
