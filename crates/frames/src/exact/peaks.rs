@@ -194,7 +194,7 @@ impl<S: FrameSink> Run<S> {
             }
         }
         for i in 0..n {
-            let (qa, qb) = ([ya[i][2] + aa[0], ya[i][3] + aa[1]], [yb[i][2] + ab[0], yb[i][3] + ab[1]]);
+            let (qa, qb) = (self.knot(Sig::Accel(i), ya, aa), self.knot(Sig::Accel(i), yb, ab));
             if !below(qa, qb, 0.0, ctx.bound4(Sig::Accel(i), &self.free4), r.peak_floor_accel_mps2[i]) {
                 live.push(1 + n + i);
             }

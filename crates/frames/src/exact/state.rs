@@ -11,6 +11,29 @@ use crate::load::Accel;
 use crate::sink::{FrameSink, FrameState};
 use faer::c64;
 
+/// y⁽ʲ⁺²⁾ = −M⁻¹(C y⁽ʲ⁺¹⁾ + K_S y⁽ʲ⁾) at every floor (y[i][j] = u_i⁽ʲ⁾), the free motion's
+/// equation of motion, with C and K_S given as (diagonal, off-diagonal) of their tridiagonals:
+/// (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}.
+fn next_order(
+    y: &mut [[f64; 5]],
+    j: usize,
+    (cd, co): (&[f64], &[f64]),
+    (kd, ko): (&[f64], &[f64]),
+    minv: &[f64],
+) {
+    let n = y.len();
+    for i in 0..n {
+        let mut s = cd[i] * y[i][j + 1] + kd[i] * y[i][j];
+        if i > 0 {
+            s += co[i - 1] * y[i - 1][j + 1] + ko[i - 1] * y[i - 1][j];
+        }
+        if i + 1 < n {
+            s += co[i] * y[i + 1][j + 1] + ko[i] * y[i + 1][j];
+        }
+        y[i][j + 2] = -s * minv[i];
+    }
+}
+
 impl<S: FrameSink> Run<S> {
     /// Start the phase of the current pattern at t from the physical state in (x_u, x_v).
     pub(super) fn start_phase(&mut self, t: f64, forcing: Accel) {
@@ -70,7 +93,7 @@ impl<S: FrameSink> Run<S> {
             o[0] = *u;
             o[1] = *v;
         }
-        // C = a₀M + a₁K and K_S are tridiagonal: (A y)_i = d_i y_i + o_{i−1} y_{i−1} + o_i y_{i+1}.
+        // C = a₀M + a₁K and K_S are tridiagonal ([`next_order`]);
         // The end of a piece is read to the third order only (its fourth is never a knot)
         let (cd, co, kd, ko) = (&self.c_diag[..n], &self.c_off[..n - 1], &p.ks_diag[..n], &p.ks_off[..n - 1]);
         let minv = &self.mass_inv[..n];
@@ -80,18 +103,7 @@ impl<S: FrameSink> Run<S> {
             Which::End => 2,
         };
         for j in 0..orders {
-            // row i of −(C y⁽ʲ⁺¹⁾ + K_S y⁽ʲ⁾) / m_i, its neighbours' terms added where it has them
-            let row = |out: &[[f64; 5]], i: usize| cd[i] * out[i][j + 1] + kd[i] * out[i][j];
-            for i in 0..n {
-                let mut s = row(out, i);
-                if i > 0 {
-                    s += co[i - 1] * out[i - 1][j + 1] + ko[i - 1] * out[i - 1][j];
-                }
-                if i + 1 < n {
-                    s += co[i] * out[i + 1][j + 1] + ko[i] * out[i + 1][j];
-                }
-                out[i][j + 2] = -s * minv[i];
-            }
+            next_order(out, j, (cd, co), (kd, ko), minv);
         }
         // plus the particular solution
         match self.ph.forcing {
@@ -135,16 +147,7 @@ impl<S: FrameSink> Run<S> {
         let minv = &self.mass_inv[..n];
         let (ya, yb) = (&mut self.ya[..n], &self.yb[..n]);
         ya.copy_from_slice(yb);
-        for i in 0..n {
-            let mut s = cd[i] * ya[i][3] + kd[i] * ya[i][2];
-            if i > 0 {
-                s += co[i - 1] * ya[i - 1][3] + ko[i - 1] * ya[i - 1][2];
-            }
-            if i + 1 < n {
-                s += co[i] * ya[i + 1][3] + ko[i] * ya[i + 1][2];
-            }
-            ya[i][4] = -s * minv[i];
-        }
+        next_order(ya, 2, (cd, co), (kd, ko), minv);
         self.ag_a = self.ph.forcing.derivatives(t);
         #[cfg(debug_assertions)]
         {
