@@ -93,7 +93,7 @@ impl<S: FrameSink> Run<S> {
             o[0] = *u;
             o[1] = *v;
         }
-        // C = a₀M + a₁K and K_S are tridiagonal ([`next_order`]);
+        // C = a₀M + a₁K and K_S are tridiagonal ([`next_order`]).
         // The end of a piece is read to the third order only (its fourth is never a knot)
         let (cd, co, kd, ko) = (&self.c_diag[..n], &self.c_off[..n - 1], &p.ks_diag[..n], &p.ks_off[..n - 1]);
         let minv = &self.mass_inv[..n];
