@@ -30,6 +30,7 @@ pub(crate) fn pattern_modes(
     ks: &Mat<f64>,
     c: &Mat<f64>,
     eigensolver: PatternEigensolver,
+    start: Option<&[c64]>,
 ) -> Result<(StateModes, bool), FrameError> {
     let n = mass.len();
     let banded =
@@ -39,7 +40,8 @@ pub(crate) fn pattern_modes(
         let off = |a: &Mat<f64>| -> Vec<f64> { (0..n.saturating_sub(1)).map(|i| a[(i, i + 1)]).collect() };
         let (c_diag, c_off, k_diag, k_off) = (diag(c), off(c), diag(ks), off(ks));
         let qep = TridiagonalQep { mass, c_diag: &c_diag, c_off: &c_off, k_diag: &k_diag, k_off: &k_off };
-        if let Some(m) = qep.state_modes().filter(|m| inverse_error(&m.v, &m.vinv) < STRUCTURED_INVERSE_ERROR)
+        if let Some(m) =
+            qep.state_modes(start).filter(|m| inverse_error(&m.v, &m.vinv) < STRUCTURED_INVERSE_ERROR)
         {
             return Ok((m, false));
         }
@@ -154,7 +156,7 @@ mod tests {
         let damping =
             Mat::from_fn(n, n, |i, j| 1e-3 * k_frame[(i, j)] + if i == j { 0.4 * m[i] } else { 0.0 });
         let general = |ks: &Mat<f64>, damping: &Mat<f64>, solver| {
-            pattern_modes(&m, ks, damping, solver).unwrap_or_else(|e| panic!("{e}")).1
+            pattern_modes(&m, ks, damping, solver, None).unwrap_or_else(|e| panic!("{e}")).1
         };
         assert!(!general(&ks, &damping, PatternEigensolver::Structured));
         assert!(general(&ks, &damping, PatternEigensolver::General));

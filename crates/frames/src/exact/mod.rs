@@ -36,6 +36,7 @@ use crate::dampers::StoreyDampers;
 use crate::error::{FrameError, check_duration};
 use crate::load::{Accel, GroundLoad};
 use crate::pattern::Pattern;
+use crate::qep::BareStart;
 use crate::result::{FrameEnergy, FrameResult, FrameWork};
 use crate::sink::FrameSink;
 use faer::{Mat, c64};
@@ -134,6 +135,8 @@ struct Run<S> {
     /// 1/k_b (a brace's peak force searched as its drift)
     kb_inv: Vec<f64>,
     lambda: Option<f64>,
+    /// where a new pattern's roots start (the bare frame's modes, braced)
+    bare_start: BareStart,
     patterns: Vec<Pattern>,
     index: HashMap<Vec<bool>, usize>,
     cur: usize,
@@ -302,6 +305,7 @@ impl<S: FrameSink> Run<S> {
             k_storey: building.stiffness().to_vec(),
             c_diag: (0..n).map(|i| c[(i, i)]).collect(),
             c_off: (0..n.saturating_sub(1)).map(|i| c[(i, i + 1)]).collect(),
+            bare_start: BareStart::new(building.modes(), &c),
             c,
             kb,
             fs,
@@ -423,7 +427,17 @@ impl<S: FrameSink> Run<S> {
             return Ok(i);
         }
         let kb_stuck: Vec<f64> = (0..self.n).map(|i| if self.stuck[i] { self.kb[i] } else { 0.0 }).collect();
-        let p = Pattern::new(&self.mass, &self.k_frame, &self.c, &kb_stuck, self.lambda, self.eigensolver)?;
+        let mut start = Vec::with_capacity(self.n);
+        self.bare_start.roots(&kb_stuck, &mut start);
+        let p = Pattern::new(
+            &self.mass,
+            &self.k_frame,
+            &self.c,
+            &kb_stuck,
+            self.lambda,
+            self.eigensolver,
+            Some(&start),
+        )?;
         self.work.general_eigensolves += u64::from(p.general);
         self.patterns.push(p);
         self.work.pattern_factorisations += 1;

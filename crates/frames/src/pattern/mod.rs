@@ -148,7 +148,8 @@ impl Pattern {
     /// The pattern of `mass`, bare-frame `k_frame` and `c` with the braces `kb_stuck` (k_b,i for
     /// stuck storeys, 0 for slipping ones or none), for a harmonic of frequency `lambda` if given,
     /// its modes by `eigensolver` (the structured one falls back to the general one where it
-    /// does not apply: [`Pattern::general`] says which gave them).
+    /// does not apply: [`Pattern::general`] says which gave them; the structured one's roots from
+    /// `start` if given: [`crate::qep::BareStart`]).
     pub(crate) fn new(
         mass: &[f64],
         k_frame: &Mat<f64>,
@@ -156,6 +157,7 @@ impl Pattern {
         kb_stuck: &[f64],
         lambda: Option<f64>,
         eigensolver: PatternEigensolver,
+        start: Option<&[c64]>,
     ) -> Result<Self, FrameError> {
         let n = mass.len();
         let m2 = 2 * n;
@@ -173,7 +175,7 @@ impl Pattern {
             v
         });
         let (StateModes { lam, v: vrows, mut vinv }, general) =
-            pattern_modes::pattern_modes(mass, &ks, c, eigensolver)?;
+            pattern_modes::pattern_modes(mass, &ks, c, eigensolver, start)?;
         let conj_pairs = (0..n).all(|j| {
             let (a, b) = (2 * j, 2 * j + 1);
             lam[b] == lam[a].conj()

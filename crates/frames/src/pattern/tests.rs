@@ -10,7 +10,7 @@ fn pattern(xi: f64, braced: bool, solver: PatternEigensolver) -> Pattern {
     let b = Building::with_fundamental_period(&[2.0e5, 1.5e5, 1.0e5], &[1.0, 0.8, 0.6], 0.5, xi, (1, 2))
         .unwrap_or_else(|e| panic!("{e}"));
     let kb: Vec<f64> = (0..3).map(|i| if braced && i != 1 { 0.7 * b.stiffness()[i] } else { 0.0 }).collect();
-    Pattern::new(b.mass(), &b.stiffness_matrix(), &b.damping_matrix(), &kb, None, solver)
+    Pattern::new(b.mass(), &b.stiffness_matrix(), &b.damping_matrix(), &kb, None, solver, None)
         .unwrap_or_else(|e| panic!("{e}"))
 }
 

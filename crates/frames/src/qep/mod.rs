@@ -1,20 +1,24 @@
 //! The structured solver of a stick/slip pattern's modes ([`crate::pattern_modes`]): the
 //! quadratic eigenproblem (λ²M + λC + K_S)φ = 0 with M diagonal, C and K_S tridiagonal. The
 //! eigenvalues are the roots of the continuant det(λ²M + λC + K_S), found by Aberth–Ehrlich
-//! iteration from the undamped frequencies; each vector by tridiagonal inverse iteration with a
-//! Rayleigh-functional refinement of its root; V⁻¹ from the symmetric pencil's orthogonality.
+//! iteration from the bare frame's modes braced (`start.rs`) or the undamped frequencies; each
+//! vector by tridiagonal inverse iteration with a Rayleigh-functional refinement of its root;
+//! V⁻¹ from the symmetric pencil's orthogonality.
 //! O(N²) a pattern; `None` wherever it does not apply (overdamped modes). Here: the problem, its
-//! terms' scale, the modes' assembly and the work space; the roots in `roots.rs`, the vectors in
-//! `vectors.rs`.
+//! terms' scale, the modes' assembly and the work space; the roots in `roots.rs` from the starts
+//! of `start.rs`, the vectors in `vectors.rs`.
 
 use crate::pattern_modes::StateModes;
 use crate::tridiagonal::{self, SolveSpace};
 use faer::c64;
 
 mod roots;
+mod start;
 #[cfg(test)]
 mod tests;
 mod vectors;
+
+pub(crate) use start::BareStart;
 
 /// The pattern's matrices: M = diag(`mass`), C and K_S tridiagonal and symmetric (diagonals
 /// of N, off-diagonals of N − 1).
@@ -48,12 +52,14 @@ impl TridiagonalQep<'_> {
         TermScale::of(self).at(z)
     }
 
-    /// The modes, or `None` where this method does not apply (see the module's docs).
-    pub(crate) fn state_modes(&self) -> Option<StateModes> {
+    /// The modes, or `None` where this method does not apply (see the module's docs); the
+    /// roots' iteration from `start` if given (one root per mode, Im λ > 0: [`BareStart`]), else
+    /// (or if it fails from there) from the undamped frequencies.
+    pub(crate) fn state_modes(&self, start: Option<&[c64]>) -> Option<StateModes> {
         let n = self.n();
         let m2 = 2 * n;
         let mut work = Work::new(self);
-        let upper = self.upper_eigenvalues(&mut work)?;
+        let upper = self.upper_eigenvalues(&mut work, start)?;
         let mut lam = vec![c64::new(0.0, 0.0); m2];
         let mut v = vec![c64::new(0.0, 0.0); m2 * m2];
         let mut vinv = vec![c64::new(0.0, 0.0); m2 * m2];

@@ -1,6 +1,7 @@
 //! The roots of a pattern's quadratic eigenproblem ([`super`]): the continuant's Newton ratio,
-//! the undamped frequencies and modal dampings that start each root, and the Aberth–Ehrlich
-//! iteration that takes them to the N eigenvalues with Im λ > 0.
+//! the Aberth–Ehrlich iteration that takes N starts to the N eigenvalues with Im λ > 0, and its
+//! fallback start, the undamped frequencies and modal dampings (the runs start from the bare
+//! frame's modes, `start.rs`).
 
 use super::vectors::start_entry;
 use super::{TridiagonalQep, Work};
@@ -73,21 +74,37 @@ impl TridiagonalQep<'_> {
         d.iter().map(|&x| (x > 0.0).then(|| x.sqrt())).collect()
     }
 
-    /// The N eigenvalues with Im λ > 0 (ascending in |λ| as started), or `None`.
-    pub(super) fn upper_eigenvalues(&self, work: &mut Work) -> Option<Vec<c64>> {
-        let n = self.n();
+    /// The N eigenvalues with Im λ > 0 (in the order of their starts), or `None`: from `start`
+    /// if given and the iteration settles there, else from the undamped start.
+    pub(super) fn upper_eigenvalues(&self, work: &mut Work, start: Option<&[c64]>) -> Option<Vec<c64>> {
+        if let Some(z) = start.and_then(|s| self.aberth(s.to_vec())) {
+            return Some(z);
+        }
+        let z = self.undamped_start(work)?;
+        self.aberth(z)
+    }
+
+    /// Each root at its undamped frequency, damped by the classical estimate
+    /// ζ = φᵀCφ / (2ω φᵀMφ) with the undamped mode shape φ (one step of inverse iteration).
+    fn undamped_start(&self, work: &mut Work) -> Option<Vec<c64>> {
         let omega = self.undamped()?;
-        // start each root at its undamped frequency, damped by the classical estimate
-        // ζ = φᵀCφ / (2ω φᵀMφ) with the undamped mode shape φ (one step of inverse iteration)
         let ratios = self.modal_dampings(&omega, work)?;
-        let mut z: Vec<c64> = omega
-            .iter()
-            .zip(&ratios)
-            .map(|(&w, r)| {
-                let zeta = (r / (2.0 * w)).clamp(0.0, 0.5);
-                c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
-            })
-            .collect();
+        Some(
+            omega
+                .iter()
+                .zip(&ratios)
+                .map(|(&w, r)| {
+                    let zeta = (r / (2.0 * w)).clamp(0.0, 0.5);
+                    c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
+                })
+                .collect(),
+        )
+    }
+
+    /// Aberth–Ehrlich iteration from the roots `z` (one per mode, Im λ > 0) to the N eigenvalues
+    /// with Im λ > 0, or `None` if it does not settle on N distinct underdamped ones.
+    fn aberth(&self, mut z: Vec<c64>) -> Option<Vec<c64>> {
+        let n = self.n();
         let mut settled = false;
         // a root whose last correction was below SETTLED is not corrected again: the next would
         // be at most of the order of its square, and the eigenpair's Rayleigh step takes the root

@@ -104,7 +104,7 @@ fn eigenvalues_equal_the_general_solvers_to_round_off() {
         let mut worst_seen = 0.0f64;
         for _ in 0..6 {
             let c = random_case(&mut rng, n);
-            let modes = c.qep().state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
+            let modes = c.qep().state_modes(None).unwrap_or_else(|| panic!("N = {n}: no structured modes"));
             let reference = general_eigenvalues(&c);
             let scale = reference.iter().fold(0.0f64, |a, z| a.max(z.norm()));
             // each reference eigenvalue has its own structured one within round-off (the
@@ -135,7 +135,7 @@ fn state_modes_satisfy_a_v_equals_v_lambda_and_v_inverse_inverts() {
         let c = random_case(&mut rng, n);
         let m2 = 2 * n;
         let a = c.state_matrix();
-        let modes = c.qep().state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
+        let modes = c.qep().state_modes(None).unwrap_or_else(|| panic!("N = {n}: no structured modes"));
         let v = Mat::from_fn(m2, m2, |i, j| modes.v[i * m2 + j]);
         let vinv = Mat::from_fn(m2, m2, |i, j| modes.vinv[i * m2 + j]);
         let ac = Mat::from_fn(m2, m2, |i, j| c64::new(a[(i, j)], 0.0));
@@ -169,7 +169,7 @@ fn structured_eigenvalues_have_the_smaller_backward_error() {
         for _ in 0..6 {
             let c = random_case(&mut rng, n);
             let q = c.qep();
-            let modes = q.state_modes().unwrap_or_else(|| panic!("N = {n}: no structured modes"));
+            let modes = q.state_modes(None).unwrap_or_else(|| panic!("N = {n}: no structured modes"));
             let mut work = Work::new(&q);
             let mass = c.mass.iter().fold(0.0f64, |a, &b| a.max(b));
             let mut backward = |z: c64| {
@@ -200,7 +200,7 @@ fn one_storey_is_the_sdof_roots() {
     let (m, k, xi): (f64, f64, f64) = (2.0e4, 3.0e6, 0.05);
     let w = (k / m).sqrt();
     let c = case(&[m], &[k], &[0.0], 2.0 * xi * w, 0.0);
-    let modes = c.qep().state_modes().unwrap_or_else(|| panic!("no structured modes"));
+    let modes = c.qep().state_modes(None).unwrap_or_else(|| panic!("no structured modes"));
     let want = c64::new(-xi * w, w * (1.0 - xi * xi).sqrt());
     assert!((modes.lam[0] - want).norm() < 1e-14 * w, "{} vs {want}", modes.lam[0]);
 }
@@ -210,9 +210,81 @@ fn overdamped_modes_are_left_to_the_general_solver() {
     // ξ = 1.5 at the only mode: two real roots, which conjugate pairs cannot hold
     let (m, k) = (1.0, 100.0);
     let c = case(&[m], &[k], &[0.0], 2.0 * 1.5 * 10.0, 0.0);
-    assert!(c.qep().state_modes().is_none());
+    assert!(c.qep().state_modes(None).is_none());
     // a tall building whose stiffness-proportional damping overdamps its top modes
     let n = 30;
     let c = case(&vec![1.0; n], &vec![1.0e4; n], &vec![0.0; n], 0.1, 0.05);
-    assert!(c.qep().state_modes().is_none());
+    assert!(c.qep().state_modes(None).is_none());
+}
+
+/// A random building (as [`random_case`]) with braces `kb` from `braces(k)`, its bare frame's
+/// [`BareStart`] (faer's modes of the unbraced chain and its damping matrix), and the braces.
+fn braced(
+    rng: &mut Lcg,
+    n: usize,
+    braces: &dyn Fn(&mut Lcg, &[f64]) -> Vec<f64>,
+) -> (Case, BareStart, Vec<f64>) {
+    let mass: Vec<f64> = (0..n).map(|_| 1.0e4 * (0.5 + rng.next())).collect();
+    let k: Vec<f64> = (0..n).map(|_| 1.0e7 * (0.3 + rng.next())).collect();
+    let kb = braces(rng, &k);
+    let w1 = (k.iter().fold(f64::MAX, |a, &b| a.min(b)) / mass.iter().sum::<f64>()).sqrt();
+    let xi = 0.02 + 0.05 * rng.next();
+    let c = case(&mass, &k, &kb, xi * w1, xi / (4.0 * w1));
+    let modes = crate::modes::Modes::of(&mass, &k).unwrap_or_else(|e| panic!("{e}"));
+    let damping = Mat::from_fn(n, n, |i, j| match i.abs_diff(j) {
+        0 => c.c_diag[i],
+        1 => c.c_off[i.min(j)],
+        _ => 0.0,
+    });
+    (c, BareStart::new(&modes, &damping), kb)
+}
+
+#[test]
+fn the_bare_start_is_the_exact_roots_where_braces_are_in_proportion() {
+    // braces γ²k on every storey (all stuck) or none: K_S = (1 + γ²)K keeps the bare shapes, and
+    // C = a₀M + a₁K is then classical for K_S, so the start's λ = −ζω + iω√(1 − ζ²) are the roots
+    let mut rng = Lcg(11);
+    for n in [1, 3, 10] {
+        for g2 in [0.0, 1.0, 2.5] {
+            let (c, start, kb) = braced(&mut rng, n, &|_, k| k.iter().map(|x| g2 * x).collect());
+            let mut roots = Vec::new();
+            start.roots(&kb, &mut roots);
+            let reference = general_eigenvalues(&c);
+            let scale = reference.iter().fold(0.0f64, |a, z| a.max(z.norm()));
+            for z in &roots {
+                let nearest = reference.iter().map(|r| (r - z).norm()).fold(f64::MAX, f64::min);
+                assert!(nearest < 1e-10 * scale, "N = {n}, γ² = {g2}: start {z} is {nearest:e} from a root");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_modes_do_not_depend_on_where_the_roots_start() {
+    // from the bare start, from the undamped one, and from a start the iteration cannot use
+    // (every root at one point: it falls back to the undamped start)
+    let mut rng = Lcg(5);
+    let random_braces = |rng: &mut Lcg, k: &[f64]| -> Vec<f64> {
+        k.iter().map(|x| if rng.next() < 0.5 { x * 3.0 * rng.next() } else { 0.0 }).collect()
+    };
+    for n in [2, 3, 10, 17, 30] {
+        for _ in 0..4 {
+            let (c, start, kb) = braced(&mut rng, n, &random_braces);
+            let mut roots = Vec::new();
+            start.roots(&kb, &mut roots);
+            let q = c.qep();
+            let reference = q.state_modes(None).unwrap_or_else(|| panic!("N = {n}: no modes"));
+            let scale = reference.lam.iter().fold(0.0f64, |a, z| a.max(z.norm()));
+            let all_at_one = vec![roots[0]; n];
+            for (what, s) in [("bare", &roots), ("degenerate", &all_at_one)] {
+                let modes = q
+                    .state_modes(Some(s))
+                    .unwrap_or_else(|| panic!("N = {n}: no modes from the {what} start"));
+                for z in &reference.lam {
+                    let nearest = modes.lam.iter().map(|l| (l - z).norm()).fold(f64::MAX, f64::min);
+                    assert!(nearest < 1e-12 * scale, "N = {n}, {what} start: {z} moved by {nearest:e}");
+                }
+            }
+        }
+    }
 }
