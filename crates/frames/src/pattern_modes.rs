@@ -40,8 +40,10 @@ pub(crate) fn pattern_modes(
         let off = |a: &Mat<f64>| -> Vec<f64> { (0..n.saturating_sub(1)).map(|i| a[(i, i + 1)]).collect() };
         let (c_diag, c_off, k_diag, k_off) = (diag(c), off(c), diag(ks), off(ks));
         let qep = TridiagonalQep { mass, c_diag: &c_diag, c_off: &c_off, k_diag: &k_diag, k_off: &k_off };
+        // the structured modes come in exact conjugate pairs by construction
+        let paired = Some(true);
         if let Some(m) =
-            qep.state_modes(start).filter(|m| inverse_error(&m.v, &m.vinv) < STRUCTURED_INVERSE_ERROR)
+            qep.state_modes(start).filter(|m| inverse_error(&m.v, &m.vinv, paired) < STRUCTURED_INVERSE_ERROR)
         {
             return Ok((m, false));
         }
@@ -51,19 +53,24 @@ pub(crate) fn pattern_modes(
 
 /// The largest |V V⁻¹ r − r| / |r| over two vectors no pattern singles out: a defective or
 /// nearly defective A (a critically damped mode) has no usable V⁻¹, and V (V⁻¹ r) then misses
-/// r by about ε cond(V) (the whole product V V⁻¹ would cost as much as the inverse).
-fn inverse_error(v: &[c64], vinv: &[c64]) -> f64 {
+/// r by about ε cond(V) (the whole product V V⁻¹ would cost as much as the inverse). `paired`:
+/// whether the modes are known to come in exact conjugate pairs (`None`: look).
+fn inverse_error(v: &[c64], vinv: &[c64], paired: Option<bool>) -> f64 {
     let m2 = (v.len() as f64).sqrt().round() as usize;
     // the structured modes come in exact conjugate pairs (2j, 2j + 1), V's columns and V⁻¹'s rows
     // both: for a real r, y = V⁻¹r pairs too, and V y is twice the real part of the first
     // members' sum (a quarter of the products); else every product
-    let paired = m2.is_multiple_of(2)
-        && (0..m2 / 2).all(|j| {
-            (0..m2).all(|i| {
-                v[i * m2 + 2 * j + 1] == v[i * m2 + 2 * j].conj()
-                    && vinv[(2 * j + 1) * m2 + i] == vinv[2 * j * m2 + i].conj()
+    let look = || {
+        m2.is_multiple_of(2)
+            && (0..m2 / 2).all(|j| {
+                (0..m2).all(|i| {
+                    v[i * m2 + 2 * j + 1] == v[i * m2 + 2 * j].conj()
+                        && vinv[(2 * j + 1) * m2 + i] == vinv[2 * j * m2 + i].conj()
+                })
             })
-        });
+    };
+    debug_assert!(paired != Some(true) || look(), "modes said to be paired are not");
+    let paired = paired.unwrap_or_else(look);
     let (stride, weight) = if paired { (2, 2.0) } else { (1, 1.0) };
     let mut worst = 0.0f64;
     let mut y = vec![c64::new(0.0, 0.0); m2];
@@ -111,7 +118,7 @@ fn general_modes(mass: &[f64], ks: &Mat<f64>, c: &Mat<f64>) -> Result<StateModes
     let vinv_m = vmat.partial_piv_lu().inverse();
     let vrows: Vec<c64> = (0..m2 * m2).map(|x| vmat[(x / m2, x % m2)]).collect();
     let vinv: Vec<c64> = (0..m2 * m2).map(|x| vinv_m[(x / m2, x % m2)]).collect();
-    let worst = inverse_error(&vrows, &vinv);
+    let worst = inverse_error(&vrows, &vinv, None);
     if !(worst < 1e-8) {
         return Err(FrameError::LinearAlgebra {
             what: format!(

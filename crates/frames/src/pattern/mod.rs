@@ -301,9 +301,19 @@ impl Pattern {
         // |x| as √(x x̄): hypot's care for overflow is not needed here and costs 420 calls
         let modulus = |v: &[c64]| -> Vec<f64> { v.iter().map(|x| x.norm_sqr().sqrt()).collect() };
         let lam_abs = modulus(&lam);
-        let dd_abs = modulus(&dd);
-        let vu_abs = modulus(&vu);
-        let r_abs = modulus(&r);
+        // the bound tables read each group's first member only (a pair's second has the same
+        // moduli): the rows' other columns are left at 0
+        let member_moduli = |v: &[c64]| -> Vec<f64> {
+            let stride = if conj_pairs { 2 } else { 1 };
+            let mut out = vec![0.0; v.len()];
+            for (o, x) in out.iter_mut().zip(v).step_by(stride) {
+                *o = x.norm_sqr().sqrt();
+            }
+            out
+        };
+        let dd_abs = member_moduli(&dd);
+        let vu_abs = member_moduli(&vu);
+        let r_abs = member_moduli(&r);
         // the bound tables sum over mode groups: a conjugate pair's |row| and |λ| are equal, so
         // its two terms are one with |z_a| + |z_b| (half the products); else each mode alone
         let width = if conj_pairs { n } else { m2 };
@@ -321,11 +331,12 @@ impl Pattern {
         }
         let mut fourth = Vec::with_capacity(width * (2 * n + 2));
         for g in 0..width {
-            let (k, l) = (member(g), lam_abs[member(g)]);
-            fourth.extend((0..n).map(|i| dd_abs[i * m2 + k] * l.powi(4)));
-            fourth.extend((0..n).map(|i| vu_abs[i * m2 + k] * l.powi(6)));
-            fourth.push(r_abs[k] * l.powi(6));
-            fourth.push(vu_abs[(n - 1) * m2 + k] * l.powi(4));
+            let k = member(g);
+            let (l4, l6) = (lam_abs[k].powi(4), lam_abs[k].powi(6));
+            fourth.extend((0..n).map(|i| dd_abs[i * m2 + k] * l4));
+            fourth.extend((0..n).map(|i| vu_abs[i * m2 + k] * l6));
+            fourth.push(r_abs[k] * l6);
+            fourth.push(vu_abs[(n - 1) * m2 + k] * l4);
         }
         let (stride, weight) = if conj_pairs { (2, 2.0) } else { (1, 1.0) };
         let mut uv_by_mode = Vec::with_capacity(4 * n * m2);
