@@ -9,7 +9,8 @@
 //!
 //! `exact_peer_case` is the OpenSeesPy benchmark's case (`docs/peers/opensees_shear_building.py`:
 //! 10 storeys of 1 kg, T₁ = 1.0 s, the same dampers and record): the run alone, to set against
-//! the peer's `analyze` alone.
+//! the peer's `analyze` alone; `exact_peer_case_patterns_cached` the same run with its
+//! stick/slip patterns already built, so the difference is what building them costs.
 //!
 //! The runs allocate through mimalloc, as the `fdamp` binary does.
 //!
