@@ -23,8 +23,8 @@ pub enum PatternEigensolver {
 
 /// The modes of the pattern with masses `mass`, stiffness `ks` and damping `c` (dense, N × N) by
 /// `eigensolver`, and whether faer's general solver gave them. The structured solver is tried
-/// only where K_S and C are tridiagonal, and its modes are taken only if V⁻¹ inverts V to
-/// round-off.
+/// only where K_S and C are tridiagonal (its roots from `start` if given, else from the undamped
+/// start), and its modes are taken only if V⁻¹ inverts V to round-off.
 pub(crate) fn pattern_modes(
     mass: &[f64],
     ks: &Mat<f64>,
@@ -69,7 +69,12 @@ fn inverse_error(v: &[c64], vinv: &[c64], paired: Option<bool>) -> f64 {
                 })
             })
     };
-    debug_assert!(paired != Some(true) || look(), "modes said to be paired are not");
+    debug_assert!(
+        paired != Some(true)
+            || look()
+            || v.iter().chain(vinv).any(|x| !(x.re.is_finite() && x.im.is_finite())),
+        "modes said to be paired are not"
+    );
     let paired = paired.unwrap_or_else(look);
     let (stride, weight) = if paired { (2, 2.0) } else { (1, 1.0) };
     let mut worst = 0.0f64;

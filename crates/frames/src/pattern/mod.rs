@@ -302,7 +302,8 @@ impl Pattern {
         let modulus = |v: &[c64]| -> Vec<f64> { v.iter().map(|x| x.norm_sqr().sqrt()).collect() };
         let lam_abs = modulus(&lam);
         // the bound tables read each group's first member only (a pair's second has the same
-        // moduli): the rows' other columns are left at 0
+        // moduli): the rows' other columns are left at 0 (rows of 2N entries, so stepping by 2
+        // over the whole table takes every row's even columns)
         let member_moduli = |v: &[c64]| -> Vec<f64> {
             let stride = if conj_pairs { 2 } else { 1 };
             let mut out = vec![0.0; v.len()];

@@ -77,7 +77,7 @@ impl TridiagonalQep<'_> {
     /// The N eigenvalues with Im λ > 0 (in the order of their starts), or `None`: from `start`
     /// if given and the iteration settles there, else from the undamped start.
     pub(super) fn upper_eigenvalues(&self, work: &mut Work, start: Option<&[c64]>) -> Option<Vec<c64>> {
-        if let Some(z) = start.and_then(|s| self.aberth(s.to_vec())) {
+        if let Some(z) = start.filter(|s| s.len() == self.n()).and_then(|s| self.aberth(s.to_vec())) {
             return Some(z);
         }
         let z = self.undamped_start(work)?;
@@ -103,7 +103,7 @@ impl TridiagonalQep<'_> {
 
     /// Aberth–Ehrlich iteration from the roots `z` (one per mode, Im λ > 0) to the N eigenvalues
     /// with Im λ > 0, or `None` if it does not settle on N distinct underdamped ones.
-    fn aberth(&self, mut z: Vec<c64>) -> Option<Vec<c64>> {
+    pub(super) fn aberth(&self, mut z: Vec<c64>) -> Option<Vec<c64>> {
         let n = self.n();
         let mut settled = false;
         // a root whose last correction was below SETTLED is not corrected again: the next would

@@ -1,9 +1,9 @@
 //! Where a pattern's roots start their Aberth iteration ([`super`]): from the bare frame's modes,
 //! which every building has (faer's, [`crate::Modes`]). A set of stuck braces adds
 //! Bᵀ diag(k_b) B to K; with the bare mass-normalised shapes φ_j its Rayleigh quotient,
-//! ω_j² + Σ_s k_b,s (φ_j,s − φ_j,s−1)², estimates the braced frame's frequencies (exactly where
-//! the braces are in proportion to the storeys, all stuck or none), and φ_jᵀCφ_j its modal
-//! dampings. O(N²) a pattern and a pure function of it, in place of the undamped start (QL of the
+//! ω_j² + Σ_s k_b,s (φ_j,s − φ_j,s−1)², estimates the braced frame's frequencies, and φ_jᵀCφ_j
+//! its modal dampings (the start is then the roots themselves where the braces are in proportion
+//! to the storeys, all stuck or none, and ζ ≤ 0.5). O(N²) a pattern and a pure function of it, in place of the undamped start (QL of the
 //! braced frame and an inverse-iteration solve per mode), which stays the fallback.
 
 use crate::modes::Modes;

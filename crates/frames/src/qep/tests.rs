@@ -276,6 +276,9 @@ fn the_modes_do_not_depend_on_where_the_roots_start() {
             let reference = q.state_modes(None).unwrap_or_else(|| panic!("N = {n}: no modes"));
             let scale = reference.lam.iter().fold(0.0f64, |a, z| a.max(z.norm()));
             let all_at_one = vec![roots[0]; n];
+            // the bare start is taken, the degenerate one is not
+            assert!(q.aberth(roots.clone()).is_some(), "N = {n}: the bare start does not settle");
+            assert!(q.aberth(all_at_one.clone()).is_none(), "N = {n}: a degenerate start settled");
             for (what, s) in [("bare", &roots), ("degenerate", &all_at_one)] {
                 let modes = q
                     .state_modes(Some(s))
