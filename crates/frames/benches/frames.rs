@@ -98,26 +98,40 @@ fn newmark_elasto_plastic_dt_1ms(bencher: Bencher, n: usize) {
 }
 
 /// The OpenSeesPy peer's case: 10 uniform storeys of 1 kg, T₁ = 1.0 s, ξ = 0.05 at modes 1 and 2,
-/// γ² = 1, τ = 0.05 by the weight above, RSN77 at 0.36 g (`fdamp frame … --json` runs the same).
-fn peer_case() -> (Building, StoreyDampers) {
-    let b = Building::with_fundamental_period(&[1.0; 10], &[1.0; 10], 1.0, 0.05, (1, 2))
+/// γ² = 1, τ = 0.05 by the weight above, RSN77 at 0.36 g to its last sample (`fdamp frame …
+/// --json` runs the same).
+struct PeerCase {
+    building: Building,
+    dampers: StoreyDampers,
+    load: GroundLoad<'static>,
+    t_end_s: f64,
+}
+
+fn peer_case() -> PeerCase {
+    let rec = &*RECORD;
+    let building = Building::with_fundamental_period(&[1.0; 10], &[1.0; 10], 1.0, 0.05, (1, 2))
         .unwrap_or_else(|e| panic!("{e}"));
-    let d = StoreyDampers::elasto_plastic(
-        StoreyDampers::braces_from_gamma2(&b, 1.0),
-        SlipDistribution::WeightAbove.slip_forces(&b, 0.05, common::G_MPS2),
+    let dampers = StoreyDampers::elasto_plastic(
+        StoreyDampers::braces_from_gamma2(&building, 1.0),
+        SlipDistribution::WeightAbove.slip_forces(&building, 0.05, common::G_MPS2),
     );
-    (b, d)
+    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
+    PeerCase { building, dampers, load, t_end_s: rec.dt_s * (rec.accel_mps2.len() - 1) as f64 }
 }
 
 #[divan::bench]
 fn exact_peer_case(bencher: Bencher) {
-    let rec = &*RECORD;
-    let (b, d) = peer_case();
-    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
-    let t_end = rec.dt_s * (rec.accel_mps2.len() - 1) as f64;
+    let c = peer_case();
     bencher.bench(|| {
-        exact::run(black_box(&b), &d, &load, t_end, &ExactOptions::default(), &mut NullFrameSink)
-            .map(|r| r.peak_drift_m[0])
+        exact::run(
+            black_box(&c.building),
+            &c.dampers,
+            &c.load,
+            c.t_end_s,
+            &ExactOptions::default(),
+            &mut NullFrameSink,
+        )
+        .map(|r| r.peak_drift_m[0])
     });
 }
 
@@ -126,16 +140,21 @@ fn exact_peer_case(bencher: Bencher) {
 /// what building them costs.
 #[divan::bench]
 fn exact_peer_case_patterns_cached(bencher: Bencher) {
-    let rec = &*RECORD;
-    let (b, d) = peer_case();
-    let load = GroundLoad::Record { dt_s: rec.dt_s, accel_mps2: &rec.accel_mps2 };
-    let t_end = rec.dt_s * (rec.accel_mps2.len() - 1) as f64;
+    let c = peer_case();
     let opts = ExactOptions::default();
     let mut cache = exact::PatternCache::new();
-    exact::run_cached(&b, &d, &load, t_end, &opts, &mut NullFrameSink, &mut cache)
-        .unwrap_or_else(|e| panic!("{e}"));
-    bencher.bench_local(|| {
-        exact::run_cached(black_box(&b), &d, &load, t_end, &opts, &mut NullFrameSink, &mut cache)
-            .map(|r| r.peak_drift_m[0])
-    });
+    let run = |cache: &mut exact::PatternCache| {
+        exact::run_cached(
+            black_box(&c.building),
+            &c.dampers,
+            &c.load,
+            c.t_end_s,
+            &opts,
+            &mut NullFrameSink,
+            cache,
+        )
+        .map(|r| r.peak_drift_m[0])
+    };
+    run(&mut cache).unwrap_or_else(|e| panic!("{e}"));
+    bencher.bench_local(|| run(&mut cache));
 }
