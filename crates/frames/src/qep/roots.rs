@@ -8,6 +8,13 @@ use super::{TridiagonalQep, Work};
 use crate::tridiagonal;
 use faer::c64;
 
+/// The root of a classically damped mode of circular frequency `w` and φᵀCφ / φᵀMφ = `ratio`:
+/// −ζω + iω√(1 − ζ²), ζ = ratio / 2ω, clamped to [0, ½] (a start, not a root to keep).
+pub(super) fn classical_root(w: f64, ratio: f64) -> c64 {
+    let zeta = (ratio / (2.0 * w)).clamp(0.0, 0.5);
+    c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
+}
+
 /// Aberth passes before giving up.
 const MAX_PASSES: usize = 60;
 /// A root has settled when its last correction is below this, relative to the root (the
@@ -89,16 +96,7 @@ impl TridiagonalQep<'_> {
     fn undamped_start(&self, work: &mut Work) -> Option<Vec<c64>> {
         let omega = self.undamped()?;
         let ratios = self.modal_dampings(&omega, work)?;
-        Some(
-            omega
-                .iter()
-                .zip(&ratios)
-                .map(|(&w, r)| {
-                    let zeta = (r / (2.0 * w)).clamp(0.0, 0.5);
-                    c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt())
-                })
-                .collect(),
-        )
+        Some(omega.iter().zip(&ratios).map(|(&w, &r)| classical_root(w, r)).collect())
     }
 
     /// Aberth–Ehrlich iteration from the roots `z` (one per mode, Im λ > 0) to the N eigenvalues

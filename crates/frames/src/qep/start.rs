@@ -6,6 +6,7 @@
 //! to the storeys, all stuck or none, and ζ ≤ 0.5). O(N²) a pattern and a pure function of it, in place of the undamped start (QL of the
 //! braced frame and an inverse-iteration solve per mode), which stays the fallback.
 
+use super::roots::classical_root;
 use crate::modes::Modes;
 use faer::{Mat, c64};
 
@@ -36,16 +37,14 @@ impl BareStart {
     }
 
     /// The start roots (Im λ > 0, one per mode) of the pattern with braces `kb_stuck` (k_b,s
-    /// where storey s is stuck, else 0) into `out`: λ = −ζω + iω√(1 − ζ²), ζ = φᵀCφ / 2ω as the
-    /// undamped start clamps it.
+    /// where storey s is stuck, else 0) into `out`: each mode's [`classical_root`] at the
+    /// estimated frequency.
     pub(crate) fn roots(&self, kb_stuck: &[f64], out: &mut Vec<c64>) {
         let n = self.omega2.len();
         out.clear();
         for (j, (w2, c)) in self.omega2.iter().zip(&self.damping).enumerate() {
             let added: f64 = self.drift2[j * n..(j + 1) * n].iter().zip(kb_stuck).map(|(d, k)| d * k).sum();
-            let w = (w2 + added).sqrt();
-            let zeta = (c / (2.0 * w)).clamp(0.0, 0.5);
-            out.push(c64::new(-zeta * w, w * (1.0 - zeta * zeta).sqrt()));
+            out.push(classical_root((w2 + added).sqrt(), *c));
         }
     }
 }
